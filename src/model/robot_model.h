@@ -1,0 +1,49 @@
+#pragma once
+// The immutable description of one robot type (a Pioneer 2-DX by default), compiled from a
+// robot YAML file. Body frame B: origin on the floor below the midpoint of the drive axle,
+// x forward, y left, z up. Every dimension lives here so no C++ file holds a magic number.
+#include <string>
+
+#include "core/math.h"
+#include "model/mesh.h"
+
+namespace formsim::model {
+
+struct RobotModel {
+  std::string name;
+  std::string source_path;
+
+  // Chassis collision box, centred at chassis_center_B_m.
+  Vec3 chassis_size_m{0.44, 0.38, 0.16};
+  Vec3 chassis_center_B_m{-0.04, 0.0, 0.14};
+  double chassis_mass_kg = 9.0;
+
+  // Two driven wheels on the y axis of B, at +-track_m/2.
+  double wheel_radius_m = 0.0825;
+  double wheel_width_m = 0.047;
+  double wheel_mass_kg = 0.5;
+  double track_m = 0.33;
+  double wheel_friction = 1.0;
+  double wheel_max_torque_nm = 8.0;  // motor torque limit per wheel
+
+  // Rear ball caster.
+  double caster_radius_m = 0.03;
+  Vec3 caster_center_B_m{-0.2, 0.0, 0.03};
+  double caster_mass_kg = 0.2;
+
+  double max_speed_m_s = 1.6;
+  double max_rspeed_rad_s = 5.2;  // ~300 deg/s, Pioneer 2-DX firmware limit
+
+  // Sensors (positions in B).
+  Vec3 camera_mount_B_m{0.13, 0.0, 0.36};  // PTZ pan axis; optical centre lies on it
+  Vec3 laser_mount_B_m{0.16, 0.0, 0.17};   // scan plane origin
+
+  // Colour marker: a vertical cylinder, derived from the mesh part with role marker.
+  Vec3 marker_center_B_m{0.0, 0.0, 0.0};
+  double marker_radius_m = 0.0;
+  double marker_height_m = 0.0;
+
+  Mesh visual;  // low-poly visual mesh in B
+};
+
+}  // namespace formsim::model

@@ -1,0 +1,71 @@
+#pragma once
+// The Bullet world of one trial (MuJoCo's mjData in spirit: all mutable physical state). Built
+// fresh per trial from the immutable model::World, stepped at a fixed rate; deterministic per
+// DESIGN.md section 4. Bullet types never appear in this header.
+#include <memory>
+#include <vector>
+
+#include "core/math.h"
+#include "core/pose2.h"
+#include "model/world.h"
+
+namespace formsim::sim {
+
+struct RobotInit {
+  int id = 0;
+  Pose2 pose_W;  // body frame B on the floor
+};
+
+// Wheel state read back from the hinge joints, as a robot's encoders would.
+struct WheelOdometry {
+  double left_angle_rad = 0.0;
+  double right_angle_rad = 0.0;
+};
+
+class PhysicsWorld {
+ public:
+  // Robots are added in the order given (callers pass them sorted by id).
+  PhysicsWorld(const model::World& world, const std::vector<RobotInit>& robots);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  int robot_count() const;
+  double step_s() const;
+  double time_s() const;
+
+  // Commanded body speeds (B frame), converted to wheel velocity targets for the hinge motors
+  // and clamped to the robot's top speed. Held until the next call.
+  void set_drive(int robot, double tspeed_m_s, double rspeed_rad_s);
+  // Commanded pan angle (rad, relative to B's x axis, CCW positive); the PTZ slews toward it at
+  // most at the camera's max pan speed and within +-pan_max.
+  void set_pan_target(int robot, double pan_rad);
+
+  // Advances the world by one fixed step.
+  void step();
+
+  Pose2 robot_pose_W(int robot) const;           // B projected to the floor
+  Isometry3 X_W_B(int robot) const;              // full 3-D pose of B (pitch/roll included)
+  double pan_rad(int robot) const;               // PTZ encoder
+  double pan_rate_rad_s(int robot) const;        // current slew rate of the PTZ
+  WheelOdometry wheel_odometry(int robot) const;
+  Vec2 robot_velocity_W_m_s(int robot) const;
+
+  // Camera optical frame C in the world: origin at the camera mount, x along the optical axis
+  // (B's x rotated by pan about B's z), y left, z up.
+  Isometry3 X_W_C(int robot) const;
+
+  // SICK laser: `beams` rays evenly spanning fov, first beam at -fov/2 (right), in the scan plane
+  // through laser_mount; returns the hit distance from the mount, or range_m when nothing is hit.
+  // The robot's own bodies are not hit.
+  void laser_scan(int robot, std::vector<double>& ranges_m) const;
+
+  // False once any body's state is not finite (a numerical blow-up).
+  bool state_finite() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace formsim::sim

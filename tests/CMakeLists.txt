@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+# formsim_add_test(NAME SOURCES... LIBS ... [LABELS ...])
+function(formsim_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main formsim_warnings)
+  target_compile_definitions(${name} PRIVATE FORMSIM_SOURCE_DIR="${FORMSIM_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(m core model io sim render vision control eval app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
+    add_subdirectory(${m})
+  endif()
+endforeach()

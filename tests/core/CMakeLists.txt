@@ -1,0 +1,1 @@
+formsim_add_test(core_test SOURCES rng_test.cc pose2_test.cc diagnostics_test.cc LIBS formsim_core)
