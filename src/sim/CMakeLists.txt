@@ -1,1 +1,11 @@
-# filled in by the module's implementation
+add_library(formsim_sim STATIC
+  physics_world.cc
+)
+target_include_directories(formsim_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# Bullet stays private: no src/sim header includes it, and it is SYSTEM so its own warnings do
+# not fire under -Werror.
+target_include_directories(formsim_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(formsim_sim
+  PUBLIC formsim_core formsim_model
+  PRIVATE ${BULLET_LIBRARIES} formsim_warnings
+)

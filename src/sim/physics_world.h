@@ -37,6 +37,9 @@ class PhysicsWorld {
   // Commanded body speeds (B frame), converted to wheel velocity targets for the hinge motors
   // and clamped to the robot's top speed. Held until the next call.
   void set_drive(int robot, double tspeed_m_s, double rspeed_rad_s);
+  // The forward speed sent to the motors follows tspeed at most at this rate (a firmware-style
+  // ramp that keeps the chassis from pitching over its axle when braking); rspeed is not ramped.
+  double drive_accel_limit_m_s2() const;
   // Commanded pan angle (rad, relative to B's x axis, CCW positive); the PTZ slews toward it at
   // most at the camera's max pan speed and within +-pan_max.
   void set_pan_target(int robot, double pan_rad);

@@ -1,0 +1,457 @@
+#include "sim/physics_world.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace formsim::sim {
+namespace {
+
+btScalar bt(double v) { return static_cast<btScalar>(v); }
+btVector3 to_bt(const Vec3& v) { return {bt(v.x()), bt(v.y()), bt(v.z())}; }
+Vec3 from_bt(const btVector3& v) {
+  return {static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z())};
+}
+
+btTransform to_bt(const Isometry3& X) {
+  const Mat3 R = X.linear();
+  btMatrix3x3 b(bt(R(0, 0)), bt(R(0, 1)), bt(R(0, 2)), bt(R(1, 0)), bt(R(1, 1)), bt(R(1, 2)),
+                bt(R(2, 0)), bt(R(2, 1)), bt(R(2, 2)));
+  return btTransform(b, to_bt(Vec3(X.translation())));
+}
+
+Isometry3 from_bt(const btTransform& T) {
+  Isometry3 X = Isometry3::Identity();
+  const btMatrix3x3& b = T.getBasis();
+  Mat3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = static_cast<double>(b[r][c]);
+  X.linear() = R;
+  X.translation() = from_bt(T.getOrigin());
+  return X;
+}
+
+Isometry3 planar(const Pose2& p, double z_m = 0.0) {
+  Isometry3 X = Isometry3::Identity();
+  X.translate(Vec3(p.x_m, p.y_m, z_m));
+  X.rotate(Eigen::AngleAxisd(p.yaw_rad, Vec3::UnitZ()));
+  return X;
+}
+
+Isometry3 translation(const Vec3& t) {
+  Isometry3 X = Isometry3::Identity();
+  X.translation() = t;
+  return X;
+}
+
+bool finite(const btVector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+constexpr double kGravity_m_s2 = 9.81;
+
+// Friction coefficients Bullet multiplies pairwise (wheel_friction * kFloorFriction is the tyre's).
+constexpr double kFloorFriction = 1.0;
+constexpr double kObstacleFriction = 0.5;
+constexpr double kChassisFriction = 0.5;
+constexpr double kCasterFriction = 0.5;
+
+// Bullet's default convex margin (4 cm) rounds box corners and shifts ray hits on boxes; 5 mm
+// keeps contacts stable while making chassis and walls as sharp as the laser needs.
+constexpr double kBoxMargin = 0.005;
+
+// Both wheel hinges have the chassis as body A and axis +y of B (left). Bullet's hinge motor
+// velocity and getHingeAngle() are both measured as A relative to B, i.e. minus the wheel's spin
+// about +y; a wheel spinning +y (top moving forward) rolls B forward, so both are negated.
+constexpr double kHingeSign = -1.0;
+
+// A closest-hit ray that passes through a given robot's own bodies (the laser sits inside the
+// chassis box).
+struct IgnoringRayCallback : btCollisionWorld::ClosestRayResultCallback {
+  IgnoringRayCallback(const btVector3& from, const btVector3& to,
+                      const std::array<const btCollisionObject*, 4>& ignore)
+      : ClosestRayResultCallback(from, to), ignore_(ignore) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    for (const auto* o : ignore_)
+      if (o == obj) return false;
+    return ClosestRayResultCallback::needsCollision(proxy);
+  }
+  std::array<const btCollisionObject*, 4> ignore_;
+};
+
+struct Robot {
+  int id = 0;
+  btRigidBody* chassis = nullptr;
+  btRigidBody* wheel_left = nullptr;
+  btRigidBody* wheel_right = nullptr;
+  btRigidBody* caster = nullptr;
+  btHingeConstraint* hinge_left = nullptr;
+  btHingeConstraint* hinge_right = nullptr;
+
+  // Encoders: hinge angles wrap at +-pi, so increments are accumulated each step.
+  double last_hinge_left_rad = 0.0;
+  double last_hinge_right_rad = 0.0;
+  double odo_left_rad = 0.0;
+  double odo_right_rad = 0.0;
+
+  // Drive: commanded body speeds (clamped) and the ramped forward speed sent to the motors.
+  double tspeed_cmd_m_s = 0.0;
+  double rspeed_cmd_rad_s = 0.0;
+  double tspeed_ramped_m_s = 0.0;
+
+  // Kinematic PTZ.
+  double pan_rad = 0.0;
+  double pan_target_rad = 0.0;
+  double pan_rate_rad_s = 0.0;
+
+  std::array<const btCollisionObject*, 4> bodies() const {
+    return {chassis, wheel_left, wheel_right, caster};
+  }
+};
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  model::World world;  // copy: the caller's World may not outlive us
+  double dt = 1.0 / 240.0;
+  long long steps = 0;
+  double accel_limit_m_s2 = 0.0;  // 0: no ramp
+
+  std::unique_ptr<btDefaultCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> dyn;
+
+  // Declaration order is destruction order in reverse: bodies go before the shapes they use,
+  // shapes before the triangle meshes they point into.
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints;
+  std::vector<Robot> robots;
+
+  btCollisionShape* chassis_shape = nullptr;
+  btCollisionShape* wheel_shape = nullptr;
+  btCollisionShape* caster_shape = nullptr;
+
+  template <class S, class... A>
+  S* make_shape(A&&... args) {
+    auto s = std::make_unique<S>(std::forward<A>(args)...);
+    S* raw = s.get();
+    shapes.push_back(std::move(s));
+    return raw;
+  }
+
+  btRigidBody* add_body(btCollisionShape* shape, double mass_kg, const Isometry3& X_W,
+                        double friction) {
+    btVector3 inertia(0, 0, 0);
+    if (mass_kg > 0.0) shape->calculateLocalInertia(bt(mass_kg), inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(bt(mass_kg), nullptr, shape, inertia);
+    info.m_startWorldTransform = to_bt(X_W);
+    info.m_friction = bt(friction);
+    info.m_restitution = 0;
+    auto body = std::make_unique<btRigidBody>(info);
+    btRigidBody* raw = body.get();
+    bodies.push_back(std::move(body));
+    dyn->addRigidBody(raw);
+    return raw;
+  }
+
+  void build_static();
+  void update_motors(Robot& r);
+  void add_robot(const RobotInit& init);
+  const Robot& robot(int i) const {
+    if (i < 0 || i >= static_cast<int>(robots.size()))
+      throw std::out_of_range("sim: robot index " + std::to_string(i) + " out of range");
+    return robots[static_cast<std::size_t>(i)];
+  }
+  Robot& robot(int i) { return const_cast<Robot&>(static_cast<const Impl*>(this)->robot(i)); }
+  Isometry3 X_W_B(const Robot& r) const {
+    return from_bt(r.chassis->getCenterOfMassTransform()) *
+           translation(-world.robot.chassis_center_B_m);
+  }
+
+  ~Impl() {
+    if (!dyn) return;
+    for (auto it = constraints.rbegin(); it != constraints.rend(); ++it)
+      dyn->removeConstraint(it->get());
+    for (auto it = bodies.rbegin(); it != bodies.rend(); ++it) dyn->removeRigidBody(it->get());
+    dyn.reset();
+  }
+};
+
+void PhysicsWorld::Impl::build_static() {
+  // Floor: an infinite static plane at z = 0. Convex-vs-plane contacts are exact and robust,
+  // unlike GJK against a 40 m box in single precision; floor.size_m is what the renderer draws.
+  auto* floor_shape = make_shape<btStaticPlaneShape>(btVector3(0, 0, 1), btScalar(0));
+  add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction);
+
+  for (const auto& ob : world.obstacles) {
+    btCollisionShape* shape = nullptr;
+    double z = 0.0;
+    switch (ob.shape) {
+      case model::ObstacleShape::box:
+        shape = make_shape<btBoxShape>(to_bt(Vec3(0.5 * ob.box_size_m)));
+        shape->setMargin(bt(kBoxMargin));
+        z = 0.5 * ob.box_size_m.z();
+        break;
+      case model::ObstacleShape::cylinder:
+        shape = make_shape<btCylinderShapeZ>(btVector3(
+            bt(ob.cylinder_radius_m), bt(ob.cylinder_radius_m), bt(0.5 * ob.cylinder_height_m)));
+        shape->setMargin(bt(kBoxMargin));
+        z = 0.5 * ob.cylinder_height_m;
+        break;
+      case model::ObstacleShape::mesh: {
+        auto tm = std::make_unique<btTriangleMesh>(true, false);
+        for (const auto& part : ob.mesh.parts) {
+          for (std::size_t i = 0; i + 2 < part.indices.size(); i += 3) {
+            const auto& a = part.positions_m.at(part.indices[i]);
+            const auto& b = part.positions_m.at(part.indices[i + 1]);
+            const auto& c = part.positions_m.at(part.indices[i + 2]);
+            tm->addTriangle(btVector3(a.x(), a.y(), a.z()), btVector3(b.x(), b.y(), b.z()),
+                            btVector3(c.x(), c.y(), c.z()));
+          }
+        }
+        if (tm->getNumTriangles() == 0) continue;  // nothing to collide with
+        shape = make_shape<btBvhTriangleMeshShape>(tm.get(), true);
+        meshes.push_back(std::move(tm));
+        break;
+      }
+    }
+    add_body(shape, 0.0, planar(ob.pose_W, z), kObstacleFriction);
+  }
+}
+
+void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
+  const model::RobotModel& m = world.robot;
+  Robot r;
+  r.id = init.id;
+  const Isometry3 X_W_B0 = planar(init.pose_W);
+
+  // The chassis body's frame is the centre of its box (its COM), so B is recovered exactly as
+  // X_W_chassis * translation(-chassis_center_B_m).
+  r.chassis = add_body(chassis_shape, m.chassis_mass_kg, X_W_B0 * translation(m.chassis_center_B_m),
+                       kChassisFriction);
+
+  const double half_track = 0.5 * m.track_m;
+  const Vec3 p_left_B(0.0, half_track, m.wheel_radius_m);
+  const Vec3 p_right_B(0.0, -half_track, m.wheel_radius_m);
+  r.wheel_left =
+      add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_left_B), m.wheel_friction);
+  r.wheel_right =
+      add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_right_B), m.wheel_friction);
+  r.caster = add_body(caster_shape, m.caster_mass_kg, X_W_B0 * translation(m.caster_center_B_m),
+                      kCasterFriction);
+
+  for (btRigidBody* b : {r.chassis, r.wheel_left, r.wheel_right, r.caster})
+    b->setActivationState(DISABLE_DEACTIVATION);
+  // Parts of one robot never collide with each other (the wheels sit in the chassis box's wheel
+  // wells); joined pairs are handled by addConstraint below, these are the unjoined ones.
+  r.wheel_left->setIgnoreCollisionCheck(r.wheel_right, true);
+  r.wheel_right->setIgnoreCollisionCheck(r.wheel_left, true);
+  r.wheel_left->setIgnoreCollisionCheck(r.caster, true);
+  r.caster->setIgnoreCollisionCheck(r.wheel_left, true);
+  r.wheel_right->setIgnoreCollisionCheck(r.caster, true);
+  r.caster->setIgnoreCollisionCheck(r.wheel_right, true);
+
+  const Vec3& c = m.chassis_center_B_m;
+  const btVector3 axis(0, 1, 0);
+  auto hinge = [&](btRigidBody* wheel, const Vec3& p_B) {
+    auto h = std::make_unique<btHingeConstraint>(*r.chassis, *wheel, to_bt(Vec3(p_B - c)),
+                                                 btVector3(0, 0, 0), axis, axis);
+    btHingeConstraint* raw = h.get();
+    constraints.push_back(std::move(h));
+    dyn->addConstraint(raw, true);
+    raw->enableAngularMotor(true, 0, bt(m.wheel_max_torque_nm * dt));
+    return raw;
+  };
+  r.hinge_left = hinge(r.wheel_left, p_left_B);
+  r.hinge_right = hinge(r.wheel_right, p_right_B);
+
+  auto p2p = std::make_unique<btPoint2PointConstraint>(
+      *r.chassis, *r.caster, to_bt(Vec3(m.caster_center_B_m - c)), btVector3(0, 0, 0));
+  dyn->addConstraint(p2p.get(), true);
+  constraints.push_back(std::move(p2p));
+
+  r.last_hinge_left_rad = static_cast<double>(r.hinge_left->getHingeAngle());
+  r.last_hinge_right_rad = static_cast<double>(r.hinge_right->getHingeAngle());
+  robots.push_back(r);
+}
+
+PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotInit>& robots)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.world = world;
+  if (!(world.physics.step_hz > 0.0)) throw std::invalid_argument("sim: step_hz must be > 0");
+  I.dt = 1.0 / world.physics.step_hz;
+
+  I.config = std::make_unique<btDefaultCollisionConfiguration>();
+  I.dispatcher = std::make_unique<btCollisionDispatcher>(I.config.get());
+  I.broadphase = std::make_unique<btDbvtBroadphase>();
+  I.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  I.dyn = std::make_unique<btDiscreteDynamicsWorld>(I.dispatcher.get(), I.broadphase.get(),
+                                                    I.solver.get(), I.config.get());
+  I.dyn->setGravity(btVector3(0, 0, bt(-kGravity_m_s2)));
+  btContactSolverInfo& si = I.dyn->getSolverInfo();
+  si.m_numIterations = std::max(1, world.physics.solver_iterations);
+  si.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  I.dyn->getDispatchInfo().m_deterministicOverlappingPairs = true;
+
+  const model::RobotModel& m = world.robot;
+  // Speed ramp, as the Pioneer's firmware does it. The hinge motors alone stop a wheel within a
+  // few steps (8 N m per wheel decelerates the robot at ~19 m/s^2), and the reaction torque on
+  // the chassis then pitches it forward over the axle: braking from 0.6 m/s nose-dived 13 deg,
+  // from 1 m/s 21 deg (the chassis front hits the floor). The chassis tips once a * h > g * d,
+  // with h the chassis COM height and d its distance behind the axle; the ramp keeps the forward
+  // speed's rate of change at half that (1.4 m/s^2 for the Pioneer). Rotation needs no ramp: the
+  // two wheels' reaction torques cancel in pitch.
+  {
+    const double d = -m.chassis_center_B_m.x();
+    const double h = m.chassis_center_B_m.z();
+    if (d > 0.0 && h > 0.0) I.accel_limit_m_s2 = 0.5 * kGravity_m_s2 * d / h;
+  }
+  I.chassis_shape = I.make_shape<btBoxShape>(to_bt(Vec3(0.5 * m.chassis_size_m)));
+  I.chassis_shape->setMargin(bt(kBoxMargin));
+  I.wheel_shape = I.make_shape<btCylinderShape>(
+      btVector3(bt(m.wheel_radius_m), bt(0.5 * m.wheel_width_m), bt(m.wheel_radius_m)));
+  I.caster_shape = I.make_shape<btSphereShape>(bt(m.caster_radius_m));
+
+  I.build_static();
+  for (const auto& r : robots) I.add_robot(r);
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+
+int PhysicsWorld::robot_count() const { return static_cast<int>(impl_->robots.size()); }
+double PhysicsWorld::step_s() const { return impl_->dt; }
+double PhysicsWorld::time_s() const { return static_cast<double>(impl_->steps) * impl_->dt; }
+
+void PhysicsWorld::set_drive(int robot, double tspeed_m_s, double rspeed_rad_s) {
+  Robot& r = impl_->robot(robot);
+  const model::RobotModel& m = impl_->world.robot;
+  r.tspeed_cmd_m_s = std::clamp(tspeed_m_s, -m.max_speed_m_s, m.max_speed_m_s);
+  r.rspeed_cmd_rad_s = std::clamp(rspeed_rad_s, -m.max_rspeed_rad_s, m.max_rspeed_rad_s);
+}
+
+double PhysicsWorld::drive_accel_limit_m_s2() const { return impl_->accel_limit_m_s2; }
+
+void PhysicsWorld::Impl::update_motors(Robot& r) {
+  const model::RobotModel& m = world.robot;
+  if (accel_limit_m_s2 > 0.0) {
+    const double dv = accel_limit_m_s2 * dt;
+    r.tspeed_ramped_m_s += std::clamp(r.tspeed_cmd_m_s - r.tspeed_ramped_m_s, -dv, dv);
+  } else {
+    r.tspeed_ramped_m_s = r.tspeed_cmd_m_s;
+  }
+  const double v = r.tspeed_ramped_m_s;
+  const double w = r.rspeed_cmd_rad_s;
+  const double half_track = 0.5 * m.track_m;
+  const double w_left = (v - w * half_track) / m.wheel_radius_m;
+  const double w_right = (v + w * half_track) / m.wheel_radius_m;
+  const btScalar max_impulse = bt(m.wheel_max_torque_nm * dt);
+  r.hinge_left->enableAngularMotor(true, bt(kHingeSign * w_left), max_impulse);
+  r.hinge_right->enableAngularMotor(true, bt(kHingeSign * w_right), max_impulse);
+}
+
+void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
+  const double lim = impl_->world.camera.pan_max_rad;
+  impl_->robot(robot).pan_target_rad = std::clamp(pan_rad, -lim, lim);
+}
+
+void PhysicsWorld::step() {
+  Impl& I = *impl_;
+  for (Robot& r : I.robots) I.update_motors(r);
+  // maxSubSteps = 0: exactly one internal step of dt, no interpolation or time accumulator.
+  I.dyn->stepSimulation(bt(I.dt), 0, bt(I.dt));
+  ++I.steps;
+
+  const double max_step = I.world.camera.pan_speed_max_rad_s * I.dt;
+  for (Robot& r : I.robots) {
+    const double hl = static_cast<double>(r.hinge_left->getHingeAngle());
+    const double hr = static_cast<double>(r.hinge_right->getHingeAngle());
+    r.odo_left_rad += kHingeSign * wrap_angle_rad(hl - r.last_hinge_left_rad);
+    r.odo_right_rad += kHingeSign * wrap_angle_rad(hr - r.last_hinge_right_rad);
+    r.last_hinge_left_rad = hl;
+    r.last_hinge_right_rad = hr;
+
+    const double d = std::clamp(r.pan_target_rad - r.pan_rad, -max_step, max_step);
+    r.pan_rad += d;
+    r.pan_rate_rad_s = d / I.dt;
+  }
+}
+
+Pose2 PhysicsWorld::robot_pose_W(int robot) const {
+  const Isometry3 X = impl_->X_W_B(impl_->robot(robot));
+  const Mat3 R = X.linear();
+  return {X.translation().x(), X.translation().y(), std::atan2(R(1, 0), R(0, 0))};
+}
+
+Isometry3 PhysicsWorld::X_W_B(int robot) const { return impl_->X_W_B(impl_->robot(robot)); }
+
+double PhysicsWorld::pan_rad(int robot) const { return impl_->robot(robot).pan_rad; }
+double PhysicsWorld::pan_rate_rad_s(int robot) const { return impl_->robot(robot).pan_rate_rad_s; }
+
+WheelOdometry PhysicsWorld::wheel_odometry(int robot) const {
+  const Robot& r = impl_->robot(robot);
+  return {r.odo_left_rad, r.odo_right_rad};
+}
+
+Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
+  const Robot& r = impl_->robot(robot);
+  // Velocity of B's origin (not of the chassis COM, which also moves when turning in place).
+  const btVector3 rel = r.chassis->getCenterOfMassTransform().getBasis() *
+                        to_bt(Vec3(-impl_->world.robot.chassis_center_B_m));
+  const Vec3 v = from_bt(r.chassis->getVelocityInLocalPoint(rel));
+  return {v.x(), v.y()};
+}
+
+Isometry3 PhysicsWorld::X_W_C(int robot) const {
+  const Robot& r = impl_->robot(robot);
+  Isometry3 X = impl_->X_W_B(r) * translation(impl_->world.robot.camera_mount_B_m);
+  X.rotate(Eigen::AngleAxisd(r.pan_rad, Vec3::UnitZ()));
+  return X;
+}
+
+void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
+  const Impl& I = *impl_;
+  const Robot& r = I.robot(robot);
+  const model::LaserSpec& L = I.world.laser;
+  const int n = std::max(0, L.beams);
+  ranges_m.assign(static_cast<std::size_t>(n), L.range_m);
+  if (n == 0) return;
+  const Isometry3 X = I.X_W_B(r);
+  const Mat3 R = X.linear();
+  const Vec3 from = X * I.world.robot.laser_mount_B_m;
+  const btVector3 from_b = to_bt(from);
+  const auto ignore = r.bodies();
+  for (int i = 0; i < n; ++i) {
+    const double a = n == 1 ? 0.0 : -0.5 * L.fov_rad + L.fov_rad * i / (n - 1);
+    const Vec3 to = from + R * Vec3(std::cos(a), std::sin(a), 0.0) * L.range_m;
+    const btVector3 to_b = to_bt(to);
+    IgnoringRayCallback cb(from_b, to_b, ignore);
+    I.dyn->rayTest(from_b, to_b, cb);
+    if (cb.hasHit())
+      ranges_m[static_cast<std::size_t>(i)] =
+          static_cast<double>(cb.m_closestHitFraction) * L.range_m;
+  }
+}
+
+bool PhysicsWorld::state_finite() const {
+  for (const auto& b : impl_->bodies) {
+    if (!finite(b->getCenterOfMassPosition()) || !finite(b->getLinearVelocity()) ||
+        !finite(b->getAngularVelocity()))
+      return false;
+    const btMatrix3x3& B = b->getCenterOfMassTransform().getBasis();
+    for (int i = 0; i < 3; ++i)
+      if (!finite(B[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace formsim::sim
