@@ -1,1 +1,14 @@
-# filled in by the module's implementation
+add_library(formsim_io STATIC
+  atomic_file.cc
+  mesh_loader.cc
+  robot_loader.cc
+  trial_record.cc
+  video_writer.cc
+  world_loader.cc
+  yaml_schema.cc
+)
+target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_io
+  PUBLIC formsim_core formsim_model
+  PRIVATE yaml-cpp assimp::assimp opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs
+          nlohmann_json::nlohmann_json formsim_warnings)

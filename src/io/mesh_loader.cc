@@ -1,0 +1,126 @@
+#include "io/mesh_loader.h"
+
+#include <assimp/material.h>
+#include <assimp/mesh.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <string_view>
+#include <system_error>
+
+namespace formsim::io {
+namespace {
+
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+model::PartRole role_from_name(std::string_view name) {
+  if (starts_with(name, "marker")) return model::PartRole::marker;
+  if (starts_with(name, "ptz")) return model::PartRole::ptz;
+  return model::PartRole::body;
+}
+
+double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
+
+void read_material(const aiMaterial* mat, model::MeshPart& part) {
+  if (!mat) return;
+  aiColor3D diffuse;
+  if (mat->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
+    part.albedo = Vec3(clamp01(diffuse.r), clamp01(diffuse.g), clamp01(diffuse.b));
+  aiColor3D specular;
+  if (mat->Get(AI_MATKEY_COLOR_SPECULAR, specular) == AI_SUCCESS)
+    part.specular = clamp01(std::max({specular.r, specular.g, specular.b}));
+  float shininess = 0.0f;
+  if (mat->Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess > 0.0f)
+    part.shininess = shininess;
+}
+
+std::string material_name(const aiMaterial* mat) {
+  aiString name;
+  if (mat && mat->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) return name.C_Str();
+  return {};
+}
+
+struct Walker {
+  const aiScene* scene;
+  model::Mesh mesh;
+
+  void node(const aiNode* n, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 X = parent * n->mTransformation;
+    aiMatrix3x3 N(X);  // normals: inverse transpose of the linear part
+    N.Inverse().Transpose();
+    const bool is_root = n == scene->mRootNode;
+    for (unsigned i = 0; i < n->mNumMeshes; ++i)
+      add(scene->mMeshes[n->mMeshes[i]], is_root ? std::string_view() : n->mName.C_Str(), X, N);
+    for (unsigned i = 0; i < n->mNumChildren; ++i) node(n->mChildren[i], X);
+  }
+
+  void add(const aiMesh* m, std::string_view node_name, const aiMatrix4x4& X,
+           const aiMatrix3x3& N) {
+    const aiMaterial* mat =
+        m->mMaterialIndex < scene->mNumMaterials ? scene->mMaterials[m->mMaterialIndex] : nullptr;
+    model::MeshPart part;
+    // assimp names an OBJ mesh after its o/g group; the second and later materials of one
+    // group get the material's name, so the group (node) name also decides the role.
+    part.name = m->mName.C_Str();
+    if (part.name.empty()) part.name = std::string(node_name);
+    if (part.name.empty()) part.name = material_name(mat);
+    part.role = role_from_name(part.name);
+    if (part.role == model::PartRole::body) part.role = role_from_name(node_name);
+    read_material(mat, part);
+
+    part.positions_m.reserve(m->mNumVertices);
+    part.normals.reserve(m->mNumVertices);
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      const aiVector3D p = X * m->mVertices[v];
+      part.positions_m.emplace_back(p.x, p.y, p.z);
+      Vec3f nn(0.0f, 0.0f, 1.0f);
+      if (m->mNormals) {
+        const aiVector3D t = N * m->mNormals[v];
+        const Vec3f c(t.x, t.y, t.z);
+        const float len = c.norm();
+        if (std::isfinite(len) && len > 1e-12f) nn = c / len;
+      }
+      part.normals.push_back(nn);
+    }
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines are not drawn
+      part.indices.insert(part.indices.end(), face.mIndices, face.mIndices + 3);
+    }
+    if (!part.indices.empty()) mesh.parts.push_back(std::move(part));
+  }
+};
+
+}  // namespace
+
+std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags) {
+  const SourceLocation where{path.string(), 0, 0};
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    diags.error(where, std::filesystem::exists(path, ec) ? "cannot load mesh: not a regular file"
+                                                         : "cannot load mesh: file not found");
+    return std::nullopt;
+  }
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                           aiProcess_GenSmoothNormals);
+  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
+    diags.error(where, std::string("cannot load mesh: ") + importer.GetErrorString());
+    return std::nullopt;
+  }
+  Walker w{scene, {}};
+  w.node(scene->mRootNode, aiMatrix4x4());
+  if (w.mesh.parts.empty()) {
+    diags.error(where, "cannot load mesh: the file has no triangles");
+    return std::nullopt;
+  }
+  return std::move(w.mesh);
+}
+
+}  // namespace formsim::io

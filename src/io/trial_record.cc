@@ -1,0 +1,82 @@
+#include "io/trial_record.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+#include "core/diagnostics.h"
+#include "io/atomic_file.h"
+
+namespace formsim::io {
+namespace {
+
+// Fixed formatting so that the same trajectory gives the same bytes.
+void append(std::string& out, const char* fmt, auto... args) {
+  char buf[256];
+  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
+  std::string out = "t,id,x,y,yaw,pan,role,friend,alive\n";
+  out.reserve(rows.size() * 64);
+  for (const auto& r : rows) {
+    append(out, "%.3f,%d,%.6f,%.6f,%.6f,%.6f,%s,%d,%d\n", r.t_s, r.id, r.x_m, r.y_m, r.yaw_rad,
+           r.pan_rad, r.conductor ? "conductor" : "follower", r.friend_id, r.alive ? 1 : 0);
+  }
+  return out;
+}
+
+std::string formation_csv(const std::vector<FormationRow>& rows) {
+  std::string out =
+      "t,conductor_travel_m,formation,n_alive,in_formation,max_distance_error_m,"
+      "max_bearing_error_rad\n";
+  for (const auto& r : rows) {
+    append(out, "%.3f,%.4f,%s,%d,%d,%.4f,%.4f\n", r.t_s, r.conductor_travel_m, r.formation.c_str(),
+           r.n_alive, r.in_formation ? 1 : 0, r.max_distance_error_m, r.max_bearing_error_rad);
+  }
+  return out;
+}
+
+std::string summary_json(const TrialSummary& s) {
+  nlohmann::ordered_json j;
+  j["world"] = s.world;
+  j["seed"] = s.seed;
+  j["perception"] = s.perception;
+  j["n_robots"] = s.n_robots;
+  j["sim_seconds"] = s.sim_seconds;
+  j["wall_seconds"] = s.wall_seconds;
+  j["real_time_factor"] = s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0;
+  j["conductor_travel_m"] = s.conductor_travel_m;
+  auto ft2 = nlohmann::ordered_json::array();
+  for (const auto& f : s.ft2_m) ft2.push_back(f ? nlohmann::ordered_json(*f) : nullptr);
+  j["ft2_m"] = ft2;
+  j["pct_in_formation_after_ft2"] = s.pct_in_formation_after_ft2
+                                        ? nlohmann::ordered_json(*s.pct_in_formation_after_ft2)
+                                        : nlohmann::ordered_json(nullptr);
+  j["success"] = s.success;
+  j["failure_reason"] = s.failure_reason;
+  j["control_ticks"] = s.control_ticks;
+  const double ticks = s.control_ticks > 0 ? s.control_ticks : 1;
+  j["ms_per_tick"] = {{"physics", 1e3 * s.stage_times.physics_s / ticks},
+                      {"render", 1e3 * s.stage_times.render_s / ticks},
+                      {"vision", 1e3 * s.stage_times.vision_s / ticks},
+                      {"control", 1e3 * s.stage_times.control_s / ticks},
+                      {"record", 1e3 * s.stage_times.record_s / ticks}};
+  j["gl"] = {{"platform", s.gl_platform}, {"renderer", s.gl_renderer}};
+  return j.dump(2) + "\n";
+}
+
+void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& record) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("cannot create '" + dir.string() + "': " + ec.message());
+  write_file_atomic(dir / "trajectory.csv", trajectory_csv(record.trajectory));
+  write_file_atomic(dir / "formation.csv", formation_csv(record.formation));
+  // The summary goes last: its presence says the other files are complete.
+  write_file_atomic(dir / "summary.json", summary_json(record.summary));
+}
+
+}  // namespace formsim::io

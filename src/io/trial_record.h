@@ -1,0 +1,66 @@
+#pragma once
+// What one trial produced, and the writers of the output contract (DESIGN.md section 5b):
+// trajectory.csv, formation.csv and summary.json, each written atomically.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace formsim::io {
+
+struct TrajectoryRow {
+  double t_s;
+  int id;
+  double x_m, y_m, yaw_rad, pan_rad;
+  bool conductor;
+  int friend_id;  // -1 if none
+  bool alive;
+};
+
+struct FormationRow {
+  double t_s;
+  double conductor_travel_m;
+  std::string formation;
+  int n_alive;
+  bool in_formation;
+  double max_distance_error_m;   // worst |dist - d_desired| over friend pairs
+  double max_bearing_error_rad;  // worst |bearing - camangle| over friend pairs
+};
+
+struct StageTimes {
+  double physics_s = 0, render_s = 0, vision_s = 0, control_s = 0, record_s = 0;
+};
+
+struct TrialSummary {
+  std::string world;
+  std::uint64_t seed = 0;
+  std::string perception;
+  int n_robots = 0;
+  double sim_seconds = 0;
+  double wall_seconds = 0;
+  double conductor_travel_m = 0;
+  std::vector<std::optional<double>> ft2_m;  // one per formation phase
+  std::optional<double> pct_in_formation_after_ft2;
+  bool success = false;
+  std::string failure_reason;  // empty on success
+  int control_ticks = 0;
+  StageTimes stage_times;
+  std::string gl_renderer;
+  std::string gl_platform;
+};
+
+struct TrialRecord {
+  std::vector<TrajectoryRow> trajectory;
+  std::vector<FormationRow> formation;
+  TrialSummary summary;
+};
+
+std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
+std::string formation_csv(const std::vector<FormationRow>& rows);
+std::string summary_json(const TrialSummary& s);
+
+// Writes the three files into dir (created if needed). Throws formsim::Error.
+void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& record);
+
+}  // namespace formsim::io

@@ -1,0 +1,86 @@
+#include "io/video_writer.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <system_error>
+
+#include "core/diagnostics.h"
+
+namespace formsim::io {
+
+struct VideoWriter::Impl {
+  std::filesystem::path final_path;
+  std::filesystem::path partial_path;
+  int width_px = 0;
+  int height_px = 0;
+  int frames = 0;
+  bool closed = false;
+  cv::VideoWriter writer;
+  cv::Mat bgr;
+};
+
+namespace {
+
+std::filesystem::path partial_path_for(const std::filesystem::path& path) {
+  std::filesystem::path p = path;
+  p.replace_filename(path.stem().string() + ".partial.mp4");
+  return p;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(const std::filesystem::path& path, int width_px, int height_px, double fps)
+    : impl_(std::make_unique<Impl>()) {
+  if (width_px <= 0 || height_px <= 0 || !(fps > 0.0))
+    throw Error("cannot write video '" + path.string() + "': bad size " + std::to_string(width_px) +
+                "x" + std::to_string(height_px) + " or rate");
+  impl_->final_path = path;
+  impl_->partial_path = partial_path_for(path);
+  impl_->width_px = width_px;
+  impl_->height_px = height_px;
+  const bool opened = impl_->writer.open(impl_->partial_path.string(), cv::CAP_FFMPEG,
+                                         cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps,
+                                         cv::Size(width_px, height_px), true);
+  if (!opened || !impl_->writer.isOpened()) {
+    std::error_code ec;
+    std::filesystem::remove(impl_->partial_path, ec);
+    throw Error("cannot open an H.264 (avc1) video writer for '" + path.string() + "'");
+  }
+}
+
+VideoWriter::~VideoWriter() {
+  try {
+    close();
+  } catch (...) {
+    // A destructor must not throw; close() explicitly to see the error.
+  }
+}
+
+void VideoWriter::write(const ImageRgba& frame) {
+  if (impl_->closed) throw Error("video '" + impl_->final_path.string() + "' is closed");
+  if (frame.width != impl_->width_px || frame.height != impl_->height_px ||
+      frame.pixels.size() != static_cast<std::size_t>(frame.width) * frame.height * 4u)
+    throw Error("video '" + impl_->final_path.string() + "': frame is " +
+                std::to_string(frame.width) + "x" + std::to_string(frame.height) + ", expected " +
+                std::to_string(impl_->width_px) + "x" + std::to_string(impl_->height_px));
+  const cv::Mat rgba(frame.height, frame.width, CV_8UC4,
+                     const_cast<std::uint8_t*>(frame.pixels.data()));
+  cv::cvtColor(rgba, impl_->bgr, cv::COLOR_RGBA2BGR);
+  impl_->writer.write(impl_->bgr);
+  ++impl_->frames;
+}
+
+void VideoWriter::close() {
+  if (impl_->closed) return;
+  impl_->closed = true;
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(impl_->partial_path, impl_->final_path, ec);
+  if (ec) throw Error("cannot write '" + impl_->final_path.string() + "': " + ec.message());
+}
+
+int VideoWriter::frames_written() const { return impl_->frames; }
+
+}  // namespace formsim::io

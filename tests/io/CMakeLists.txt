@@ -1,0 +1,11 @@
+formsim_add_test(io_test
+  SOURCES
+    atomic_file_test.cc
+    mesh_loader_test.cc
+    overrides_test.cc
+    robot_model_test.cc
+    video_writer_test.cc
+    world_loader_test.cc
+    yaml_schema_test.cc
+  LIBS formsim_io
+  LABELS io)

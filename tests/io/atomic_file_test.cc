@@ -1,0 +1,105 @@
+#include "io/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/diagnostics.h"
+
+namespace formsim::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AtomicFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("formsim_io_atomic_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::permissions(dir_, fs::perms::owner_all, ec);
+    fs::remove_all(dir_, ec);
+  }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(AtomicFile, WritesAndReplacesWithoutLeavingTemporaries) {
+  const fs::path p = dir_ / "summary.json";
+  write_file_atomic(p, "first\n");
+  EXPECT_EQ(read(p), "first\n");
+  const std::string big(1 << 20, 'x');
+  write_file_atomic(p, big);
+  EXPECT_EQ(read(p), big);
+  write_file_atomic(dir_ / "empty.txt", "");
+  EXPECT_EQ(read(dir_ / "empty.txt"), "");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    ++entries;
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(entries, 2);
+}
+
+TEST_F(AtomicFile, MissingDirectoryThrowsWithThePath) {
+  const fs::path p = dir_ / "no" / "such" / "dir" / "out.csv";
+  try {
+    write_file_atomic(p, "x");
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write '" + p.string() + "': No such file or directory");
+  }
+}
+
+TEST_F(AtomicFile, UnwritableDirectoryThrowsWithThePath) {
+  if (::geteuid() == 0) {
+    // root ignores directory permissions; a path below a regular file fails for everyone.
+    const fs::path file = dir_ / "plain";
+    write_file_atomic(file, "x");
+    const fs::path p = file / "out.csv";
+    try {
+      write_file_atomic(p, "x");
+      FAIL() << "no exception";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot write '" + p.string() + "': Not a directory");
+    }
+    return;
+  }
+  const fs::path ro = dir_ / "readonly";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  const fs::path p = ro / "out.csv";
+  try {
+    write_file_atomic(p, "x");
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write '" + p.string() + "': Permission denied");
+  }
+  EXPECT_FALSE(fs::exists(p));
+}
+
+TEST_F(AtomicFile, TargetIsADirectory) {
+  const fs::path p = dir_ / "taken";
+  fs::create_directories(p / "child");
+  EXPECT_THROW(write_file_atomic(p, "x"), Error);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace formsim::io

@@ -1,0 +1,3 @@
+name: missing-robot-file
+robot_model: no/such/robot.yaml
+robots: {ids: [1], start: {layout: chain}}

@@ -1,0 +1,83 @@
+#include "io/mesh_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace formsim::io {
+namespace {
+
+std::string data(const std::string& rel) {
+  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/" + rel;
+}
+
+TEST(MeshLoader, PartsNamesRolesAndTriangles) {
+  Diagnostics diags;
+  const auto mesh = load_mesh(data("robot/test_robot.obj"), diags);
+  ASSERT_TRUE(mesh.has_value()) << diags.format_all();
+  ASSERT_EQ(mesh->parts.size(), 4u);
+  EXPECT_EQ(mesh->parts[0].name, "body");
+  EXPECT_EQ(mesh->parts[0].role, model::PartRole::body);
+  EXPECT_EQ(mesh->parts[1].name, "ptz_head");
+  EXPECT_EQ(mesh->parts[1].role, model::PartRole::ptz);
+  EXPECT_EQ(mesh->parts[2].name, "marker");
+  EXPECT_EQ(mesh->parts[2].role, model::PartRole::marker);
+  EXPECT_EQ(mesh->parts[3].name, "top_plate");
+  EXPECT_EQ(mesh->parts[3].role, model::PartRole::body);
+  EXPECT_EQ(mesh->parts[0].triangle_count(), 12u);  // a box of 6 quads
+  EXPECT_EQ(mesh->parts[3].triangle_count(), 2u);
+  EXPECT_EQ(mesh->triangle_count(), 38u);
+}
+
+TEST(MeshLoader, NormalsAreUnitAndIndicesValid) {
+  Diagnostics diags;
+  const auto mesh = load_mesh(data("robot/test_robot.obj"), diags);
+  ASSERT_TRUE(mesh.has_value()) << diags.format_all();
+  for (const auto& p : mesh->parts) {
+    ASSERT_EQ(p.normals.size(), p.positions_m.size()) << p.name;
+    for (const auto& n : p.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-5f) << p.name;
+    for (auto i : p.indices) EXPECT_LT(i, p.positions_m.size()) << p.name;
+  }
+  // The top plate carries its own normal (vn 0 0 1), which is kept.
+  for (const auto& n : mesh->parts[3].normals) EXPECT_EQ(n, Vec3f(0, 0, 1));
+  // Generated smooth normals on the box point away from its centre.
+  const auto& body = mesh->parts[0];
+  const Vec3f centre(-0.02f, 0.0f, 0.14f);
+  for (std::size_t i = 0; i < body.positions_m.size(); ++i)
+    EXPECT_GT(body.normals[i].dot(body.positions_m[i] - centre), 0.0f);
+}
+
+TEST(MeshLoader, MaterialsFromTheMtl) {
+  Diagnostics diags;
+  const auto mesh = load_mesh(data("robot/test_robot.obj"), diags);
+  ASSERT_TRUE(mesh.has_value()) << diags.format_all();
+  const auto& body = mesh->parts[0];
+  EXPECT_NEAR(body.albedo.x(), 0.8, 1e-6);
+  EXPECT_NEAR(body.albedo.y(), 0.1, 1e-6);
+  EXPECT_NEAR(body.albedo.z(), 0.1, 1e-6);
+  EXPECT_NEAR(body.specular, 0.5, 1e-6);  // max channel of Ks 0.5 0.4 0.3
+  EXPECT_NEAR(body.shininess, 32.0, 1e-6);
+  const auto& ptz = mesh->parts[1];
+  EXPECT_NEAR(ptz.albedo.x(), 0.1, 1e-6);
+  EXPECT_NEAR(ptz.specular, 0.2, 1e-6);
+  EXPECT_NEAR(ptz.shininess, 8.0, 1e-6);
+  EXPECT_EQ(mesh->parts[2].albedo, Vec3(1, 1, 1));
+}
+
+TEST(MeshLoader, MissingFile) {
+  Diagnostics diags;
+  EXPECT_FALSE(load_mesh(data("meshes/nothere.obj"), diags).has_value());
+  EXPECT_EQ(diags.format_all(),
+            data("meshes/nothere.obj") + ": error: cannot load mesh: file not found\n");
+}
+
+TEST(MeshLoader, AssimpErrorIsReported) {
+  Diagnostics diags;
+  EXPECT_FALSE(load_mesh(data("meshes/garbage.obj"), diags).has_value());
+  ASSERT_EQ(diags.items().size(), 1u);
+  EXPECT_EQ(diags.items()[0].where.file, data("meshes/garbage.obj"));
+  EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: ", 0), 0u) << diags.format_all();
+}
+
+}  // namespace
+}  // namespace formsim::io

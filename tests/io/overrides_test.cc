@@ -1,0 +1,132 @@
+// --set dotted.key=value overrides, applied to the YAML tree before validation.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "io/world_loader.h"
+
+namespace formsim::io {
+namespace {
+
+std::string minimal() {
+  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/worlds/minimal.yaml";
+}
+
+model::World load_ok(const std::vector<std::string>& overrides) {
+  Diagnostics diags;
+  auto w = load_world(minimal(), overrides, diags);
+  EXPECT_TRUE(w.has_value()) << diags.format_all();
+  return w.value_or(model::World{});
+}
+
+std::string load_errors(const std::vector<std::string>& overrides) {
+  Diagnostics diags;
+  const auto w = load_world(minimal(), overrides, diags);
+  EXPECT_FALSE(w.has_value());
+  return diags.format_all();
+}
+
+TEST(Overrides, Number) {
+  const auto w = load_ok({"camera.width=320", "camera.hfov_deg=90"});
+  EXPECT_EQ(w.camera.width_px, 320);
+  EXPECT_NEAR(w.camera.hfov_rad, kPi / 2, 1e-12);
+}
+
+TEST(Overrides, String) {
+  EXPECT_EQ(load_ok({"formation.initial=line"}).formation.initial, "line");
+  EXPECT_EQ(load_ok({"name=renamed"}).name, "renamed");
+}
+
+TEST(Overrides, ReplacesAValueInTheFile) {
+  // robots.start.layout is `line` in the file.
+  const auto w = load_ok({"robots.start.layout=column"});
+  ASSERT_EQ(w.robots.size(), 4u);
+  EXPECT_NEAR(w.robots[3].pose_W.x_m, -3 * 0.7, 1e-12);
+  EXPECT_EQ(w.robots[3].pose_W.y_m, 0.0);
+}
+
+TEST(Overrides, ListElementByIndex) {
+  const auto w = load_ok({"robots.ids.0=9"});  // [1, 2, 3, 4] -> [9, 2, 3, 4]
+  ASSERT_EQ(w.robots.size(), 4u);
+  EXPECT_EQ(w.robots[0].id, 2);
+  EXPECT_EQ(w.robots[3].id, 9);
+  // Index == length appends.
+  EXPECT_EQ(load_ok({"robots.ids.4=5"}).robots.size(), 5u);
+}
+
+TEST(Overrides, ListElementOfAnAbsentList) {
+  const auto w = load_ok({"lights.directional.0.intensity=0.5"});
+  ASSERT_EQ(w.lights.directional.size(), 1u);
+  EXPECT_EQ(w.lights.directional[0].intensity, 0.5);
+  EXPECT_EQ(w.lights.directional[0].direction_W, model::DirectionalLight{}.direction_W);
+}
+
+TEST(Overrides, KeyAbsentFromTheFile) {
+  const auto w = load_ok({"physics.step_hz=480", "controller.k_bearing=2"});
+  EXPECT_EQ(w.physics.step_hz, 480.0);
+  EXPECT_EQ(w.controller.k_bearing, 2.0);
+}
+
+TEST(Overrides, FlowListValue) {
+  const auto w = load_ok({"floor.size_m=[10, 5]"});
+  EXPECT_EQ(w.floor.size_m, Vec2(10, 5));
+}
+
+TEST(Overrides, UnknownKey) {
+  EXPECT_EQ(load_errors({"camera.widht=3"}),
+            "--set camera.widht=3: error: unknown key 'widht' in 'camera' (expected one of: "
+            "width, height, hfov_deg, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, "
+            "far_m)\n");
+  EXPECT_EQ(load_errors({"cmaera.width=3"}),
+            "--set cmaera.width=3: error: unknown key 'cmaera' at top level (expected one of: "
+            "name, physics, duration, floor, lights, obstacles, robot_model, robots, camera, "
+            "laser, controller, formation, evaluation, perception)\n");
+}
+
+TEST(Overrides, NotAScalarOfTheSchema) {
+  EXPECT_EQ(load_errors({"camera=3"}),
+            "--set camera=3: error: expected a map for 'camera', got '3'\n");
+  EXPECT_EQ(load_errors({"name.first=x"}),
+            "--set name.first=x: error: cannot set 'name.first': 'name' is 'minimal', not a map "
+            "or list\n");
+  EXPECT_EQ(load_errors({"robots.ids.7=3"}),
+            "--set robots.ids.7=3: error: index 7 out of range for 'robots.ids' (4 elements)\n");
+  EXPECT_EQ(load_errors({"robots.ids.first=3"}),
+            "--set robots.ids.first=3: error: 'robots.ids' is a list: 'first' is not an index\n");
+}
+
+TEST(Overrides, BadValue) {
+  EXPECT_EQ(load_errors({"camera.width=abc"}),
+            "--set camera.width=abc: error: expected an integer for 'camera.width', got 'abc'\n");
+  EXPECT_EQ(load_errors({"physics.step_hz="}),
+            "--set physics.step_hz=: error: expected a number for 'physics.step_hz', got an "
+            "empty value\n");
+}
+
+TEST(Overrides, Malformed) {
+  EXPECT_EQ(load_errors({"camera.width"}),
+            "--set camera.width: error: malformed override (expected dotted.key=value)\n");
+  EXPECT_EQ(load_errors({"=3"}),
+            "--set =3: error: malformed override (expected dotted.key=value)\n");
+  EXPECT_EQ(load_errors({"camera..width=3"}),
+            "--set camera..width=3: error: malformed override (expected dotted.key=value)\n");
+}
+
+TEST(Overrides, ErrorsOfSeveralOverridesComeFirstInTheirOrder) {
+  EXPECT_EQ(load_errors({"camera.width=3", "bogus", "camera.height=5000"}),
+            "--set camera.width=3: error: 'camera.width' must be >= 16, got 3\n"
+            "--set bogus: error: malformed override (expected dotted.key=value)\n"
+            "--set camera.height=5000: error: 'camera.height' must be <= 4096, got 5000\n");
+}
+
+TEST(Overrides, FixAnErrorInTheFile) {
+  Diagnostics diags;
+  const auto w =
+      load_world(std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/worlds/bad/wrong_type.yaml",
+                 {"camera.hfov_deg=50"}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  EXPECT_NEAR(w->camera.hfov_rad, deg_to_rad(50), 1e-12);
+}
+
+}  // namespace
+}  // namespace formsim::io

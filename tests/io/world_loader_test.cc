@@ -1,0 +1,340 @@
+#include "io/world_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace formsim::io {
+namespace {
+
+std::string data(const std::string& rel) {
+  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/" + rel;
+}
+
+// Loads a world that must fail and returns its diagnostics, one per line.
+std::string errors_of(const std::string& rel, const std::vector<std::string>& overrides = {}) {
+  Diagnostics diags;
+  const auto w = load_world(data(rel), overrides, diags);
+  EXPECT_FALSE(w.has_value()) << rel;
+  EXPECT_FALSE(diags.ok()) << rel;
+  return diags.format_all();
+}
+
+constexpr double kTol = 1e-12;
+
+TEST(WorldLoader, FullWorldLandsInTheModel) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/full.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  EXPECT_TRUE(diags.ok());
+
+  EXPECT_EQ(w->name, "full-test");
+  EXPECT_EQ(w->source_path, data("worlds/full.yaml"));
+  EXPECT_EQ(w->physics.step_hz, 480.0);
+  EXPECT_EQ(w->physics.solver_iterations, 20);
+  EXPECT_EQ(w->duration.conductor_travel_m, 12.5);
+  EXPECT_EQ(w->duration.max_sim_s, 90.0);
+  EXPECT_EQ(w->floor.size_m, Vec2(30, 10));
+  EXPECT_EQ(w->floor.albedo, Vec3(0.5, 0.4, 0.3));
+
+  EXPECT_EQ(w->lights.ambient.color, Vec3(0.9, 0.9, 1.0));
+  EXPECT_EQ(w->lights.ambient.intensity, 0.25);
+  ASSERT_EQ(w->lights.directional.size(), 2u);
+  EXPECT_EQ(w->lights.directional[0].direction_W, Vec3(-0.3, 0.2, -1.0));
+  EXPECT_EQ(w->lights.directional[0].color, Vec3(1, 0.97, 0.9));
+  EXPECT_EQ(w->lights.directional[0].intensity, 0.8);
+  EXPECT_TRUE(w->lights.directional[0].shadows);
+  EXPECT_EQ(w->lights.directional[1].direction_W, Vec3(0, 0, -1));
+  EXPECT_EQ(w->lights.directional[1].intensity, 0.2);
+  EXPECT_EQ(w->lights.directional[1].color, model::DirectionalLight{}.color);  // default
+  EXPECT_FALSE(w->lights.directional[1].shadows);
+
+  ASSERT_EQ(w->obstacles.size(), 3u);
+  const auto& box = w->obstacles[0];
+  EXPECT_EQ(box.shape, model::ObstacleShape::box);
+  EXPECT_EQ(box.box_size_m, Vec3(2, 1, 0.5));
+  EXPECT_EQ(box.pose_W.x_m, 3.0);
+  EXPECT_EQ(box.pose_W.y_m, -1.0);
+  EXPECT_NEAR(box.pose_W.yaw_rad, kPi / 2, kTol);
+  EXPECT_EQ(box.albedo, Vec3(0.2, 0.3, 0.4));
+  const auto& cyl = w->obstacles[1];
+  EXPECT_EQ(cyl.shape, model::ObstacleShape::cylinder);
+  EXPECT_EQ(cyl.cylinder_radius_m, 0.3);
+  EXPECT_EQ(cyl.cylinder_height_m, 1.2);
+  EXPECT_EQ(cyl.pose_W.x_m, -2.0);
+  EXPECT_EQ(cyl.pose_W.yaw_rad, 0.0);
+  EXPECT_EQ(cyl.albedo, model::Obstacle{}.albedo);
+  const auto& mesh = w->obstacles[2];
+  EXPECT_EQ(mesh.shape, model::ObstacleShape::mesh);
+  EXPECT_EQ(mesh.mesh_path, data("meshes/crate.obj"));
+  EXPECT_EQ(mesh.mesh.triangle_count(), 12u);
+  EXPECT_NEAR(mesh.pose_W.yaw_rad, -kPi / 4, kTol);
+
+  EXPECT_EQ(w->robot.name, "test_bot");
+  EXPECT_EQ(w->robot.source_path, data("robot/test_robot.yaml"));
+
+  // Line layout: sorted ids from +y to -y, centred on origin.y, all at origin.x.
+  ASSERT_EQ(w->robots.size(), 3u);
+  const double ys[] = {0.5 + 0.8, 0.5, 0.5 - 0.8};
+  for (int i = 0; i < 3; ++i) {
+    const auto& r = w->robots[i];
+    EXPECT_EQ(r.id, i + 1);
+    EXPECT_NEAR(r.pose_W.x_m, 1.0, kTol);
+    EXPECT_NEAR(r.pose_W.y_m, ys[i], kTol);
+    EXPECT_NEAR(r.pose_W.yaw_rad, kPi / 2, kTol);
+    ASSERT_TRUE(r.yaw_random_half_range_rad.has_value());
+    EXPECT_NEAR(*r.yaw_random_half_range_rad, kPi / 6, kTol);
+  }
+
+  EXPECT_EQ(w->camera.width_px, 320);
+  EXPECT_EQ(w->camera.height_px, 240);
+  EXPECT_NEAR(w->camera.hfov_rad, kPi / 3, kTol);
+  EXPECT_EQ(w->camera.rate_hz, 20.0);
+  EXPECT_NEAR(w->camera.pan_max_rad, kPi / 2, kTol);
+  EXPECT_NEAR(w->camera.pan_speed_max_rad_s, kPi / 4, kTol);
+  EXPECT_EQ(w->camera.near_m, 0.1);
+  EXPECT_EQ(w->camera.far_m, 25.0);
+
+  EXPECT_NEAR(w->laser.fov_rad, 1.5 * kPi, kTol);
+  EXPECT_EQ(w->laser.beams, 271);
+  EXPECT_EQ(w->laser.range_m, 10.0);
+  EXPECT_EQ(w->laser.rate_hz, 20.0);
+
+  const auto& c = w->controller;
+  EXPECT_EQ(c.rate_hz, 20.0);
+  EXPECT_EQ(c.conductor_speed_m_s, 0.25);
+  EXPECT_EQ(c.follower_speed_max_m_s, 0.5);
+  EXPECT_NEAR(c.rspeed_max_rad_s, kPi / 2, kTol);
+  EXPECT_EQ(c.k_bearing, 1.2);
+  EXPECT_EQ(c.k_distance, 0.8);
+  EXPECT_EQ(c.k_pan, 2.5);
+  EXPECT_EQ(c.pan_near_factor, 2.0);
+  EXPECT_NEAR(c.search_pan_speed_rad_s, kPi / 6, kTol);
+
+  EXPECT_EQ(w->formation.initial, "zigzag");
+  EXPECT_EQ(w->formation.d_desired_m, 0.9);
+  ASSERT_EQ(w->formation.custom.size(), 2u);
+  EXPECT_EQ(w->formation.custom[0].name, "zigzag");
+  EXPECT_FALSE(w->formation.custom[0].centred);
+  EXPECT_TRUE(w->formation.custom[0].left_camangle_rad.empty());
+  ASSERT_EQ(w->formation.custom[0].right_camangle_rad.size(), 2u);
+  EXPECT_NEAR(w->formation.custom[0].right_camangle_rad[0], kPi / 6, kTol);
+  EXPECT_NEAR(w->formation.custom[0].right_camangle_rad[1], -kPi / 6, kTol);
+  EXPECT_EQ(w->formation.custom[1].name, "arrow");
+  EXPECT_TRUE(w->formation.custom[1].centred);
+  ASSERT_EQ(w->formation.custom[1].left_camangle_rad.size(), 1u);
+  EXPECT_NEAR(w->formation.custom[1].left_camangle_rad[0], -kPi / 4, kTol);
+  EXPECT_NEAR(w->formation.custom[1].right_camangle_rad[1], kPi / 3, kTol);
+
+  EXPECT_EQ(w->evaluation.eps_d1_frac, 0.2);
+  EXPECT_EQ(w->evaluation.eps_d2_frac, 0.15);
+  EXPECT_NEAR(w->evaluation.eps_a_rad, deg_to_rad(5.0), kTol);
+  EXPECT_EQ(w->perception, model::Perception::vision);
+}
+
+TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/minimal.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  const model::World def;
+  EXPECT_EQ(w->physics.step_hz, def.physics.step_hz);
+  EXPECT_EQ(w->camera.width_px, def.camera.width_px);
+  EXPECT_EQ(w->camera.hfov_rad, def.camera.hfov_rad);
+  EXPECT_EQ(w->controller.k_bearing, def.controller.k_bearing);
+  EXPECT_EQ(w->formation.initial, def.formation.initial);
+  EXPECT_EQ(w->evaluation.eps_a_rad, def.evaluation.eps_a_rad);
+  EXPECT_TRUE(w->obstacles.empty());
+  ASSERT_EQ(w->lights.directional.size(), 1u);  // absent -> one default light
+  EXPECT_EQ(w->lights.directional[0].direction_W, model::DirectionalLight{}.direction_W);
+  // Default spacing 0.7, centred on y = 0, heading 0, fixed.
+  ASSERT_EQ(w->robots.size(), 4u);
+  const double ys[] = {1.05, 0.35, -0.35, -1.05};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(w->robots[i].id, i + 1);
+    EXPECT_NEAR(w->robots[i].pose_W.x_m, 0.0, kTol);
+    EXPECT_NEAR(w->robots[i].pose_W.y_m, ys[i], kTol);
+    EXPECT_EQ(w->robots[i].pose_W.yaw_rad, 0.0);
+    EXPECT_FALSE(w->robots[i].yaw_random_half_range_rad.has_value());
+  }
+}
+
+TEST(WorldLoader, ColumnLayout) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/column.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  ASSERT_EQ(w->robots.size(), 3u);
+  const int ids[] = {2, 4, 7};
+  for (int i = 0; i < 3; ++i) {
+    const auto& r = w->robots[i];
+    EXPECT_EQ(r.id, ids[i]);
+    EXPECT_NEAR(r.pose_W.x_m, 2.0 - 1.5 * i, kTol);  // lowest id in front, then along -x
+    EXPECT_NEAR(r.pose_W.y_m, -1.0, kTol);
+    EXPECT_NEAR(r.pose_W.yaw_rad, -kPi / 6, kTol);
+  }
+  EXPECT_EQ(w->formation.initial, "column");
+}
+
+TEST(WorldLoader, RobotListIsSortedById) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/list.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  EXPECT_TRUE(w->lights.directional.empty());  // an explicit empty list means no light
+  ASSERT_EQ(w->robots.size(), 2u);
+  EXPECT_EQ(w->robots[0].id, 2);
+  EXPECT_EQ(w->robots[0].pose_W.x_m, -1.0);
+  EXPECT_EQ(w->robots[0].pose_W.y_m, 0.5);
+  ASSERT_TRUE(w->robots[0].yaw_random_half_range_rad.has_value());
+  EXPECT_NEAR(*w->robots[0].yaw_random_half_range_rad, kPi / 4, kTol);
+  EXPECT_EQ(w->robots[1].id, 5);
+  EXPECT_NEAR(w->robots[1].pose_W.yaw_rad, kPi, kTol);
+  EXPECT_FALSE(w->robots[1].yaw_random_half_range_rad.has_value());
+}
+
+TEST(WorldLoaderErrors, UnknownKey) {
+  EXPECT_EQ(errors_of("worlds/bad/unknown_key.yaml"),
+            data("worlds/bad/unknown_key.yaml") +
+                ":6:3: error: unknown key 'widht' in 'camera' (expected one of: width, height, "
+                "hfov_deg, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, far_m)\n");
+}
+
+TEST(WorldLoaderErrors, WrongType) {
+  EXPECT_EQ(errors_of("worlds/bad/wrong_type.yaml"),
+            data("worlds/bad/wrong_type.yaml") +
+                ":5:13: error: expected a number for 'camera.hfov_deg', got 'abc'\n");
+}
+
+TEST(WorldLoaderErrors, OutOfRange) {
+  EXPECT_EQ(
+      errors_of("worlds/bad/out_of_range.yaml"),
+      data("worlds/bad/out_of_range.yaml") + ":4:17: error: 'camera.width' must be >= 16, got 4\n");
+}
+
+TEST(WorldLoaderErrors, DuplicateRobotId) {
+  EXPECT_EQ(errors_of("worlds/bad/duplicate_id.yaml"),
+            data("worlds/bad/duplicate_id.yaml") +
+                ":4:18: error: duplicate robot id 2 (first at 4:12)\n");
+}
+
+TEST(WorldLoaderErrors, MissingRequiredKeysAreLocatedAtTheParentMap) {
+  const std::string f = data("worlds/bad/missing_required.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/missing_required.yaml"),
+            f + ":2:1: error: missing required key 'robot_model' at top level\n" + f +
+                ":4:3: error: missing required key 'start' in 'robots'\n");
+}
+
+TEST(WorldLoaderErrors, BadFormationName) {
+  EXPECT_EQ(errors_of("worlds/bad/bad_formation.yaml"),
+            data("worlds/bad/bad_formation.yaml") +
+                ":5:12: error: unknown formation 'triangle' for 'formation.initial' (expected one "
+                "of: line, column, diamond, wedge, circle)\n");
+}
+
+TEST(WorldLoaderErrors, YamlSyntaxError) {
+  EXPECT_EQ(errors_of("worlds/bad/syntax_error.yaml"),
+            data("worlds/bad/syntax_error.yaml") +
+                ":4:1: error: invalid YAML: end of map flow not found\n");
+}
+
+TEST(WorldLoaderErrors, DuplicateKey) {
+  EXPECT_EQ(errors_of("worlds/bad/duplicate_key.yaml"),
+            data("worlds/bad/duplicate_key.yaml") +
+                ":7:3: error: duplicate key 'width' in 'camera' (first at 5:3)\n");
+}
+
+TEST(WorldLoaderErrors, AllErrorsInOnePassInFileOrder) {
+  const std::string f = data("worlds/bad/many_errors.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/many_errors.yaml"),
+            f + ":2:20: error: expected a number for 'physics.step_hz', got 'fast'\n" +  //
+                f + ":5:12: error: duplicate robot id 1 (first at 5:9)\n" +              //
+                f + ":8:10: error: 'camera.width' must be >= 16, got 8\n" +              //
+                f +
+                ":9:3: error: unknown key 'colour' in 'camera' (expected one of: width, height, "
+                "hfov_deg, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, far_m)\n" +
+                f +
+                ":10:22: error: unknown formation 'blob' for 'formation.initial' (expected one "
+                "of: line, column, diamond, wedge, circle)\n" +
+                f + ":11:13: error: perception 'oracle' is not implemented yet\n");
+}
+
+TEST(WorldLoaderErrors, RatesMustMatchThePhysicsStep) {
+  const std::string f = data("worlds/bad/rates.yaml");
+  EXPECT_EQ(
+      errors_of("worlds/bad/rates.yaml"),
+      f + ":5:19: error: 'camera.rate_hz' (5) must equal 'controller.rate_hz' (7) for now\n" + f +
+          ":6:23: error: 'controller.rate_hz' (7) must divide 'physics.step_hz' (240) into "
+          "a whole number of physics steps\n" +
+          f + ":6:23: error: 'laser.rate_hz' (10) must equal 'controller.rate_hz' (7) for now\n");
+}
+
+TEST(WorldLoaderErrors, Obstacles) {
+  const std::string f = data("worlds/bad/obstacles.yaml");
+  EXPECT_EQ(
+      errors_of("worlds/bad/obstacles.yaml"),
+      f +
+          ":5:5: error: 'obstacles.0' must have exactly one of the keys box, cylinder, mesh, "
+          "found 2\n" +
+          f +
+          ":7:5: error: unknown key 'sphere' in 'obstacles.1' (expected one of: box, "
+          "cylinder, mesh)\n" +
+          f + ":7:5: error: 'obstacles.1' must have exactly one of the keys box, cylinder, mesh\n" +
+          f + ":8:18: error: mesh file 'nothere.obj' not found (resolved to '" +
+          data("worlds/bad/nothere.obj") + "')\n");
+}
+
+TEST(WorldLoaderErrors, CustomFormations) {
+  const std::string f = data("worlds/bad/custom_formation.yaml");
+  EXPECT_EQ(
+      errors_of("worlds/bad/custom_formation.yaml"),
+      f +
+          ":7:56: error: 'formation.custom.0.left_camangles_deg' must be empty for a formation "
+          "that is not centred\n" +
+          f + ":7:84: error: 'formation.custom.0.right_camangles_deg.0' must be < 180, got 200\n" +
+          f +
+          ":8:7: error: 'formation.custom.1.left_camangles_deg' must list at least one camangle "
+          "for a centred formation\n" +
+          f + ":8:14: error: duplicate custom formation 'hook' (first at 7:14)\n" + f +
+          ":8:41: error: 'formation.custom.1.right_camangles_deg' must list at least one "
+          "camangle\n");
+}
+
+TEST(WorldLoaderErrors, RobotsNeedIdsOrAList) {
+  EXPECT_EQ(errors_of("worlds/bad/robots_both.yaml"),
+            data("worlds/bad/robots_both.yaml") +
+                ":4:3: error: 'robots' takes either 'ids' with 'start' or 'list', not both\n");
+}
+
+TEST(WorldLoaderErrors, MissingRobotFileAndBadLayout) {
+  const std::string f = data("worlds/bad/missing_robot_file.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/missing_robot_file.yaml"),
+            f + ":2:14: error: robot model file 'no/such/robot.yaml' not found (resolved to '" +
+                data("worlds/bad/no/such/robot.yaml") + "')\n" + f +
+                ":3:36: error: unknown layout 'chain' for 'robots.start.layout' (expected one "
+                "of: line, column)\n");
+}
+
+TEST(WorldLoaderErrors, EmptyAndMissingFiles) {
+  EXPECT_EQ(
+      errors_of("worlds/bad/empty.yaml"),
+      data("worlds/bad/empty.yaml") + ": error: expected a map at top level, got an empty value\n");
+  EXPECT_EQ(errors_of("worlds/bad/no_such_file.yaml"),
+            data("worlds/bad/no_such_file.yaml") +
+                ": error: cannot read file: No such file or directory\n");
+}
+
+TEST(WorldLoaderErrors, ErrorsInTheRobotFileNameThatFile) {
+  // The robot file's own errors are reported against it, after the world file's.
+  const std::string robot = data("robot/bad_robot.yaml");
+  EXPECT_EQ(
+      errors_of("worlds/minimal.yaml", {"robot_model=../robot/bad_robot.yaml", "camera.width=2"}),
+      "--set camera.width=2: error: 'camera.width' must be >= 16, got 2\n" + robot +
+          ":4:11: error: expected a list of 3 numbers for 'chassis.size_m', got 2 "
+          "elements\n" +
+          robot + ":5:12: error: expected a number for 'chassis.mass_kg', got 'heavy'\n" + robot +
+          ":7:13: error: 'wheels.radius_m' must be > 0, got -0.08\n" + robot +
+          ":8:3: error: unknown key 'tyre' in 'wheels' (expected one of: radius_m, "
+          "width_m, mass_kg, track_m, friction, max_torque_nm)\n" +
+          robot + ":10:21: error: 'limits.max_rspeed_deg_s' must be > 0, got 0\n");
+}
+
+}  // namespace
+}  // namespace formsim::io

@@ -1,0 +1,161 @@
+// The strict YAML layer on its own: locations, types, ranges, unknown and duplicate keys.
+#include "io/yaml_schema.h"
+
+#include <gtest/gtest.h>
+
+namespace formsim::io::yaml {
+namespace {
+
+Node parse_ok(const std::string& text) {
+  Diagnostics d;
+  auto n = parse(text, "t.yaml", d);
+  EXPECT_TRUE(n.has_value());
+  EXPECT_TRUE(d.ok()) << d.format_all();
+  return n.value_or(Node{});
+}
+
+TEST(YamlSchema, LocationsAreOneBased) {
+  const Node root = parse_ok("# c\na: 1\nb:\n  c: [x, y]\n");
+  ASSERT_TRUE(root.is_map());
+  EXPECT_EQ(root.entries[0].first.loc.line, 2);
+  EXPECT_EQ(root.entries[0].first.loc.col, 1);
+  EXPECT_EQ(root.entries[0].second.loc.col, 4);
+  const Node* c = root.find("b")->find("c");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->loc.line, 4);
+  EXPECT_EQ(c->loc.col, 6);
+  EXPECT_EQ(c->items[1].loc.col, 10);
+  EXPECT_EQ(c->items[1].loc.file, "t.yaml");
+}
+
+TEST(YamlSchema, EmptyValueIsLocatedAtItsKey) {
+  const Node root = parse_ok("a:\nb: 2\n");
+  EXPECT_TRUE(root.find("a")->is_null());
+  EXPECT_EQ(root.find("a")->loc.line, 1);
+}
+
+TEST(YamlSchema, TypedReads) {
+  const Node root = parse_ok(
+      "n: 1.5e2\ni: -3\nb: false\ns: hello\nv: [1, 2, 3]\nbad_i: 2.5\nbad_b: yes\nbad_n: .inf\n"
+      "m: {x: 1}\n");
+  Diagnostics d;
+  const MapView v(root, "", {"n", "i", "b", "s", "v", "bad_i", "bad_b", "bad_n", "m"}, d);
+  double n = 0;
+  int i = 0;
+  bool b = true;
+  std::string s;
+  Vec3 vec;
+  EXPECT_TRUE(v.number("n", n));
+  EXPECT_EQ(n, 150.0);
+  EXPECT_TRUE(v.integer("i", i));
+  EXPECT_EQ(i, -3);
+  EXPECT_TRUE(v.boolean("b", b));
+  EXPECT_FALSE(b);
+  EXPECT_TRUE(v.string("s", s));
+  EXPECT_EQ(s, "hello");
+  EXPECT_TRUE(v.vec3("v", vec));
+  EXPECT_EQ(vec, Vec3(1, 2, 3));
+  EXPECT_TRUE(d.ok()) << d.format_all();
+
+  EXPECT_FALSE(v.integer("bad_i", i));
+  EXPECT_FALSE(v.boolean("bad_b", b));
+  EXPECT_FALSE(v.number("bad_n", n));
+  EXPECT_FALSE(v.string("m", s));
+  Vec2 v2(0, 0);
+  EXPECT_FALSE(v.vec2("v", v2));
+  EXPECT_EQ(d.format_all(),
+            "t.yaml:6:8: error: expected an integer for 'bad_i', got '2.5'\n"
+            "t.yaml:7:8: error: expected true or false for 'bad_b', got 'yes'\n"
+            "t.yaml:8:8: error: expected a number for 'bad_n', got '.inf'\n"
+            "t.yaml:9:4: error: expected a string for 'm', got a map\n"
+            "t.yaml:5:4: error: expected a list of 2 numbers for 'v', got 3 elements\n");
+  // Absent keys leave the default in place.
+  double untouched = 7;
+  EXPECT_FALSE(MapView(root, "", {"zz", "n", "i", "b", "s", "v", "bad_i", "bad_b", "bad_n", "m"}, d)
+                   .number("zz", untouched));
+  EXPECT_EQ(untouched, 7);
+}
+
+TEST(YamlSchema, RangesNameTheBrokenBound) {
+  EXPECT_EQ(Range::open(0, 170).describe(), "in (0, 170)");
+  EXPECT_EQ(Range::closed(16, 4096).describe(), "in [16, 4096]");
+  EXPECT_EQ(Range::gt(0).describe(), "> 0");
+  EXPECT_EQ(Range::ge(1).describe(), ">= 1");
+  const Node root = parse_ok("a: 0\nb: 170\nc: 0.5\n");
+  Diagnostics d;
+  const MapView v(root, "s", {"a", "b", "c"}, d);
+  double x = 0;
+  EXPECT_FALSE(v.number("a", x, Range::open(0, 170)));
+  EXPECT_FALSE(v.number("b", x, Range::open(0, 170)));
+  EXPECT_TRUE(v.number("c", x, Range::open(0, 1)));
+  EXPECT_EQ(d.format_all(),
+            "t.yaml:1:4: error: 's.a' must be > 0, got 0\n"
+            "t.yaml:2:4: error: 's.b' must be < 170, got 170\n");
+}
+
+TEST(YamlSchema, UnknownKeysAndMissingRequired) {
+  const Node root = parse_ok("sec:\n  a: 1\n  zz: 2\n");
+  Diagnostics d;
+  const MapView top(root, "", {"sec"}, d);
+  const MapView sec = top.map("sec", {"a", "b"});
+  EXPECT_FALSE(sec.require("b"));
+  EXPECT_EQ(d.format_all(),
+            "t.yaml:3:3: error: unknown key 'zz' in 'sec' (expected one of: a, b)\n"
+            "t.yaml:2:3: error: missing required key 'b' in 'sec'\n");
+}
+
+TEST(YamlSchema, SyntaxErrorsDuplicatesAndDocuments) {
+  Diagnostics d;
+  EXPECT_FALSE(parse("a: [1, 2\n", "t.yaml", d).has_value());
+  EXPECT_EQ(d.items().size(), 1u);
+  EXPECT_EQ(d.items()[0].where.line, 2);
+  EXPECT_EQ(d.items()[0].message.rfind("invalid YAML: ", 0), 0u);
+
+  Diagnostics d2;
+  const auto n = parse("a: 1\nb: 2\na: 3\n", "t.yaml", d2);
+  ASSERT_TRUE(n.has_value());
+  EXPECT_EQ(d2.format_all(), "t.yaml:3:1: error: duplicate key 'a' at top level (first at 1:1)\n");
+  EXPECT_EQ(n->find("a")->text, "1");  // the first one is kept
+  EXPECT_EQ(n->entries.size(), 2u);
+
+  Diagnostics d3;
+  parse("a: 1\n---\nb: 2\n", "t.yaml", d3);
+  EXPECT_EQ(d3.items().size(), 1u);
+}
+
+TEST(YamlSchema, OverridesCreateAndReplace) {
+  Node root = parse_ok("a: {b: 1}\nl: [1, 2]\n");
+  Diagnostics d;
+  apply_override(root, "a.b=5", d);
+  apply_override(root, "a.c.d=x", d);
+  apply_override(root, "l.1=7", d);
+  apply_override(root, "l.2=8", d);
+  apply_override(root, "new.0.k=true", d);
+  EXPECT_TRUE(d.ok()) << d.format_all();
+  EXPECT_EQ(root.find("a")->find("b")->text, "5");
+  EXPECT_EQ(root.find("a")->find("b")->loc.file, "--set a.b=5");
+  EXPECT_EQ(root.find("a")->find("c")->find("d")->text, "x");
+  ASSERT_EQ(root.find("l")->items.size(), 3u);
+  EXPECT_EQ(root.find("l")->items[1].text, "7");
+  EXPECT_EQ(root.find("l")->items[2].text, "8");
+  ASSERT_TRUE(root.find("new")->is_sequence());
+  EXPECT_EQ(root.find("new")->items[0].find("k")->text, "true");
+}
+
+TEST(YamlSchema, DiagnosticsAreSortedPerFile) {
+  Diagnostics local;
+  local.error({"w.yaml", 5, 1}, "e5");
+  local.error({"r.yaml", 2, 1}, "r2");
+  local.error({"w.yaml", 2, 9}, "e2b");
+  local.error({"--set x=1", 0, 0}, "s");
+  local.error({"w.yaml", 2, 3}, "e2a");
+  local.error({"w.yaml", 0, 0}, "e0");
+  Diagnostics out;
+  append_sorted(local, {"--set x=1", "w.yaml"}, out);
+  std::string order;
+  for (const auto& d : out.items()) order += d.message + " ";
+  EXPECT_EQ(order, "s e2a e2b e5 e0 r2 ");
+}
+
+}  // namespace
+}  // namespace formsim::io::yaml
