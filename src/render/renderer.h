@@ -12,8 +12,12 @@
 
 namespace formsim::render {
 
+// automatic: the FORMSIM_EGL_PLATFORM env var (surfaceless | device | auto) if set; else the
+// device platform when an EGL device other than Mesa's software one exists (falling back to
+// surfaceless if it fails); else surfaceless. The device platform tries NVIDIA devices first,
+// then other GPUs, then Mesa's software device; FORMSIM_EGL_DEVICE=N picks device N.
 enum class EglPlatform {
-  automatic,    // FORMSIM_EGL_PLATFORM env var if set, else device when an NVIDIA device exists, else surfaceless
+  automatic,
   surfaceless,  // EGL_PLATFORM_SURFACELESS_MESA
   device,       // EGL_PLATFORM_DEVICE_EXT
 };
@@ -23,6 +27,8 @@ struct GlInfo {
   std::string vendor;
   std::string renderer;
   std::string version;
+  int version_major = 0;  // GL_MAJOR_VERSION / GL_MINOR_VERSION of the context
+  int version_minor = 0;
 };
 
 // One EGL display + GL 3.3+ core context, current on the creating thread.
@@ -31,6 +37,8 @@ class GlContext {
   static std::unique_ptr<GlContext> create(EglPlatform platform);  // throws formsim::Error
   ~GlContext();
   const GlInfo& info() const;
+  // Makes the context current on the calling thread (create() already did on its thread).
+  void make_current();
 
  private:
   GlContext();
@@ -69,20 +77,52 @@ struct Intrinsics {
 };
 Vec2 project_C(const Intrinsics& k, const Vec3& p_C);
 
+// How images are made; the defaults are what the simulation uses.
+struct RendererOptions {
+  // Output encoding. false (default): the shaded linear radiance, clamped to [0, 1], is written
+  // as is, so a marker's hue in the image is the hue of its albedo under white light (what the
+  // blob detector keys on). true: encoded with the sRGB transfer curve (nicer for people, but
+  // the curve moves the hues of the marker colours by up to ~8 degrees).
+  bool srgb_output = false;
+  Vec3 sky_color{0.60, 0.64, 0.70};  // linear; background where no geometry is (low saturation)
+  // Floor checker of squares floor_checker_m wide whose albedo is scaled by 1 +- contrast:
+  // low enough not to disturb colour-blob detection, enough to see motion in videos.
+  double floor_checker_m = 1.0;
+  double floor_checker_contrast = 0.04;
+  // Shadow maps for directional lights with shadows = true (at most kMaxShadowedLights of them;
+  // the rest light without shadows). Off: no light casts shadows.
+  // Each map covers the shadow casters (obstacles and visible robots) with texels of
+  // shadow_texel_m, coarsened by powers of two when they would not fit shadow_map_px.
+  bool shadows = true;
+  int shadow_map_px = 1024;
+  double shadow_texel_m = 0.01;
+};
+
 class Renderer {
  public:
+  static constexpr int kMaxDirectionalLights = 8;
+  static constexpr int kMaxShadowedLights = 4;
+
   // Uploads the floor, obstacles and the robot mesh of `world`. The context must be current.
+  // Throws formsim::Error when a shader fails to build or the world has more than
+  // kMaxDirectionalLights directional lights.
   Renderer(GlContext& ctx, const model::World& world);
+  Renderer(GlContext& ctx, const model::World& world, const RendererOptions& options);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders every view in one batch and reads each back into out[i] (resized as needed).
+  // Robots in `scene` are drawn with world.robot.visual: parts with PartRole::ptz turned by
+  // pan_rad about the vertical through camera_mount_B_m, PartRole::marker parts painted
+  // model::marker_albedo(id); robots with visible = false are skipped. Images are byte-identical
+  // whether a view is rendered alone or in a batch, and from run to run.
   void render_cameras(const SceneState& scene, const std::vector<CameraView>& views,
                       std::vector<ImageRgba>& out);
   void render_camera(const SceneState& scene, const CameraView& view, ImageRgba& out);
 
-  // Orthographic top-down view centred at center_W covering width_m horizontally.
+  // Orthographic top-down view centred at center_W covering width_m horizontally: image x along
+  // world +x, image y along world -y (north up); see render/projection.h project_overhead.
   void render_overhead(const SceneState& scene, const Vec2& center_W, double width_m, int width_px,
                        int height_px, ImageRgba& out);
 
