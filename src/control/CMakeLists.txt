@@ -1,1 +1,6 @@
-# filled in by the module's implementation
+add_library(formsim_control
+  controller.cc
+  formation.cc
+)
+target_include_directories(formsim_control PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_control PUBLIC formsim_core PRIVATE formsim_warnings)

@@ -1,1 +1,7 @@
-# filled in by the module's implementation
+add_library(formsim_eval
+  trial.cc
+)
+target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_eval
+  PUBLIC formsim_core formsim_model formsim_io formsim_sim formsim_render formsim_vision formsim_control
+  PRIVATE formsim_warnings)

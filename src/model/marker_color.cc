@@ -17,12 +17,18 @@ Vec3 marker_albedo(int robot_id) {
   const double v = 0.9;
   const double x = v * (1.0 - std::fabs(std::fmod(h, 2.0) - 1.0));
   switch (static_cast<int>(h)) {
-    case 0: return {v, x, 0};
-    case 1: return {x, v, 0};
-    case 2: return {0, v, x};
-    case 3: return {0, x, v};
-    case 4: return {x, 0, v};
-    default: return {v, 0, x};
+    case 0:
+      return {v, x, 0};
+    case 1:
+      return {x, v, 0};
+    case 2:
+      return {0, v, x};
+    case 3:
+      return {0, x, v};
+    case 4:
+      return {x, 0, v};
+    default:
+      return {v, 0, x};
   }
 }
 

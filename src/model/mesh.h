@@ -19,7 +19,7 @@ struct MeshPart {
   std::string name;  // the mesh/group name from the file
   PartRole role = PartRole::body;
   std::vector<Vec3f> positions_m;
-  std::vector<Vec3f> normals;  // one per position, unit length
+  std::vector<Vec3f> normals;          // one per position, unit length
   std::vector<std::uint32_t> indices;  // triangles
   Vec3 albedo{0.7, 0.7, 0.7};          // linear RGB in [0, 1]
   double specular = 0.1;               // specular strength in [0, 1]

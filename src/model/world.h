@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/formation_def.h"
 #include "core/math.h"
 #include "core/pose2.h"
 #include "model/mesh.h"
@@ -96,16 +97,7 @@ struct ControllerSpec {
   double search_pan_speed_rad_s = deg_to_rad(60.0);
 };
 
-// A formation's chain as data: per chain position (1 = next to the conductor) the camangle at
-// which a robot sees its friend and the distance to keep, in units of d_desired. Centred
-// formations have the conductor in the middle id with a left cadre (lower ids) and a right
-// cadre (higher ids); non-centred ones have it at the lowest id and only a right cadre.
-struct FormationDef {
-  std::string name;
-  bool centred = true;
-  std::vector<double> left_camangle_rad;   // used for chain positions 1..size, last repeats
-  std::vector<double> right_camangle_rad;  // idem
-};
+using FormationDef = formsim::FormationDef;
 
 struct FormationSpec {
   std::string initial = "diamond";

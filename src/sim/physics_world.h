@@ -47,10 +47,10 @@ class PhysicsWorld {
   // Advances the world by one fixed step.
   void step();
 
-  Pose2 robot_pose_W(int robot) const;           // B projected to the floor
-  Isometry3 X_W_B(int robot) const;              // full 3-D pose of B (pitch/roll included)
-  double pan_rad(int robot) const;               // PTZ encoder
-  double pan_rate_rad_s(int robot) const;        // current slew rate of the PTZ
+  Pose2 robot_pose_W(int robot) const;     // B projected to the floor
+  Isometry3 X_W_B(int robot) const;        // full 3-D pose of B (pitch/roll included)
+  double pan_rad(int robot) const;         // PTZ encoder
+  double pan_rate_rad_s(int robot) const;  // current slew rate of the PTZ
   WheelOdometry wheel_odometry(int robot) const;
   Vec2 robot_velocity_W_m_s(int robot) const;
 

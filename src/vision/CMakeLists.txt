@@ -1,1 +1,6 @@
-# filled in by the module's implementation
+add_library(formsim_vision
+  blob_detector.cc
+  overlay.cc
+)
+target_include_directories(formsim_vision PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_vision PUBLIC formsim_core PRIVATE opencv_core opencv_imgproc formsim_warnings)

@@ -1,0 +1,107 @@
+// Per-stage microbenchmarks on the demo world: one camera frame (render + readback + detection),
+// the renderer alone, blob detection alone, one physics step, one laser scan.
+#include <benchmark/benchmark.h>
+
+#include "bench_world.h"
+#include "model/marker_color.h"
+#include "render/renderer.h"
+#include "sim/physics_world.h"
+#include "vision/blob_detector.h"
+
+namespace formsim {
+namespace {
+
+struct Scene {
+  model::World world = bench::load("worlds/demo-diamond-n4.yaml");
+  std::unique_ptr<render::GlContext> gl = render::GlContext::create(render::EglPlatform::automatic);
+  render::Renderer renderer{*gl, world};
+  std::unique_ptr<sim::PhysicsWorld> physics;
+  render::SceneState scene;
+  std::vector<render::CameraView> views;
+
+  Scene() {
+    std::vector<sim::RobotInit> inits;
+    for (const auto& r : world.robots) inits.push_back({r.id, r.pose_W});
+    physics = std::make_unique<sim::PhysicsWorld>(world, inits);
+    for (int s = 0; s < 240; ++s) physics->step();
+    for (int i = 0; i < physics->robot_count(); ++i) {
+      scene.robots.push_back({world.robots[static_cast<std::size_t>(i)].id, physics->X_W_B(i),
+                              physics->pan_rad(i), true});
+      render::CameraView v;
+      v.X_W_C = physics->X_W_C(i);
+      v.hfov_rad = world.camera.hfov_rad;
+      v.width_px = world.camera.width_px;
+      v.height_px = world.camera.height_px;
+      views.push_back(v);
+    }
+  }
+  static Scene& get() {
+    static Scene s;
+    return s;
+  }
+};
+
+void BM_CameraFrame(benchmark::State& state) {
+  Scene& s = Scene::get();
+  vision::BlobDetector det;
+  std::vector<ImageRgba> images;
+  std::vector<Blob> blobs;
+  for (auto _ : state) {
+    s.renderer.render_cameras(s.scene, s.views, images);
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      blobs.clear();
+      const int friend_id = s.world.robots[(i + 1) % images.size()].id;
+      det.detect(images[i], {{friend_id, model::marker_hue_deg(friend_id)}}, blobs);
+    }
+    benchmark::DoNotOptimize(blobs.data());
+  }
+  state.counters["views"] = static_cast<double>(s.views.size());
+  state.counters["ms_per_view"] = benchmark::Counter(
+      static_cast<double>(s.views.size()) * 1e-3,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMillisecond);
+
+void BM_RenderCameras(benchmark::State& state) {
+  Scene& s = Scene::get();
+  std::vector<ImageRgba> images;
+  for (auto _ : state) s.renderer.render_cameras(s.scene, s.views, images);
+}
+BENCHMARK(BM_RenderCameras)->Unit(benchmark::kMillisecond);
+
+void BM_BlobDetect(benchmark::State& state) {
+  Scene& s = Scene::get();
+  std::vector<ImageRgba> images;
+  s.renderer.render_cameras(s.scene, s.views, images);
+  vision::BlobDetector det;
+  std::vector<Blob> blobs;
+  const int id = s.world.robots[1].id;
+  for (auto _ : state) {
+    blobs.clear();
+    det.detect(images[0], {{id, model::marker_hue_deg(id)}}, blobs);
+    benchmark::DoNotOptimize(blobs.data());
+  }
+}
+BENCHMARK(BM_BlobDetect)->Unit(benchmark::kMicrosecond);
+
+void BM_PhysicsStep(benchmark::State& state) {
+  Scene& s = Scene::get();
+  for (int i = 0; i < s.physics->robot_count(); ++i) s.physics->set_drive(i, 0.3, 0.1);
+  for (auto _ : state) s.physics->step();
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
+
+void BM_LaserScan(benchmark::State& state) {
+  Scene& s = Scene::get();
+  std::vector<double> ranges;
+  for (auto _ : state) {
+    s.physics->laser_scan(0, ranges);
+    benchmark::DoNotOptimize(ranges.data());
+  }
+}
+BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace formsim
+
+BENCHMARK_MAIN();

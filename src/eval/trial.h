@@ -1,0 +1,73 @@
+#pragma once
+// One trial: the closed loop of DESIGN.md section 1 over a fresh physics world. Drive it tick by
+// tick (tests) or with run() (the app, benchmarks). The World is immutable; all mutable state
+// lives here.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "control/controller.h"
+#include "core/image.h"
+#include "io/trial_record.h"
+#include "model/world.h"
+#include "render/renderer.h"
+#include "sim/physics_world.h"
+
+namespace formsim::eval {
+
+struct TrialConfig {
+  std::uint64_t seed = 1;
+  std::optional<std::filesystem::path> video_path;  // H.264 MP4 at simulation time
+  int video_overhead_px = 480;                      // overhead view is square, this many pixels
+  double video_overhead_width_m = 6.0;
+  bool record_trajectory = true;
+};
+
+// Per-robot mutable state of the loop.
+struct RobotRuntime {
+  int id = 0;
+  bool alive = true;
+  control::ControllerState controller;
+  control::Command command;
+  Pose2 odometry;
+  sim::WheelOdometry last_wheels;
+  std::vector<Blob> blobs;
+  std::vector<double> laser_ranges_m;
+};
+
+class Trial {
+ public:
+  // The GL context must be current on this thread for the trial's lifetime.
+  Trial(const model::World& world, const TrialConfig& config, render::GlContext& gl);
+  ~Trial();
+
+  // One control tick: sense (render, detect, laser), control, actuate, physics substeps, record.
+  void tick();
+  bool done() const;
+  // Ticks until done() and returns the record (also when the trial failed).
+  io::TrialRecord run();
+  // Finishes the record (summary figures, closes the video) without running further.
+  io::TrialRecord finish();
+
+  double time_s() const;
+  double conductor_travel_m() const;
+  const sim::PhysicsWorld& physics() const;
+  const std::vector<RobotRuntime>& robots() const;
+  const std::vector<ImageRgba>& camera_images() const;
+  const control::ControllerParams& controller_params() const;
+  bool failed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Controller parameters derived from the world (and its robot model).
+control::ControllerParams controller_params_for(const model::World& world);
+
+// The formation named by world.formation.initial for n robots (custom first, then built-in).
+FormationDef formation_for(const model::World& world, int n);
+
+}  // namespace formsim::eval

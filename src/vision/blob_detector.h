@@ -1,0 +1,41 @@
+#pragma once
+// Colour-marker detection on rendered pixels (OpenCV inside the .cc only): HSV threshold around
+// each requested marker hue, external contours, the largest blob per colour.
+#include <memory>
+#include <vector>
+
+#include "core/blob.h"
+#include "core/image.h"
+
+namespace formsim::vision {
+
+struct BlobDetectorParams {
+  double hue_tolerance_deg = 12.0;  // marker hues are 30 degrees apart at the closest
+  int saturation_min = 140;  // of 255: rejects the grey floor, walls, the SICK and highlights
+  int value_min = 50;        // of 255: a marker lit by ambient light alone stays above
+  double area_min_px = 3.0;  // smaller blobs are noise
+};
+
+struct ColorTarget {
+  int id = 0;
+  double hue_deg = 0.0;
+};
+
+class BlobDetector {
+ public:
+  explicit BlobDetector(BlobDetectorParams params = {});
+  ~BlobDetector();
+  BlobDetector(const BlobDetector&) = delete;
+  BlobDetector& operator=(const BlobDetector&) = delete;
+
+  // Appends to `out` at most one blob (the largest) per target, in target order; buffers are
+  // reused between calls.
+  void detect(const ImageRgba& image, const std::vector<ColorTarget>& targets,
+              std::vector<Blob>& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace formsim::vision

@@ -1,0 +1,110 @@
+// The formsim command line, run as a user would: exit codes, error format, outputs, and the MP4
+// checked with ffprobe.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ShellResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+ShellResult sh(const std::string& cmd) {
+  ShellResult r{0, {}};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("formsim_app_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kBin = FORMSIM_BINARY;
+const std::string kSrc = FORMSIM_SOURCE_DIR;
+
+TEST(App, HelpDocumentsEveryFlag) {
+  const ShellResult r = sh(kBin + " run --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* flag : {"--out", "--seed", "--set", "--video", "--egl"})
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
+  EXPECT_EQ(sh(kBin + " --help").status, 0);
+}
+
+TEST(App, BadWorldFailsWithLocatedErrorsAndWritesNothing) {
+  const fs::path d = scratch("bad");
+  std::ofstream(d / "bad.yaml") << "name: bad\n"
+                                   "robot_model: "
+                                << kSrc
+                                << "/models/pioneer2dx/pioneer2dx.yaml\n"
+                                   "robots: {ids: [1, 2]}\n"
+                                   "camera: {width: 4, hfv_deg: 50}\n";
+  const ShellResult r =
+      sh(kBin + " run " + (d / "bad.yaml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("hfv_deg"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(App, BadOverrideIsAnError) {
+  const fs::path d = scratch("badset");
+  const ShellResult r = sh(kBin + " run " + kSrc + "/worlds/demo-diamond-n4.yaml --out " +
+                           (d / "out").string() + " --set camera.widht=3");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("widht"), std::string::npos) << r.output;
+}
+
+TEST(App, RunWritesContractOutputsAndVideo) {
+  const fs::path d = scratch("run");
+  const fs::path video = d / "v.mp4";
+  const ShellResult r =
+      sh(kBin + " run " + kSrc + "/worlds/demo-diamond-n4.yaml --out " + (d / "out").string() +
+         " --seed 3 --set duration.max_sim_s=4 --video " + video.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string traj = slurp(d / "out" / "trajectory.csv");
+  EXPECT_EQ(traj.rfind("t,id,x,y,yaw,pan,role,friend,alive\n", 0), 0u);
+  const std::string form = slurp(d / "out" / "formation.csv");
+  EXPECT_EQ(form.rfind("t,conductor_travel_m,formation,n_alive,in_formation", 0), 0u);
+  const std::string summary = slurp(d / "out" / "summary.json");
+  for (const char* key : {"\"world\"", "\"seed\"", "\"sim_seconds\"", "\"wall_seconds\"",
+                          "\"ft2_m\"", "\"pct_in_formation_after_ft2\"", "\"success\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  // 4 s at 10 Hz: 40 control ticks, one trajectory row per robot per tick, one video frame each.
+  std::size_t lines = 0;
+  for (char c : traj) lines += c == '\n';
+  EXPECT_EQ(lines, 1u + 4u * 40u);
+  const ShellResult probe =
+      sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+         "stream=codec_name,width,height,nb_read_frames -of csv=p=0 " +
+         video.string());
+  ASSERT_EQ(probe.status, 0) << probe.output;
+  EXPECT_EQ(probe.output, "h264,640,480,40\n");
+  for (const auto& e : fs::directory_iterator(d))  // no temporary files left behind
+    EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+}
+
+}  // namespace

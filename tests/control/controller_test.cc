@@ -1,0 +1,89 @@
+#include "control/controller.h"
+
+#include <gtest/gtest.h>
+
+namespace formsim::control {
+namespace {
+
+// A camera/laser observation of a friend straight ahead at `range_m` of laser range.
+Observation friend_ahead(int friend_id, double laser_range_m, double blob_cx_px) {
+  Observation o;
+  o.camera_fresh = true;
+  o.camera = {177.0, 80.0, 160};
+  Blob b;
+  b.color_id = friend_id;
+  b.cx_px = blob_cx_px;
+  b.cy_px = 60;
+  b.area_px = 100;
+  b.left_px = static_cast<int>(blob_cx_px) - 6;
+  b.right_px = static_cast<int>(blob_cx_px) + 6;
+  b.top_px = 50;
+  b.bottom_px = 70;
+  o.blobs = {b};
+  o.laser_fov_rad = kPi;
+  o.laser_range_max_m = 8.0;
+  o.laser_ranges_m.assign(181, 8.0);
+  for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = laser_range_m;
+  return o;
+}
+
+TEST(Controller, ConductorDrivesStraight) {
+  ControllerParams p;
+  ControllerState s;
+  s.slot.conductor = true;
+  const Command c = control_step(p, s, Observation{});
+  EXPECT_DOUBLE_EQ(c.tspeed_m_s, p.conductor_speed_m_s);
+  EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
+  EXPECT_DOUBLE_EQ(c.pan_target_rad, 0.0);
+}
+
+TEST(Controller, LocatesFriendFromLaserAndBlob) {
+  ControllerParams p;
+  // Laser surface hit at 0.5 m straight ahead: friend's box centre is half a length further,
+  // the B origin 4 cm ahead of the box centre.
+  const auto fix = locate_friend(p, friend_ahead(1, 0.5, 80.0), 1);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_TRUE(fix->from_laser);
+  EXPECT_NEAR(fix->p_B_m.x(), 0.16 + 0.5 + 0.22 + 0.04, 1e-9);
+  EXPECT_NEAR(fix->p_B_m.y(), 0.0, 1e-9);
+}
+
+TEST(Controller, BlobLeftOfCentreIsPositiveBearing) {
+  ControllerParams p;
+  const auto fix = locate_friend(p, friend_ahead(1, 0.5, 40.0), 1);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_GT(fix->p_B_m.y(), 0.0);
+}
+
+TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
+  ControllerParams p;
+  ControllerState s;
+  s.slot = {2, false, 1, 1, 0.0};
+  const Command far = control_step(p, s, friend_ahead(1, 1.5, 80.0));
+  EXPECT_GT(far.tspeed_m_s, 0.3);
+  EXPECT_NEAR(far.rspeed_rad_s, 0.0, 1e-6);
+  ASSERT_EQ(far.watch_ids.size(), 1u);
+  EXPECT_EQ(far.watch_ids[0], 1);
+  ControllerState s2;
+  s2.slot = s.slot;
+  const Command close = control_step(p, s2, friend_ahead(1, 0.1, 80.0));
+  EXPECT_LE(close.tspeed_m_s, 0.0);
+}
+
+TEST(Controller, SearchesByPanningWhenFriendUnseen) {
+  ControllerParams p;
+  ControllerState s;
+  s.slot = {2, false, 1, 1, deg_to_rad(45)};
+  Observation o;
+  o.camera_fresh = true;
+  o.camera = {177.0, 80.0, 160};
+  const Command c = control_step(p, s, o);
+  EXPECT_DOUBLE_EQ(c.tspeed_m_s, 0.0);
+  EXPECT_NEAR(c.pan_target_rad, p.pan_max_rad, 1e-12);  // toward the camangle side first
+  o.pan_rad = p.pan_max_rad;
+  const Command c2 = control_step(p, s, o);
+  EXPECT_NEAR(c2.pan_target_rad, -p.pan_max_rad, 1e-12);  // then sweeps back
+}
+
+}  // namespace
+}  // namespace formsim::control

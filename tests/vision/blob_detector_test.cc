@@ -1,0 +1,93 @@
+#include "vision/blob_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/marker_color.h"
+
+namespace formsim::vision {
+namespace {
+
+void fill(ImageRgba& im, const Vec3& rgb01) {
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      std::uint8_t* p = im.row(y) + 4 * x;
+      p[0] = static_cast<std::uint8_t>(255 * rgb01.x());
+      p[1] = static_cast<std::uint8_t>(255 * rgb01.y());
+      p[2] = static_cast<std::uint8_t>(255 * rgb01.z());
+      p[3] = 255;
+    }
+}
+
+// A w x h rectangle of colour rgb01 scaled by `shade` with its top-left at (x0, y0).
+void rect(ImageRgba& im, int x0, int y0, int w, int h, const Vec3& rgb01, double shade) {
+  for (int y = y0; y < y0 + h; ++y)
+    for (int x = x0; x < x0 + w; ++x) {
+      std::uint8_t* p = im.row(y) + 4 * x;
+      p[0] = static_cast<std::uint8_t>(255 * rgb01.x() * shade);
+      p[1] = static_cast<std::uint8_t>(255 * rgb01.y() * shade);
+      p[2] = static_cast<std::uint8_t>(255 * rgb01.z() * shade);
+    }
+}
+
+TEST(BlobDetector, FindsCentroidAreaAndBox) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 30, 40, 10, 20, model::marker_albedo(2), 0.8);
+  BlobDetector det;
+  std::vector<Blob> blobs;
+  det.detect(im, {{2, model::marker_hue_deg(2)}}, blobs);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].color_id, 2);
+  EXPECT_DOUBLE_EQ(blobs[0].cx_px, 35.0);  // pixels 30..39, centres at +0.5
+  EXPECT_DOUBLE_EQ(blobs[0].cy_px, 50.0);
+  EXPECT_DOUBLE_EQ(blobs[0].area_px, 200.0);
+  EXPECT_EQ(blobs[0].left_px, 30);
+  EXPECT_EQ(blobs[0].right_px, 40);
+  EXPECT_EQ(blobs[0].top_px, 40);
+  EXPECT_EQ(blobs[0].bottom_px, 60);
+}
+
+TEST(BlobDetector, SeparatesNeighbourIdsAndPicksLargest) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 10, 10, 6, 6, model::marker_albedo(1), 1.0);
+  rect(im, 100, 10, 12, 12, model::marker_albedo(1), 0.6);  // larger, darker
+  rect(im, 60, 60, 8, 8, model::marker_albedo(2), 1.0);
+  BlobDetector det;
+  std::vector<Blob> blobs;
+  det.detect(im, {{1, model::marker_hue_deg(1)}, {2, model::marker_hue_deg(2)}}, blobs);
+  ASSERT_EQ(blobs.size(), 2u);
+  EXPECT_EQ(blobs[0].color_id, 1);
+  EXPECT_DOUBLE_EQ(blobs[0].cx_px, 106.0);
+  EXPECT_EQ(blobs[1].color_id, 2);
+  EXPECT_DOUBLE_EQ(blobs[1].area_px, 64.0);
+}
+
+TEST(BlobDetector, IgnoresOtherHuesGreyAndRed) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 0, 80, 160, 40, {0.7, 0.1, 0.1}, 1.0);  // a Pioneer's red body
+  for (int id = 2; id <= 10; ++id) rect(im, 10 * id, 10, 5, 5, model::marker_albedo(id), 1.0);
+  BlobDetector det;
+  std::vector<Blob> blobs;
+  det.detect(im, {{1, model::marker_hue_deg(1)}}, blobs);
+  EXPECT_TRUE(blobs.empty());
+}
+
+TEST(MarkerColor, HuesDistinctAndNeighboursFarApart) {
+  for (int a = 1; a <= 10; ++a) {
+    for (int b = a + 1; b <= 10; ++b) EXPECT_NE(model::marker_hue_deg(a), model::marker_hue_deg(b));
+    const double d = std::abs(model::marker_hue_deg(a) - model::marker_hue_deg(a + 1));
+    EXPECT_GE(std::min(d, 360 - d), 60.0);
+    EXPECT_GE(model::marker_hue_deg(a), 40.0);  // red stays the body's colour
+    EXPECT_LE(model::marker_hue_deg(a), 320.0);
+  }
+}
+
+}  // namespace
+}  // namespace formsim::vision
