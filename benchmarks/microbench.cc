@@ -60,14 +60,15 @@ void BM_CameraFrame(benchmark::State& state) {
       static_cast<double>(s.views.size()) * 1e-3,
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMillisecond);
+// llvmpipe renders on its own threads: wall time is the cost that matters.
+BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RenderCameras(benchmark::State& state) {
   Scene& s = Scene::get();
   std::vector<ImageRgba> images;
   for (auto _ : state) s.renderer.render_cameras(s.scene, s.views, images);
 }
-BENCHMARK(BM_RenderCameras)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderCameras)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BlobDetect(benchmark::State& state) {
   Scene& s = Scene::get();
