@@ -23,3 +23,15 @@ limits:
 sensors:
   camera_mount_m: [0.13, 0.0, 0.36]  # EVI-D30 pan axis and optical centre, on top of the laser
   laser_mount_m: [0.16, 0.0, 0.17]   # LMS200 scan plane at 17 cm so that it sees other Pioneers' bodies
+sonar:                               # front ring of 8 (Pioneer 2-DX), beam axes in B
+  range_min_m: 0.15
+  range_max_m: 5.0
+  ring:
+    - {position_m: [0.08, 0.19, 0.18], yaw_deg: 90}
+    - {position_m: [0.14, 0.15, 0.18], yaw_deg: 50}
+    - {position_m: [0.17, 0.09, 0.18], yaw_deg: 30}
+    - {position_m: [0.18, 0.03, 0.18], yaw_deg: 10}
+    - {position_m: [0.18, -0.03, 0.18], yaw_deg: -10}
+    - {position_m: [0.17, -0.09, 0.18], yaw_deg: -30}
+    - {position_m: [0.14, -0.15, 0.18], yaw_deg: -50}
+    - {position_m: [0.08, -0.19, 0.18], yaw_deg: -90}

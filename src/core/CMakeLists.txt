@@ -1,5 +1,6 @@
 add_library(formsim_core
   diagnostics.cc
+  formation_def.cc
   rng.cc
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

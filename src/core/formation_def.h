@@ -4,6 +4,7 @@
 // Centred formations have the conductor at the middle id, with a left cadre (lower ids) and a
 // right cadre (higher ids); non-centred ones (the column) have it at the lowest id and only a
 // right cadre. When a cadre is longer than its list, the list's last entry repeats.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,5 +16,10 @@ struct FormationDef {
   std::vector<double> left_camangle_rad;
   std::vector<double> right_camangle_rad;
 };
+
+// Why `def` cannot be a formation, or nullopt if it can: the chain must fold forward, i.e. no
+// robot may look behind it for its friend (every |camangle| <= 90 deg); non-centred formations
+// have no left cadre; every cadre that can be populated has at least one camangle.
+std::optional<std::string> formation_def_problem(const FormationDef& def);
 
 }  // namespace formsim

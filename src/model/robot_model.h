@@ -3,6 +3,7 @@
 // robot YAML file. Body frame B: origin on the floor below the midpoint of the drive axle,
 // x forward, y left, z up. Every dimension lives here so no C++ file holds a magic number.
 #include <string>
+#include <vector>
 
 #include "core/math.h"
 #include "model/mesh.h"
@@ -37,6 +38,15 @@ struct RobotModel {
   // Sensors (positions in B).
   Vec3 camera_mount_B_m{0.13, 0.0, 0.36};  // PTZ pan axis; optical centre lies on it
   Vec3 laser_mount_B_m{0.16, 0.0, 0.17};   // scan plane origin
+
+  // Front sonar ring (Pioneer 2-DX: 8 transducers at -90, -50, -30, -10, 10, 30, 50, 90 deg).
+  struct Sonar {
+    Vec3 position_B_m;
+    double yaw_rad;  // beam axis, CCW from B's x axis
+  };
+  std::vector<Sonar> sonars;  // empty: no sonar
+  double sonar_range_min_m = 0.15;
+  double sonar_range_max_m = 5.0;
 
   // Colour marker: a vertical cylinder, derived from the mesh part with role marker.
   Vec3 marker_center_B_m{0.0, 0.0, 0.0};

@@ -95,7 +95,48 @@ struct ControllerSpec {
   double k_pan = 2.0;            // rad/s of pan per rad toward camangle
   double pan_near_factor = 1.5;  // pan toward camangle once friend is within this * d_desired
   double search_pan_speed_rad_s = deg_to_rad(60.0);
+  // Look-ahead (the paper's aheadbuffer): the box of the coming motion is widened by robot-size
+  // on each side and by aheadbuffer in front. Low aheadbuffer = robot-size; high = this factor
+  // * robot-size * N (a larger formation looks further ahead).
+  double aheadbuffer_high_factor = 0.6;
+  double lookahead_horizon_s = 1.0;  // the motion box covers this much of the commanded motion
+  double k_avoid = 1.2;              // rad/s of rspeed per unit of proximity in the box
+  double out_of_place_long_s = 5.0;  // "out of place for long" after this many seconds
+  double sonar_stop_m = 0.25;        // last resort: no forward motion with a sonar echo closer
+  double heading_return_gain = 0.5;  // conductor: rad/s per rad back to its stored heading
+  bool dead_zone = false;            // hold still laterally near the correct spot (paper's remedy)
+  double dead_zone_m = 0.05;         // radius of the dead zone around the spot
 };
+
+// Radio: broadcast heartbeats (id) and conductor messages (formation), per robot.
+struct RadioSpec {
+  double heartbeat_hz = 5.0;
+  double conductor_msg_hz = 2.0;  // the conductor repeats the current formation this often
+  double loss = 0.0;              // drop probability per message and receiver
+  double latency_s = 0.0;         // delivery delay (rounded up to control ticks)
+  double range_m = 0.0;           // 0: unlimited
+  double timeout_s = 1.0;         // a robot unheard for this long is dead
+};
+
+// Scheduled events; exactly one trigger and one action per event.
+struct RemoveTarget {
+  enum class Kind { id, conductor, peripheral };
+  Kind kind = Kind::id;
+  int value = 0;  // the id, or k for peripheral:k (k robots from the chain's ends, alternating
+                  // lowest id first)
+};
+
+struct WorldEvent {
+  std::optional<double> at_conductor_travel_m;
+  std::optional<double> at_time_s;
+  std::optional<std::string> switch_to;      // formation name
+  std::vector<RemoveTarget> remove;          // robots that die
+  std::optional<RobotStart> add;             // a late-comer
+  std::optional<double> conductor_speed_m_s;  // new default speed of the conductor
+};
+
+// What becomes of a removed robot: taken out of the physics world, or left as an inert obstacle.
+enum class RemovalMode { remove, inert };
 
 using FormationDef = formsim::FormationDef;
 
@@ -128,6 +169,9 @@ struct World {
   ControllerSpec controller;
   FormationSpec formation;
   EvaluationSpec evaluation;
+  RadioSpec radio;
+  std::vector<WorldEvent> events;  // in file order
+  RemovalMode removal = RemovalMode::inert;
   Perception perception = Perception::vision;
 };
 

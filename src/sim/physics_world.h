@@ -63,8 +63,35 @@ class PhysicsWorld {
   // The robot's own bodies are not hit.
   void laser_scan(int robot, std::vector<double>& ranges_m) const;
 
+  // Sonar ring (world.robot.sonars): one range per transducer along its beam axis (a single ray;
+  // the cone is not modelled), clamped to [sonar_range_min_m, sonar_range_max_m]; max on a miss.
+  void sonar_scan(int robot, std::vector<double>& ranges_m) const;
+
   // False once any body's state is not finite (a numerical blow-up).
   bool state_finite() const;
+
+  // Contacts with penetration (distance < 0) after the last step, between a robot and another
+  // robot or an obstacle (the floor does not count). Sorted by (a, b); robot indices, obstacle
+  // index for robot-obstacle pairs.
+  struct Contact {
+    enum class Kind { robot_robot, robot_obstacle };
+    Kind kind;
+    int a;  // robot index
+    int b;  // robot index (> a) or obstacle index
+  };
+  const std::vector<Contact>& contacts() const;
+  // Distinct contact onsets since construction (a pair touching over many steps counts once).
+  int robot_robot_contact_count() const;
+  int robot_obstacle_contact_count() const;
+
+  // Drop-outs and late-comers. remove_robot takes the robot's bodies out of the world; its poses
+  // stay readable (frozen at removal). make_inert keeps it as an obstacle: motors brake the wheels
+  // and drive/pan commands are ignored from then on. add_robot appends a robot (index =
+  // robot_count() before the call) at a pose; call it only between steps.
+  void remove_robot(int robot);
+  void make_inert(int robot);
+  int add_robot(const RobotInit& init);
+  bool robot_in_world(int robot) const;
 
  private:
   struct Impl;
