@@ -1,6 +1,8 @@
 #pragma once
 // The few figures of the robot type a controller may know (all robots are the same model): where
 // its sensors sit and the shape the laser sees on a friend. Positions in the body frame B.
+#include <vector>
+
 #include "core/math.h"
 
 namespace formsim::control {
@@ -12,6 +14,8 @@ struct BodyGeometry {
   Vec2 chassis_center_B_m{-0.04, 0.0};  // laser-height outline: an axis-aligned box
   Vec2 chassis_half_size_m{0.22, 0.19};
   double marker_radius_m = 0.05;
+  double robot_size_m = 0.44;  // the paper's robot-size: the larger chassis extent
+  std::vector<double> sonar_yaw_rad;
 };
 
 }  // namespace formsim::control

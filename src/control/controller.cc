@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace formsim::control {
@@ -24,7 +25,7 @@ const Blob* largest_blob(const Observation& obs, int id) {
 // Minimum laser range over the beams within [a - half_width, a + half_width].
 double laser_min_in(const Observation& obs, double a, double half_width) {
   const auto n = obs.laser_ranges_m.size();
-  if (n < 2) return obs.laser_range_max_m;
+  if (n < 2) return std::numeric_limits<double>::infinity();  // no laser: nothing seen
   const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   const double first = -obs.laser_fov_rad / 2;
   double best = obs.laser_range_max_m;
@@ -34,14 +35,6 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
       best = std::min(best, obs.laser_ranges_m[i]);
   }
   return best;
-}
-
-Command conductor_step(const ControllerParams& p) {
-  Command c;
-  c.tspeed_m_s = p.conductor_speed_m_s;
-  c.rspeed_rad_s = 0.0;
-  c.pan_target_rad = 0.0;
-  return c;
 }
 
 }  // namespace
@@ -81,17 +74,76 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   return FriendFix{marker_B - p.body.marker_B_m, from_laser};
 }
 
-Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs) {
-  if (s.slot.conductor) return conductor_step(p);
-  Command cmd;
-  cmd.watch_ids = {s.slot.friend_id};
+ControllerState initial_controller_state(const ControllerParams& p, int my_id,
+                                         const std::string& formation, double t_s) {
+  ControllerState s;
+  s.know.my_id = my_id;
+  s.know.formation = formation;
+  s.know.conductor_speed_m_s = p.conductor_speed_m_s;
+  s.know.listening_until_s = t_s + 1.5 * p.heartbeat_period_s;
+  update_chain(s.know, p.formations);
+  return s;
+}
+
+namespace {
+
+// Listeners and operator orders; true if my friend changed (the old track is then useless).
+bool listen(const ControllerParams& p, ControllerState& s, const Observation& obs) {
+  WhatDoIKnow& k = s.know;
+  const int friend_before = k.slot.friend_id;
+  channel_n_listener(k, obs.inbox, obs.t_s, p.radio_timeout_s, p.formations);
+  if (obs.orders.conductor_speed_m_s) k.conductor_speed_m_s = *obs.orders.conductor_speed_m_s;
+  if (k.slot.conductor && obs.orders.switch_to && *obs.orders.switch_to != k.formation &&
+      p.formations.lookup(*obs.orders.switch_to, k.n)) {
+    k.formation = *obs.orders.switch_to;
+    update_chain(k, p.formations);
+    s.last_conductor_msg_s = -1e9;  // announce the switch at once
+  }
+  channel_c_listener(k, obs.inbox, p.formations);
+  return k.slot.friend_id != friend_before;
+}
+
+void talk(const ControllerParams& p, ControllerState& s, const Observation& obs, Command& cmd) {
+  constexpr double kEps = 1e-9;
+  if (obs.t_s - s.last_heartbeat_s >= p.heartbeat_period_s - kEps) {
+    cmd.outbox.heartbeat = true;
+    s.last_heartbeat_s = obs.t_s;
+  }
+  if (s.know.slot.conductor &&
+      obs.t_s - s.last_conductor_msg_s >= p.conductor_msg_period_s - kEps) {
+    cmd.outbox.conductor = ConductorMessage{s.know.my_id, s.know.formation};
+    s.last_conductor_msg_s = obs.t_s;
+  }
+}
+
+// Conductor's get-in-place: straight ahead, or gradually back to the heading it had when an
+// obstacle made it swerve.
+void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const Observation& obs,
+                            Command& cmd) {
+  WhatDoIKnow& k = s.know;
+  cmd.tspeed_m_s = k.conductor_speed_m_s;
+  cmd.rspeed_rad_s = 0.0;
+  cmd.pan_target_rad = 0.0;
+  if (k.heading_stored) {
+    const double err = wrap_angle_rad(k.stored_heading_rad - obs.odometry.yaw_rad);
+    cmd.rspeed_rad_s =
+        std::clamp(p.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+    if (std::abs(err) < deg_to_rad(0.5)) k.heading_stored = false;
+  }
+}
+
+// Follower's get-in-place. Returns the friend's position in B when it is tracked.
+std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
+                                          const Observation& obs, Command& cmd) {
+  WhatDoIKnow& k = s.know;
+  cmd.watch_ids = {k.slot.friend_id};
   FriendTrack& tr = s.track;
   const Pose2& odom = obs.odometry;
 
   // 1. Update the friend track from this frame (or predict it).
   s.friend_seen = false;
   if (obs.camera_fresh) {
-    if (auto fix = locate_friend(p, obs, s.slot.friend_id)) {
+    if (auto fix = locate_friend(p, obs, k.slot.friend_id)) {
       const Vec2 q = odom.position() + rotate(fix->p_B_m, odom.yaw_rad);
       if (tr.valid && obs.t_s > tr.last_update_s) {
         const double dt = obs.t_s - tr.last_update_s;
@@ -112,58 +164,113 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
     if (obs.t_s - tr.last_seen_s > p.lost_timeout_s) {
       tr = FriendTrack{};
     } else {
-      const double dt = obs.t_s - tr.last_update_s;
-      tr.p_odom_m += tr.v_odom_m_s * dt;
+      tr.p_odom_m += tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
       tr.last_update_s = obs.t_s;
     }
   }
 
-  // 2. No friend: stand still and sweep the camera; after a fruitless sweep, turn as well so
-  //    that a friend behind the pan range comes into view.
+  // 2. No friend: stand still and sweep the camera, starting on the camangle's side; after a
+  //    fruitless sweep, turn as well so that a friend behind the pan range comes into view.
   if (!tr.valid) {
-    if (std::abs(s.search_pan_target_rad) < 1e-9) {
-      s.search_pan_target_rad = s.slot.camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
-    }
+    k.in_place = false;
+    if (std::abs(s.search_pan_target_rad) < 1e-9)
+      s.search_pan_target_rad = k.slot.camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
     if (std::abs(obs.pan_rad - s.search_pan_target_rad) < deg_to_rad(3.0)) {
       s.search_pan_target_rad = -s.search_pan_target_rad;
       ++s.search_sweeps;
     }
     cmd.pan_target_rad = s.search_pan_target_rad;
     cmd.rspeed_rad_s = s.search_sweeps >= 2 ? 0.5 : 0.0;
-    return cmd;
+    return std::nullopt;
   }
   s.search_sweeps = 0;
   s.search_pan_target_rad = 0.0;
 
   // 3. Steer to the spot: the friend seen at camangle and d_desired, with the friend's heading
-  //    taken from its estimated velocity (or our own while it stands still).
+  //    taken from its estimated velocity (or our own while it stands still). The corrections are
+  //    proportional to the position error, whose components are the distance and centring errors.
   const Vec2 friend_B = odom.to_local(tr.p_odom_m);
   const Vec2 v_friend_B = rotate(tr.v_odom_m_s, -odom.yaw_rad);
   const bool friend_moving = tr.has_velocity && v_friend_B.norm() > 0.05;
   const double friend_heading_B = friend_moving ? std::atan2(v_friend_B.y(), v_friend_B.x()) : 0.0;
-  const Vec2 spot_B = friend_B - p.d_desired_m * unit(friend_heading_B + s.slot.camangle_rad);
-  const Vec2 u = (friend_moving ? v_friend_B : Vec2::Zero()) + p.k_distance * spot_B;
+  const Vec2 spot_B = friend_B - p.d_desired_m * unit(friend_heading_B + k.slot.camangle_rad);
+  const bool in_dead_zone = p.dead_zone && spot_B.norm() < p.dead_zone_m;
+  const Vec2 u = (friend_moving ? v_friend_B : Vec2::Zero()) +
+                 (in_dead_zone ? Vec2::Zero() : Vec2(p.k_distance * spot_B));
 
   double heading_err = u.norm() > 0.02 ? std::atan2(u.y(), u.x()) : friend_heading_B;
   double tspeed = u.norm() * std::cos(heading_err);
   if (tspeed < 0.0 && spot_B.norm() < 0.6) {
-    // The spot is a little behind: back up instead of turning around.
-    heading_err = wrap_angle_rad(heading_err - kPi);
+    heading_err = wrap_angle_rad(heading_err - kPi);  // a little behind: back up, don't turn
   } else {
     tspeed = std::max(tspeed, 0.0);
   }
-  tspeed = std::clamp(tspeed, -p.reverse_speed_max_m_s, p.speed_max_m_s);
-  double rspeed = std::clamp(p.k_bearing * heading_err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+  cmd.tspeed_m_s = std::clamp(tspeed, -p.reverse_speed_max_m_s, p.speed_max_m_s);
+  cmd.rspeed_rad_s = std::clamp(p.k_bearing * heading_err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 
-  // Last-resort clearance: do not drive into whatever the laser sees right ahead.
-  if (tspeed > 0.0 && laser_min_in(obs, 0.0, deg_to_rad(20.0)) < p.min_clearance_m) tspeed = 0.0;
+  // Placement history for the aheadbuffer.
+  k.in_place = spot_B.norm() < p.in_place_tolerance_frac * p.d_desired_m;
+  if (k.in_place) {
+    k.been_in_place = true;
+    k.out_of_place_since_s = obs.t_s;
+  }
 
-  cmd.tspeed_m_s = tspeed;
-  cmd.rspeed_rad_s = rspeed;
   // 4. Keep the friend's marker in view: point the camera at the tracked position.
-  const Vec2 marker_B = friend_B + p.body.marker_B_m;
-  const Vec2 rel = marker_B - p.body.camera_mount_B_m;
+  const Vec2 rel = friend_B + p.body.marker_B_m - p.body.camera_mount_B_m;
   cmd.pan_target_rad = std::clamp(std::atan2(rel.y(), rel.x()), -p.pan_max_rad, p.pan_max_rad);
+  return friend_B;
+}
+
+// The aheadbuffer: always high for the conductor; for a follower low until it has been in place,
+// when it has been out of place for long, or when it has robots in front in the formation.
+double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t_s) {
+  const WhatDoIKnow& k = s.know;
+  const double size = p.body.robot_size_m;
+  const double high = p.aheadbuffer_high_factor * size * k.n;
+  if (k.slot.conductor) return high;
+  const double low = p.aheadbuffer_low_factor * size;
+  const bool out_long = !k.in_place && t_s - k.out_of_place_since_s > p.out_of_place_long_s;
+  const bool robots_in_front = std::abs(k.slot.camangle_rad) < kPi / 2 - deg_to_rad(1.0);
+  return (!k.been_in_place || out_long || robots_in_front) ? low : high;
+}
+
+}  // namespace
+
+Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs) {
+  Command cmd;
+  WhatDoIKnow& k = s.know;
+  if (listen(p, s, obs)) s.track = FriendTrack{};
+  talk(p, s, obs, cmd);
+  if (obs.t_s < k.listening_until_s) return cmd;  // not yet heard who is out there
+
+  std::optional<Vec2> friend_B;
+  if (k.slot.conductor) {
+    conductor_get_in_place(p, s, obs, cmd);
+  } else {
+    friend_B = follower_get_in_place(p, s, obs, cmd);
+  }
+
+  s.aheadbuffer_m = aheadbuffer(p, s, obs.t_s);
+  const LookAheadResult la =
+      look_ahead(p.body, p.look_ahead, obs, cmd.tspeed_m_s, cmd.rspeed_rad_s, s.aheadbuffer_m,
+                 friend_B, p.body.chassis_half_size_m.norm() + 0.1);
+  s.obstacle_ahead = la.obstacle;
+  cmd.tspeed_m_s = la.tspeed_m_s;
+  cmd.rspeed_rad_s = std::clamp(la.rspeed_rad_s, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+  if (la.obstacle && k.slot.conductor && !k.heading_stored) {
+    k.heading_stored = true;
+    k.stored_heading_rad = obs.odometry.yaw_rad;
+  }
+
+  // Last resort: no forward motion with something right in front (sonar, then laser).
+  if (cmd.tspeed_m_s > 0.0) {
+    for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
+      if (std::abs(p.body.sonar_yaw_rad[i]) <= p.sonar_stop_half_angle_rad &&
+          obs.sonar_ranges_m[i] < p.sonar_stop_m)
+        cmd.tspeed_m_s = 0.0;
+    }
+    if (laser_min_in(obs, 0.0, deg_to_rad(20.0)) < p.min_clearance_m) cmd.tspeed_m_s = 0.0;
+  }
   return cmd;
 }
 

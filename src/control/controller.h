@@ -1,14 +1,17 @@
 #pragma once
-// The first follower controller (walking skeleton): the conductor drives straight; a follower
-// finds its friend's marker, estimates the friend's position from the blob bearing and the laser,
-// and steers to the spot where the friend is seen at camangle and the desired distance.
-// Observation in, Command out; all state lives in ControllerState, owned by the runner.
-// The paper's full behaviour set (listeners, look-ahead, radio) replaces this in its own issue.
+// The Fredslund-Mataric controller of one robot (paper, section 3): WhatDoIKnow maintained by the
+// two radio listeners, then the main behaviour: read sensors, send the heartbeat, default speeds,
+// get-in-place (conductor: straight, back to its stored heading after an obstacle; follower: find
+// the friend's marker, hold the distance by laser and keep it at camangle), look-ahead with the
+// aheadbuffer, and the sonar as the last-resort stop. Observation in, Command out; all state lives
+// in ControllerState, owned by the runner. The robot never learns its world pose.
 #include <optional>
 
 #include "control/body_geometry.h"
 #include "control/formation.h"
+#include "control/look_ahead.h"
 #include "control/observation.h"
+#include "control/what_do_i_know.h"
 #include "core/math.h"
 
 namespace formsim::control {
@@ -28,6 +31,26 @@ struct ControllerParams {
   double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
   double min_clearance_m = 0.12;   // last resort: no forward drive with anything this close ahead
   BodyGeometry body;
+
+  // Radio.
+  double heartbeat_period_s = 0.2;
+  double conductor_msg_period_s = 0.5;
+  double radio_timeout_s = 1.0;
+  FormationLibrary formations;
+
+  // Look-ahead and placement.
+  LookAheadParams look_ahead;
+  double aheadbuffer_high_factor = 0.6;  // high aheadbuffer = factor * robot-size * N
+  // Low aheadbuffer. The paper sets it to robot-size (its robots were 25 cm at 0.7 m spacing);
+  // a 44 cm Pioneer at the same spacing would then see its neighbours as obstacles, so half.
+  double aheadbuffer_low_factor = 0.5;
+  double out_of_place_long_s = 5.0;
+  double in_place_tolerance_frac = 0.1;  // "in place": within this fraction of d of the spot
+  double sonar_stop_m = 0.15;
+  double sonar_stop_half_angle_rad = deg_to_rad(35.0);  // which transducers count as ahead
+  double heading_return_gain = 0.5;
+  bool dead_zone = false;
+  double dead_zone_m = 0.05;
 };
 
 // A friend estimate in the odometry frame.
@@ -41,15 +64,24 @@ struct FriendTrack {
 };
 
 struct ControllerState {
-  ChainSlot slot;
+  WhatDoIKnow know;  // know.slot is this robot's place in the chain
   FriendTrack track;
+  double last_heartbeat_s = -1e9;
+  double last_conductor_msg_s = -1e9;
   double search_pan_target_rad = 0.0;
   int search_sweeps = 0;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)
   double friend_bearing_rad = 0.0;  // last measured bearing of the friend from B
+  bool obstacle_ahead = false;      // the look-ahead saw something this tick
+  double aheadbuffer_m = 0.0;       // the aheadbuffer used this tick
 };
+
+// A robot's state at power-on: it knows its id, the initial formation and the conductor's default
+// speed, nothing else; it listens for one heartbeat period before moving.
+ControllerState initial_controller_state(const ControllerParams& params, int my_id,
+                                         const std::string& formation, double t_s);
 
 // One control tick.
 Command control_step(const ControllerParams& params, ControllerState& state,

@@ -1,4 +1,5 @@
 add_library(formsim_eval
+  radio.cc
   trial.cc
 )
 target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "control/formation.h"
+#include "control/what_do_i_know.h"
 #include "core/diagnostics.h"
 #include "core/rng.h"
+#include "eval/radio.h"
 #include "io/video_writer.h"
 #include "model/marker_color.h"
 #include "vision/blob_detector.h"
@@ -56,14 +59,29 @@ control::ControllerParams controller_params_for(const model::World& w) {
   p.body.chassis_center_B_m = r.chassis_center_B_m.head<2>();
   p.body.chassis_half_size_m = 0.5 * r.chassis_size_m.head<2>();
   p.body.marker_radius_m = r.marker_radius_m;
+  p.body.robot_size_m = std::max(r.chassis_size_m.x(), r.chassis_size_m.y());
+  p.body.sonar_yaw_rad.clear();
+  for (const auto& s : r.sonars) p.body.sonar_yaw_rad.push_back(s.yaw_rad);
+  const auto& c = w.controller;
+  p.heartbeat_period_s = 1.0 / w.radio.heartbeat_hz;
+  p.conductor_msg_period_s = 1.0 / w.radio.conductor_msg_hz;
+  p.radio_timeout_s = w.radio.timeout_s;
+  p.formations.custom = w.formation.custom;
+  p.look_ahead.horizon_s = c.lookahead_horizon_s;
+  p.look_ahead.k_avoid = c.k_avoid;
+  p.aheadbuffer_high_factor = c.aheadbuffer_high_factor;
+  p.out_of_place_long_s = c.out_of_place_long_s;
+  p.sonar_stop_m = c.sonar_stop_m;
+  p.heading_return_gain = c.heading_return_gain;
+  p.dead_zone = c.dead_zone;
+  p.dead_zone_m = c.dead_zone_m;
   return p;
 }
 
-FormationDef formation_for(const model::World& w, int n) {
-  for (const auto& f : w.formation.custom)
-    if (f.name == w.formation.initial) return f;
-  if (auto f = control::builtin_formation(w.formation.initial, n)) return *f;
-  throw Error("unknown formation '" + w.formation.initial + "'");
+FormationDef formation_for(const model::World& w, const std::string& name, int n) {
+  control::FormationLibrary lib{w.formation.custom};
+  if (auto f = lib.lookup(name, n)) return *f;
+  throw Error("unknown formation '" + name + "'");
 }
 
 struct Trial::Impl {
@@ -74,8 +92,8 @@ struct Trial::Impl {
   std::unique_ptr<render::Renderer> renderer;
   vision::BlobDetector detector;
   control::ControllerParams params;
-  FormationDef formation;
-  std::vector<RobotRuntime> robots;
+  RadioChannel radio;
+  std::vector<RobotRuntime> robots;  // index = physics robot index
   std::vector<render::CameraView> views;
   std::vector<ImageRgba> images;
   std::vector<int> view_robot;  // robot index of each view
@@ -84,38 +102,81 @@ struct Trial::Impl {
 
   int substeps = 1;
   int tick_index = 0;
+  std::string formation;                  // the conductor's formation (ground truth, for scoring)
+  std::vector<control::ChainSlot> chain;  // ground-truth chain over live robots
   double conductor_travel_m = 0.0;
   int conductor_index = -1;
   Vec2 conductor_last_W = Vec2::Zero();
+  std::vector<bool> event_fired;
+  control::OperatorOrders pending_orders;  // heard by every robot at the next control tick
   bool failed = false;
   bool finished = false;
   std::string failure_reason;
   io::TrialRecord record;
   Clock::time_point wall_start = Clock::now();
-  // In-formation bookkeeping.
-  std::optional<double> ft2_m;
+  // Scoring: one phase per event; ft2 of each phase, % in formation after the first ft2.
+  std::vector<std::optional<double>> phase_ft2;
   int ticks_after_ft2 = 0;
   int in_formation_after_ft2 = 0;
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
-      : world(w), config(c), gl(g) {}
+      : world(w), config(c), gl(g), radio(w.radio, c.seed) {}
 
   void build();
+  void add_runtime(int id, double t_s);
+  void update_true_chain();
+  void fire_events();
+  void apply_event(int index, const model::WorldEvent& e);
+  void remove_robot(int index);
   void sense();
   void control_all();
   void step_physics();
   void record_tick();
   void write_video_frame();
   render::SceneState scene_state() const;
+  std::vector<int> live_ids() const;
+  int index_of(int id) const;  // -1 if no such robot
 };
+
+int Trial::Impl::index_of(int id) const {
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (robots[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<int> Trial::Impl::live_ids() const {
+  std::vector<int> ids;
+  for (const auto& r : robots)
+    if (r.alive) ids.push_back(r.id);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+void Trial::Impl::update_true_chain() {
+  const auto ids = live_ids();
+  chain = control::assign_chain(formation_for(world, formation, static_cast<int>(ids.size())), ids);
+  int c = -1;
+  for (const auto& s : chain)
+    if (s.conductor) c = index_of(s.id);
+  if (c != conductor_index && c >= 0) conductor_last_W = physics->robot_pose_W(c).position();
+  conductor_index = c;
+}
+
+void Trial::Impl::add_runtime(int id, double t_s) {
+  RobotRuntime rt;
+  rt.id = id;
+  rt.controller = control::initial_controller_state(params, id, world.formation.initial, t_s);
+  rt.last_wheels = physics->wheel_odometry(static_cast<int>(robots.size()));
+  robots.push_back(std::move(rt));
+}
 
 void Trial::Impl::build() {
   params = controller_params_for(world);
+  formation = world.formation.initial;
   const int n = static_cast<int>(world.robots.size());
-  formation = formation_for(world, n);
   std::vector<int> ids;
   for (const auto& r : world.robots) ids.push_back(r.id);
-  const auto slots = control::assign_chain(formation, ids);
+  const auto slots = control::assign_chain(formation_for(world, formation, n), ids);
 
   // Start poses: robots with a random heading draw it from their own seeded stream; the
   // conductor keeps its heading (the paper's set-up: the conductor's heading is correct).
@@ -129,23 +190,19 @@ void Trial::Impl::build() {
           pose.yaw_rad + rng.uniform(-*r.yaw_random_half_range_rad, *r.yaw_random_half_range_rad));
     }
     inits.push_back({r.id, pose});
-    RobotRuntime rt;
-    rt.id = r.id;
-    rt.controller.slot = slots[i];
-    if (slots[i].conductor) conductor_index = static_cast<int>(i);
-    robots.push_back(std::move(rt));
   }
   physics = std::make_unique<sim::PhysicsWorld>(world, inits);
+  for (const auto& r : world.robots) add_runtime(r.id, 0.0);
+  update_true_chain();
+  event_fired.assign(world.events.size(), false);
+  phase_ft2 = {std::nullopt};
   const double ratio = world.physics.step_hz / world.controller.rate_hz;
   substeps = std::max(1, static_cast<int>(std::lround(ratio)));
-  for (std::size_t i = 0; i < robots.size(); ++i)
-    robots[i].last_wheels = physics->wheel_odometry(static_cast<int>(i));
-  if (conductor_index >= 0) conductor_last_W = physics->robot_pose_W(conductor_index).position();
 
   renderer = std::make_unique<render::Renderer>(gl, world);
   if (config.video_path) {
-    const int tiles = static_cast<int>(robots.size());
-    const int rows = 4, cols = (tiles + rows - 1) / rows;
+    const int tiles = static_cast<int>(robots.size() + (world.events.empty() ? 0 : 2));
+    const int rows = 4, cols = std::max(1, (tiles + rows - 1) / rows);
     const int w = config.video_overhead_px + 160 * cols;
     video = std::make_unique<io::VideoWriter>(*config.video_path, w, config.video_overhead_px,
                                               world.controller.rate_hz);
@@ -157,14 +214,94 @@ void Trial::Impl::build() {
   record.summary.n_robots = n;
   record.summary.gl_renderer = gl.info().renderer;
   record.summary.gl_platform = gl.info().platform;
-  record.summary.ft2_m = {std::nullopt};
+}
+
+void Trial::Impl::remove_robot(int index) {
+  RobotRuntime& r = robots[static_cast<std::size_t>(index)];
+  if (!r.alive) return;
+  r.alive = false;
+  if (world.removal == model::RemovalMode::remove) {
+    physics->remove_robot(index);
+  } else {
+    physics->make_inert(index);
+  }
+}
+
+void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
+  const double t = physics->time_s();
+  std::string action;
+  if (e.switch_to) {
+    pending_orders.switch_to = *e.switch_to;
+    formation = *e.switch_to;
+    action = "switch_to " + *e.switch_to;
+  }
+  if (e.conductor_speed_m_s) {
+    pending_orders.conductor_speed_m_s = *e.conductor_speed_m_s;
+    action = "conductor_speed " + std::to_string(*e.conductor_speed_m_s);
+  }
+  if (!e.remove.empty()) {
+    // Resolve every target against the chain as it is now, then remove them together.
+    std::vector<int> victims;
+    for (const auto& target : e.remove) {
+      switch (target.kind) {
+        case model::RemoveTarget::Kind::id:
+          victims.push_back(target.value);
+          break;
+        case model::RemoveTarget::Kind::conductor:
+          for (const auto& s : chain)
+            if (s.conductor) victims.push_back(s.id);
+          break;
+        case model::RemoveTarget::Kind::peripheral: {
+          // k robots from the chain's ends, alternating, lowest id first.
+          std::vector<int> ids = live_ids();
+          std::size_t lo = 0, hi = ids.size();
+          for (int k = 0; k < target.value && lo < hi; ++k)
+            victims.push_back(k % 2 == 0 ? ids[lo++] : ids[--hi]);
+          break;
+        }
+      }
+    }
+    action = "remove";
+    for (int id : victims) {
+      if (const int i = index_of(id); i >= 0) remove_robot(i);
+      action += ' ';
+      action += std::to_string(id);
+    }
+  }
+  if (e.add) {
+    Pose2 pose = e.add->pose_W;
+    if (e.add->yaw_random_half_range_rad) {
+      RngStream rng = RngStream::for_purpose(config.seed, 0, e.add->id, "start_heading");
+      pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + rng.uniform(-*e.add->yaw_random_half_range_rad,
+                                                               *e.add->yaw_random_half_range_rad));
+    }
+    physics->add_robot({e.add->id, pose});
+    add_runtime(e.add->id, t);
+    action = "add " + std::to_string(e.add->id);
+  }
+  update_true_chain();
+  record.summary.events.push_back({index, t, conductor_travel_m, action});
+  if (e.switch_to || !e.remove.empty() || e.add) phase_ft2.push_back(std::nullopt);
+}
+
+void Trial::Impl::fire_events() {
+  for (std::size_t i = 0; i < world.events.size(); ++i) {
+    if (event_fired[i]) continue;
+    const auto& e = world.events[i];
+    const bool due = (e.at_time_s && physics->time_s() >= *e.at_time_s - 1e-9) ||
+                     (e.at_conductor_travel_m && conductor_travel_m >= *e.at_conductor_travel_m);
+    if (!due) continue;
+    event_fired[i] = true;
+    apply_event(static_cast<int>(i), e);
+  }
 }
 
 render::SceneState Trial::Impl::scene_state() const {
   render::SceneState s;
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const int k = static_cast<int>(i);
-    s.robots.push_back({robots[i].id, physics->X_W_B(k), physics->pan_rad(k), robots[i].alive});
+    s.robots.push_back(
+        {robots[i].id, physics->X_W_B(k), physics->pan_rad(k), physics->robot_in_world(k)});
   }
   return s;
 }
@@ -194,9 +331,9 @@ void Trial::Impl::sense() {
     RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
     targets.clear();
     for (int id : r.command.watch_ids) targets.push_back({id, model::marker_hue_deg(id)});
-    if (r.command.watch_ids.empty() && !r.controller.slot.conductor)
-      targets.push_back(
-          {r.controller.slot.friend_id, model::marker_hue_deg(r.controller.slot.friend_id)});
+    const auto& slot = r.controller.know.slot;
+    if (r.command.watch_ids.empty() && !slot.conductor && slot.friend_id >= 0)
+      targets.push_back({slot.friend_id, model::marker_hue_deg(slot.friend_id)});
     r.blobs.clear();
     detector.detect(images[v], targets, r.blobs);
   }
@@ -207,6 +344,7 @@ void Trial::Impl::sense() {
     if (!robots[i].alive) continue;
     const int k = static_cast<int>(i);
     physics->laser_scan(k, robots[i].laser_ranges_m);
+    physics->sonar_scan(k, robots[i].sonar_ranges_m);
     const auto wheels = physics->wheel_odometry(k);
     integrate_odometry(robots[i].odometry, robots[i].last_wheels, wheels,
                        world.robot.wheel_radius_m, world.robot.track_m);
@@ -217,24 +355,42 @@ void Trial::Impl::sense() {
 
 void Trial::Impl::control_all() {
   const auto t0 = Clock::now();
-  const auto k = render::Intrinsics::from_view(views.empty() ? render::CameraView{} : views[0]);
+  const double t = physics->time_s();
+  std::vector<RadioChannel::Receiver> receivers;
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (robots[i].alive)
+      receivers.push_back({robots[i].id, physics->robot_pose_W(static_cast<int>(i)).position()});
+  std::map<int, control::Inbox> inboxes;
+  radio.deliver(t, receivers, inboxes);
+
+  render::CameraView intrinsics_view;
+  intrinsics_view.hfov_rad = world.camera.hfov_rad;
+  intrinsics_view.width_px = world.camera.width_px;
+  intrinsics_view.height_px = world.camera.height_px;
+  const auto k = render::Intrinsics::from_view(intrinsics_view);
   for (std::size_t i = 0; i < robots.size(); ++i) {
     RobotRuntime& r = robots[i];
     if (!r.alive) continue;
+    const int idx = static_cast<int>(i);
     control::Observation obs;
-    obs.t_s = physics->time_s();
+    obs.t_s = t;
     obs.camera_fresh = true;
     obs.blobs = r.blobs;
     obs.camera = {k.fx_px, k.cx_px, world.camera.width_px};
-    obs.pan_rad = physics->pan_rad(static_cast<int>(i));
+    obs.pan_rad = physics->pan_rad(idx);
     obs.laser_ranges_m = r.laser_ranges_m;
     obs.laser_fov_rad = world.laser.fov_rad;
     obs.laser_range_max_m = world.laser.range_m;
+    obs.sonar_ranges_m = r.sonar_ranges_m;
     obs.odometry = r.odometry;
+    obs.inbox = std::move(inboxes[r.id]);
+    obs.orders = pending_orders;
     r.command = control::control_step(params, r.controller, obs);
-    physics->set_drive(static_cast<int>(i), r.command.tspeed_m_s, r.command.rspeed_rad_s);
-    physics->set_pan_target(static_cast<int>(i), r.command.pan_target_rad);
+    physics->set_drive(idx, r.command.tspeed_m_s, r.command.rspeed_rad_s);
+    physics->set_pan_target(idx, r.command.pan_target_rad);
+    radio.send(r.id, physics->robot_pose_W(idx).position(), r.command.outbox, t);
   }
+  pending_orders = {};
   record.summary.stage_times.control_s += seconds_since(t0);
 }
 
@@ -257,39 +413,36 @@ void Trial::Impl::record_tick() {
   const auto t0 = Clock::now();
   const double t = physics->time_s();
   const double d = world.formation.d_desired_m;
-  // Simple in-formation test for the walking skeleton: every follower within eps_d1 of the
-  // desired distance to its friend and within eps_a of camangle, friend bearing measured from
-  // the follower's true heading. (Definition 1 replaces this in the evaluation issue.)
+  if (config.record_trajectory) {
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const RobotRuntime& r = robots[i];
+      const Pose2 pose = physics->robot_pose_W(static_cast<int>(i));
+      const auto& slot = r.controller.know.slot;
+      record.trajectory.push_back({t, r.id, pose.x_m, pose.y_m, pose.yaw_rad,
+                                   physics->pan_rad(static_cast<int>(i)), r.alive && slot.conductor,
+                                   r.alive ? slot.friend_id : -1, r.alive});
+    }
+  }
+  // Simple in-formation test (Definition 1 replaces it in the evaluation issue): every follower
+  // of the true chain within eps_d1 of the desired distance to its friend and within eps_a of
+  // camangle, the friend's bearing measured from the follower's true heading.
   bool in_formation = true;
   double max_de = 0.0, max_be = 0.0;
-  int n_alive = 0;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const RobotRuntime& r = robots[i];
-    const Pose2 pose = physics->robot_pose_W(static_cast<int>(i));
-    if (r.alive) ++n_alive;
-    if (config.record_trajectory) {
-      record.trajectory.push_back(
-          {t, r.id, pose.x_m, pose.y_m, pose.yaw_rad, physics->pan_rad(static_cast<int>(i)),
-           r.controller.slot.conductor, r.controller.slot.friend_id, r.alive});
-    }
-    if (!r.alive || r.controller.slot.conductor) continue;
-    int f = -1;
-    for (std::size_t j = 0; j < robots.size(); ++j)
-      if (robots[j].id == r.controller.slot.friend_id) f = static_cast<int>(j);
-    if (f < 0) continue;
-    const Vec2 rel = pose.to_local(physics->robot_pose_W(f).position());
+  for (const auto& slot : chain) {
+    if (slot.conductor) continue;
+    const int me = index_of(slot.id), fr = index_of(slot.friend_id);
+    const Vec2 rel = physics->robot_pose_W(me).to_local(physics->robot_pose_W(fr).position());
     const double de = std::abs(rel.norm() - d);
-    const double be =
-        std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - r.controller.slot.camangle_rad));
+    const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
     max_de = std::max(max_de, de);
     max_be = std::max(max_be, be);
     if (de >= world.evaluation.eps_d1_frac * d || be >= world.evaluation.eps_a_rad)
       in_formation = false;
   }
-  record.formation.push_back(
-      {t, conductor_travel_m, world.formation.initial, n_alive, in_formation, max_de, max_be});
-  if (!ft2_m && in_formation) ft2_m = conductor_travel_m;
-  if (ft2_m) {
+  record.formation.push_back({t, conductor_travel_m, formation, static_cast<int>(chain.size()),
+                              in_formation, max_de, max_be});
+  if (!phase_ft2.back() && in_formation) phase_ft2.back() = conductor_travel_m;
+  if (phase_ft2.front()) {
     ++ticks_after_ft2;
     if (in_formation) ++in_formation_after_ft2;
   }
@@ -312,9 +465,9 @@ void Trial::Impl::write_video_frame() {
                             config.video_overhead_px, overhead);
   std::fill(frame.pixels.begin(), frame.pixels.end(), std::uint8_t{24});
   vision::blit_scaled(overhead, frame, 0, 0, overhead.width, overhead.height);
-  char label[64];
-  std::snprintf(label, sizeof label, "t=%.1fs  travel=%.2fm", physics->time_s(),
-                conductor_travel_m);
+  char label[96];
+  std::snprintf(label, sizeof label, "t=%.1fs  travel=%.2fm  %s", physics->time_s(),
+                conductor_travel_m, formation.c_str());
   vision::draw_label(frame, 8, 16, label, {255, 255, 255});
   for (std::size_t v = 0; v < views.size(); ++v) {
     const int i = view_robot[v];
@@ -325,10 +478,9 @@ void Trial::Impl::write_video_frame() {
     ImageRgba tile = images[v];
     for (const Blob& b : r.blobs) vision::draw_blob(tile, b, {255, 255, 255});
     vision::blit_scaled(tile, frame, x, y, tile_w, tile_h);
-    std::snprintf(label, sizeof label, "R%d%s", r.id,
-                  r.controller.slot.conductor
-                      ? " conductor"
-                      : (" -> " + std::to_string(r.controller.slot.friend_id)).c_str());
+    const auto& slot = r.controller.know.slot;
+    std::snprintf(label, sizeof label, "R%d %s", r.id,
+                  slot.conductor ? "conductor" : ("-> " + std::to_string(slot.friend_id)).c_str());
     vision::draw_label(frame, x + 4, y + 12, label, {255, 255, 255});
   }
   video->write(frame);
@@ -346,6 +498,7 @@ void Trial::tick() {
   Impl& m = *impl_;
   if (done()) return;
   try {
+    m.fire_events();
     m.sense();
     m.record_tick();
     m.write_video_frame();
@@ -387,11 +540,19 @@ io::TrialRecord Trial::finish() {
   s.wall_seconds = seconds_since(m.wall_start);
   s.conductor_travel_m = m.conductor_travel_m;
   s.control_ticks = m.tick_index;
-  s.ft2_m = {m.ft2_m};
-  if (m.ft2_m && m.ticks_after_ft2 > 0)
+  s.ft2_m = m.phase_ft2;
+  if (m.phase_ft2.front() && m.ticks_after_ft2 > 0)
     s.pct_in_formation_after_ft2 = 100.0 * m.in_formation_after_ft2 / m.ticks_after_ft2;
-  s.success = !m.failed && m.ft2_m.has_value();
-  s.failure_reason = m.failed ? m.failure_reason : (m.ft2_m ? "" : "never in formation");
+  s.robot_robot_contacts = m.physics->robot_robot_contact_count();
+  s.robot_obstacle_contacts = m.physics->robot_obstacle_contact_count();
+  s.radio_sent = m.radio.stats().sent;
+  s.radio_delivered = m.radio.stats().delivered;
+  s.radio_lost = m.radio.stats().lost;
+  const bool all_phases_formed = std::all_of(m.phase_ft2.begin(), m.phase_ft2.end(),
+                                             [](const auto& f) { return f.has_value(); });
+  s.success = !m.failed && all_phases_formed;
+  s.failure_reason =
+      m.failed ? m.failure_reason : (all_phases_formed ? "" : "a formation phase never formed");
   return m.record;
 }
 
@@ -402,5 +563,8 @@ const std::vector<RobotRuntime>& Trial::robots() const { return impl_->robots; }
 const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->images; }
 const control::ControllerParams& Trial::controller_params() const { return impl_->params; }
 bool Trial::failed() const { return impl_->failed; }
+const std::vector<control::ChainSlot>& Trial::true_chain() const { return impl_->chain; }
+const std::string& Trial::formation() const { return impl_->formation; }
+int Trial::robot_index(int id) const { return impl_->index_of(id); }
 
 }  // namespace formsim::eval

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "control/controller.h"
@@ -28,13 +29,14 @@ struct TrialConfig {
 // Per-robot mutable state of the loop.
 struct RobotRuntime {
   int id = 0;
-  bool alive = true;
+  bool alive = true;  // false once removed by an event
   control::ControllerState controller;
   control::Command command;
   Pose2 odometry;
   sim::WheelOdometry last_wheels;
   std::vector<Blob> blobs;
   std::vector<double> laser_ranges_m;
+  std::vector<double> sonar_ranges_m;
 };
 
 class Trial {
@@ -58,6 +60,11 @@ class Trial {
   const std::vector<ImageRgba>& camera_images() const;
   const control::ControllerParams& controller_params() const;
   bool failed() const;
+  // The chain of friendships by ground truth (live robots, the conductor's formation): what the
+  // robots should converge to, used for scoring.
+  const std::vector<control::ChainSlot>& true_chain() const;
+  const std::string& formation() const;  // the conductor's current formation
+  int robot_index(int id) const;         // -1 if no such robot
 
  private:
   struct Impl;
@@ -67,7 +74,7 @@ class Trial {
 // Controller parameters derived from the world (and its robot model).
 control::ControllerParams controller_params_for(const model::World& world);
 
-// The formation named by world.formation.initial for n robots (custom first, then built-in).
-FormationDef formation_for(const model::World& world, int n);
+// The formation `name` for n robots (the world's custom formations first, then the built-ins).
+FormationDef formation_for(const model::World& world, const std::string& name, int n);
 
 }  // namespace formsim::eval

@@ -59,6 +59,16 @@ std::string summary_json(const TrialSummary& s) {
   j["success"] = s.success;
   j["failure_reason"] = s.failure_reason;
   j["control_ticks"] = s.control_ticks;
+  auto events = nlohmann::ordered_json::array();
+  for (const auto& e : s.events)
+    events.push_back({{"index", e.index},
+                      {"t_s", e.t_s},
+                      {"conductor_travel_m", e.conductor_travel_m},
+                      {"action", e.action}});
+  j["events"] = events;
+  j["contacts"] = {{"robot_robot", s.robot_robot_contacts},
+                   {"robot_obstacle", s.robot_obstacle_contacts}};
+  j["radio"] = {{"sent", s.radio_sent}, {"delivered", s.radio_delivered}, {"lost", s.radio_lost}};
   const double ticks = s.control_ticks > 0 ? s.control_ticks : 1;
   j["ms_per_tick"] = {{"physics", 1e3 * s.stage_times.physics_s / ticks},
                       {"render", 1e3 * s.stage_times.render_s / ticks},

@@ -32,6 +32,13 @@ struct StageTimes {
   double physics_s = 0, render_s = 0, vision_s = 0, control_s = 0, record_s = 0;
 };
 
+struct EventRecord {
+  int index;  // in the world file's events list
+  double t_s;
+  double conductor_travel_m;
+  std::string action;  // e.g. "switch_to wedge", "remove 4", "add 7", "conductor_speed 0.2"
+};
+
 struct TrialSummary {
   std::string world;
   std::uint64_t seed = 0;
@@ -46,6 +53,10 @@ struct TrialSummary {
   std::string failure_reason;  // empty on success
   int control_ticks = 0;
   StageTimes stage_times;
+  std::vector<EventRecord> events;
+  int robot_robot_contacts = 0;  // contact onsets reported by Bullet
+  int robot_obstacle_contacts = 0;
+  long radio_sent = 0, radio_delivered = 0, radio_lost = 0;
   std::string gl_renderer;
   std::string gl_platform;
 };

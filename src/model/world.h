@@ -99,10 +99,10 @@ struct ControllerSpec {
   // on each side and by aheadbuffer in front. Low aheadbuffer = robot-size; high = this factor
   // * robot-size * N (a larger formation looks further ahead).
   double aheadbuffer_high_factor = 0.6;
-  double lookahead_horizon_s = 1.0;  // the motion box covers this much of the commanded motion
+  double lookahead_horizon_s = 0.5;  // the motion box covers this much of the commanded motion
   double k_avoid = 1.2;              // rad/s of rspeed per unit of proximity in the box
   double out_of_place_long_s = 5.0;  // "out of place for long" after this many seconds
-  double sonar_stop_m = 0.25;        // last resort: no forward motion with a sonar echo closer
+  double sonar_stop_m = 0.15;        // last resort: no forward motion with a sonar echo closer
   double heading_return_gain = 0.5;  // conductor: rad/s per rad back to its stored heading
   bool dead_zone = false;            // hold still laterally near the correct spot (paper's remedy)
   double dead_zone_m = 0.05;         // radius of the dead zone around the spot

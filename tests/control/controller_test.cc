@@ -27,11 +27,15 @@ Observation friend_ahead(int friend_id, double laser_range_m, double blob_cx_px)
   return o;
 }
 
-TEST(Controller, ConductorDrivesStraight) {
+TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
   ControllerParams p;
-  ControllerState s;
-  s.slot.conductor = true;
-  const Command c = control_step(p, s, Observation{});
+  ControllerState s = initial_controller_state(p, 7, "line", 0.0);
+  Observation o;
+  o.t_s = 0.0;
+  EXPECT_DOUBLE_EQ(control_step(p, s, o).tspeed_m_s, 0.0);  // still listening for heartbeats
+  o.t_s = 1.0;
+  const Command c = control_step(p, s, o);
+  EXPECT_TRUE(s.know.slot.conductor);
   EXPECT_DOUBLE_EQ(c.tspeed_m_s, p.conductor_speed_m_s);
   EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
   EXPECT_DOUBLE_EQ(c.pan_target_rad, 0.0);
@@ -58,14 +62,14 @@ TEST(Controller, BlobLeftOfCentreIsPositiveBearing) {
 TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
   ControllerParams p;
   ControllerState s;
-  s.slot = {2, false, 1, 1, 0.0};
+  s.know.slot = {2, false, 1, 1, 0.0};
   const Command far = control_step(p, s, friend_ahead(1, 1.5, 80.0));
   EXPECT_GT(far.tspeed_m_s, 0.3);
   EXPECT_NEAR(far.rspeed_rad_s, 0.0, 1e-6);
   ASSERT_EQ(far.watch_ids.size(), 1u);
   EXPECT_EQ(far.watch_ids[0], 1);
   ControllerState s2;
-  s2.slot = s.slot;
+  s2.know.slot = s.know.slot;
   const Command close = control_step(p, s2, friend_ahead(1, 0.1, 80.0));
   EXPECT_LE(close.tspeed_m_s, 0.0);
 }
@@ -73,7 +77,7 @@ TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
 TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   ControllerParams p;
   ControllerState s;
-  s.slot = {2, false, 1, 1, deg_to_rad(45)};
+  s.know.slot = {2, false, 1, 1, deg_to_rad(45)};
   Observation o;
   o.camera_fresh = true;
   o.camera = {177.0, 80.0, 160};

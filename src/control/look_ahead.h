@@ -1,0 +1,35 @@
+#pragma once
+// The paper's look-ahead sub-behaviour: the bounding box of the motion that (tspeed, rspeed)
+// would produce over a short horizon, widened by the robot's size on the sides and by the
+// aheadbuffer in front; laser points inside it push tspeed and rspeed away, in proportion to
+// their proximity.
+#include <optional>
+
+#include "control/body_geometry.h"
+#include "control/observation.h"
+#include "core/math.h"
+
+namespace formsim::control {
+
+struct LookAheadParams {
+  double horizon_s = 0.5;
+  double k_avoid = 1.2;  // rad/s of rspeed at proximity 1
+  double side_margin_m = 0.05;
+};
+
+struct LookAheadResult {
+  double tspeed_m_s;
+  double rspeed_rad_s;
+  bool obstacle = false;  // something was in the box
+  double proximity =
+      0.0;  // of the nearest point in the box: 1 at the robot's front, 0 at the far end
+};
+
+// `ignore_center_B` (with ignore_radius_m): laser points there are not obstacles (the friend,
+// which the robot is tracking and must be allowed to approach).
+LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
+                           const Observation& obs, double tspeed_m_s, double rspeed_rad_s,
+                           double aheadbuffer_m, const std::optional<Vec2>& ignore_center_B,
+                           double ignore_radius_m);
+
+}  // namespace formsim::control

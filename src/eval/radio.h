@@ -1,0 +1,56 @@
+#pragma once
+// The runner's radio channel: broadcast heartbeats and conductor messages with loss, latency,
+// range and a seeded loss stream per receiver. Deliveries happen at control ticks in a fixed
+// order (send time, sender id, kind), so runs are deterministic.
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "control/observation.h"
+#include "core/math.h"
+#include "core/rng.h"
+#include "model/world.h"
+
+namespace formsim::eval {
+
+struct RadioStats {
+  long sent = 0;       // broadcasts
+  long delivered = 0;  // receptions
+  long lost = 0;       // receptions dropped by loss
+  long out_of_range = 0;
+};
+
+class RadioChannel {
+ public:
+  RadioChannel(const model::RadioSpec& spec, std::uint64_t seed);
+
+  // Queues a robot's outbox, sent at t_s from position p_W.
+  void send(int from_id, const Vec2& p_W, const control::Outbox& out, double t_s);
+
+  struct Receiver {
+    int id;
+    Vec2 p_W;
+  };
+  // Delivers every queued message due by t_s to each receiver (never to its sender). `inboxes`
+  // is keyed by receiver id; each inbox comes out sorted by sender id.
+  void deliver(double t_s, const std::vector<Receiver>& receivers,
+               std::map<int, control::Inbox>& inboxes);
+
+  const RadioStats& stats() const { return stats_; }
+
+ private:
+  struct Message {
+    double sent_s;
+    int from_id;
+    Vec2 from_W;
+    bool heartbeat;  // else a conductor message
+    std::string formation;
+  };
+  model::RadioSpec spec_;
+  std::uint64_t seed_;
+  std::vector<Message> queue_;  // in send order (runner sends robots in id order)
+  std::map<int, RngStream> loss_rng_;
+  RadioStats stats_;
+};
+
+}  // namespace formsim::eval
