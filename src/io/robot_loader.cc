@@ -37,8 +37,9 @@ bool derive_marker(model::RobotModel& m) {
 
 void read_robot(const yaml::Node& root, const std::filesystem::path& path, model::RobotModel& m,
                 Diagnostics& d) {
-  const MapView top(root, "",
-                    {"name", "visual_mesh", "chassis", "wheels", "caster", "limits", "sensors"}, d);
+  const MapView top(
+      root, "",
+      {"name", "visual_mesh", "chassis", "wheels", "caster", "limits", "sensors", "sonar"}, d);
   if (!top.valid()) return;
 
   if (top.require("name") && top.string("name", m.name) && m.name.empty())
@@ -70,6 +71,37 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
   const MapView sensors = top.map("sensors", {"camera_mount_m", "laser_mount_m"});
   sensors.vec3("camera_mount_m", m.camera_mount_B_m);
   sensors.vec3("laser_mount_m", m.laser_mount_B_m);
+
+  // Optional: absent means no sonar.
+  const MapView sonar = top.map("sonar", {"range_min_m", "range_max_m", "ring"});
+  if (sonar.valid()) {
+    const bool min_ok =
+        sonar.number("range_min_m", m.sonar_range_min_m, Range::gt(0)) || !sonar.has("range_min_m");
+    const bool max_ok =
+        sonar.number("range_max_m", m.sonar_range_max_m, Range::gt(0)) || !sonar.has("range_max_m");
+    if (min_ok && max_ok && !(m.sonar_range_max_m > m.sonar_range_min_m)) {
+      d.error(sonar.loc_of(sonar.has("range_max_m") ? "range_max_m" : "range_min_m"),
+              "'sonar.range_max_m' (" + yaml::format_number(m.sonar_range_max_m) +
+                  ") must be greater than 'sonar.range_min_m' (" +
+                  yaml::format_number(m.sonar_range_min_m) + ")");
+    }
+    if (sonar.require("ring")) {
+      if (const yaml::Node* ring = sonar.list("ring")) {
+        for (std::size_t i = 0; i < ring->items.size(); ++i) {
+          const MapView t(ring->items[i], yaml::join_path("sonar.ring", std::to_string(i)),
+                          {"position_m", "yaw_deg"}, d);
+          if (!t.valid()) continue;
+          model::RobotModel::Sonar s{Vec3::Zero(), 0.0};
+          const bool pos_ok = t.require("position_m") && t.vec3("position_m", s.position_B_m);
+          const bool yaw_ok = t.require("yaw_deg") && t.degrees("yaw_deg", s.yaw_rad);
+          if (pos_ok && yaw_ok) {
+            s.yaw_rad = wrap_angle_rad(s.yaw_rad);
+            m.sonars.push_back(s);
+          }
+        }
+      }
+    }
+  }
 
   std::string mesh_file;
   if (top.require("visual_mesh") && top.string("visual_mesh", mesh_file)) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <system_error>
 
@@ -45,6 +46,10 @@ void read_pose(const MapView& parent, Pose2& out) {
 struct WorldReader {
   std::filesystem::path dir;
   Diagnostics& d;
+  // Filled while reading, used by later sections (events).
+  std::map<int, SourceLocation> robot_ids;   // id -> where it was given
+  bool robots_ok = false;                    // the robots section had no error
+  std::vector<std::string> formation_names;  // built-ins and valid custom names
 
   std::filesystem::path resolve(const std::string& rel) const {
     return (dir / rel).lexically_normal();
@@ -146,23 +151,40 @@ struct WorldReader {
     if (auto m = load_robot_model(resolved, d)) out = std::move(*m);
   }
 
+  // Records `id` as given at `at`; a repeat is reported there ("duplicate robot id 2 (first at
+  // 4:12)") and returns false.
+  bool claim_id(std::map<int, SourceLocation>& ids, int id, const SourceLocation& at) {
+    const auto [it, inserted] = ids.emplace(id, at);
+    if (!inserted) {
+      std::string msg = "duplicate robot id " + std::to_string(id);
+      if (it->second.line > 0)
+        msg += " (first at " + yaml::location_text(it->second, at.file) + ")";
+      d.error(at, msg);
+    }
+    return inserted;
+  }
+
+  // One robot with its own start: {id, pose, heading_random_deg} (robots.list, events' add).
+  // Returns whether a valid id was read.
+  bool robot_start(const MapView& e, model::RobotStart& s) {
+    const bool have_id = e.require("id") && e.integer("id", s.id, Range::gt(0));
+    e.require("pose");
+    read_pose(e, s.pose_W);
+    double half_deg = 0.0;
+    if (e.number("heading_random_deg", half_deg, Range::closed(0, 180)) && half_deg > 0)
+      s.yaw_random_half_range_rad = deg_to_rad(half_deg);
+    return have_id;
+  }
+
   void robots(const MapView& top, std::vector<model::RobotStart>& out) {
     if (!top.require("robots")) return;
     const MapView r = top.map("robots", {"ids", "start", "list"});
     if (!r.valid()) return;
     const bool has_ids = r.has("ids"), has_start = r.has("start"), has_list = r.has("list");
-    // id -> where it was first given
-    std::map<int, SourceLocation> seen;
     bool ok = true;
     auto add_id = [&](int id, const SourceLocation& at) {
-      const auto [it, inserted] = seen.emplace(id, at);
-      if (!inserted) {
-        std::string msg = "duplicate robot id " + std::to_string(id);
-        if (it->second.line > 0)
-          msg += " (first at " + yaml::location_text(it->second, at.file) + ")";
-        d.error(at, msg);
-        ok = false;
-      }
+      const bool inserted = claim_id(robot_ids, id, at);
+      ok = ok && inserted;
       return inserted;
     };
 
@@ -181,12 +203,7 @@ struct WorldReader {
           continue;
         }
         model::RobotStart s;
-        const bool have_id = e.require("id") && e.integer("id", s.id, Range::gt(0));
-        e.require("pose");
-        read_pose(e, s.pose_W);
-        double half_deg = 0.0;
-        if (e.number("heading_random_deg", half_deg, Range::closed(0, 180)) && half_deg > 0)
-          s.yaw_random_half_range_rad = deg_to_rad(half_deg);
+        const bool have_id = robot_start(e, s);
         if (!have_id || !add_id(s.id, e.loc_of("id"))) {
           ok = false;
           continue;
@@ -259,6 +276,7 @@ struct WorldReader {
     if (const Node* list = f.list("custom")) {
       std::map<std::string, SourceLocation> seen;
       for (std::size_t i = 0; i < list->items.size(); ++i) {
+        const std::size_t errors_before = d.items().size();
         const MapView c(list->items[i], idx_path("formation.custom", i),
                         {"name", "centred", "left_camangles_deg", "right_camangles_deg"}, d);
         if (!c.valid()) continue;
@@ -305,9 +323,15 @@ struct WorldReader {
         if (!given("right_camangles_deg") && !not_a_list("right_camangles_deg"))
           d.error(c.loc_of("right_camangles_deg"),
                   yaml::quote(right_path) + " must list at least one camangle");
+        // The shared rule (the chain must fold forward), once the entry is otherwise sound.
+        if (d.items().size() == errors_before) {
+          if (const auto problem = formation_def_problem(def))
+            d.error(c.loc(), "custom formation '" + def.name + "': " + *problem);
+        }
         out.custom.push_back(std::move(def));
       }
     }
+    formation_names = names;
     if (f.string("initial", out.initial) &&
         std::find(names.begin(), names.end(), out.initial) == names.end()) {
       d.error(f.loc_of("initial"),
@@ -316,12 +340,151 @@ struct WorldReader {
     }
   }
 
+  // remove: an id, `conductor`, `peripheral:K`, or a list of those. `known` holds the ids that
+  // may be named (the world's robots and those added by earlier events).
+  void remove_targets(const Node& n, const std::string& path,
+                      const std::map<int, SourceLocation>& known,
+                      std::vector<model::RemoveTarget>& out) {
+    auto one = [&](const Node& item, const std::string& item_path) {
+      const std::string expected = "expected a robot id, 'conductor' or 'peripheral:K' for " +
+                                   yaml::quote(item_path) + ", got " + yaml::describe(item);
+      if (!item.is_scalar()) {
+        d.error(item.loc, expected);
+        return;
+      }
+      model::RemoveTarget t;
+      constexpr std::string_view kPeripheral = "peripheral:";
+      const std::string& text = item.text;
+      if (text == "conductor") {
+        t.kind = model::RemoveTarget::Kind::conductor;
+      } else if (text.rfind(kPeripheral, 0) == 0) {
+        t.kind = model::RemoveTarget::Kind::peripheral;
+        const std::optional<long long> k =
+            yaml::parse_integer(std::string_view(text).substr(kPeripheral.size()));
+        if (!k) {
+          d.error(item.loc, "expected an integer K in 'peripheral:K' for " +
+                                yaml::quote(item_path) + ", got " + yaml::quote(text));
+          return;
+        }
+        if (*k < 1) {
+          d.error(item.loc, "K in 'peripheral:K' for " + yaml::quote(item_path) +
+                                " must be >= 1, got " + yaml::quote(text));
+          return;
+        }
+        if (robots_ok && static_cast<unsigned long long>(*k) >= known.size()) {
+          d.error(item.loc, yaml::quote(text) + " for " + yaml::quote(item_path) +
+                                " would leave no robot: at most " + std::to_string(known.size()) +
+                                " exist (the world's and those added by earlier events)");
+          return;
+        }
+        t.value = static_cast<int>(*k);
+      } else if (const std::optional<long long> id = yaml::parse_integer(text)) {
+        if (*id <= 0 || *id > std::numeric_limits<int>::max()) {
+          d.error(item.loc, yaml::quote(item_path) + " must be a robot id > 0, got " + text);
+          return;
+        }
+        t.kind = model::RemoveTarget::Kind::id;
+        t.value = static_cast<int>(*id);
+        if (robots_ok && !known.count(t.value)) {
+          std::string ids;
+          for (const auto& entry : known)
+            ids += (ids.empty() ? "" : ", ") + std::to_string(entry.first);
+          d.error(item.loc, yaml::quote(item_path) + " names robot " + text +
+                                ", which is neither a robot of the world nor added by an "
+                                "earlier event (known ids: " +
+                                ids + ")");
+          return;
+        }
+      } else {
+        d.error(item.loc, expected);
+        return;
+      }
+      for (const auto& prev : out) {
+        if (prev.kind == t.kind && prev.value == t.value) {
+          d.error(item.loc, yaml::quote(item_path) + " repeats " + yaml::quote(item.text));
+          return;
+        }
+      }
+      out.push_back(t);
+    };
+    if (n.is_sequence()) {
+      if (n.items.empty()) d.error(n.loc, yaml::quote(path) + " must name at least one robot");
+      for (std::size_t i = 0; i < n.items.size(); ++i) one(n.items[i], idx_path(path, i));
+    } else {
+      one(n, path);
+    }
+  }
+
+  void events(const MapView& top, std::vector<model::WorldEvent>& out) {
+    const Node* list = top.list("events");
+    if (!list) return;
+    static constexpr std::string_view kTriggers[] = {"at_conductor_travel_m", "at_time_s"};
+    static constexpr std::string_view kActions[] = {"switch_to", "remove", "add",
+                                                    "conductor_speed_m_s"};
+    std::map<int, SourceLocation> known = robot_ids;  // grows with each add
+    for (std::size_t i = 0; i < list->items.size(); ++i) {
+      const std::string path = idx_path("events", i);
+      const MapView e(list->items[i], path,
+                      {"at_conductor_travel_m", "at_time_s", "switch_to", "remove", "add",
+                       "conductor_speed_m_s"},
+                      d);
+      if (!e.valid()) continue;
+      const std::string name = "event " + std::to_string(i);
+      auto count = [&](const auto& keys, std::string& present) {
+        int k = 0;
+        for (std::string_view key : keys) {
+          if (!e.has(key)) continue;
+          present += (k++ ? ", " : "") + std::string(key);
+        }
+        return k;
+      };
+      std::string triggers, actions;
+      const int n_triggers = count(kTriggers, triggers);
+      const int n_actions = count(kActions, actions);
+      if (n_triggers == 0)
+        d.error(e.loc(), name + " has no trigger (expected at_conductor_travel_m or at_time_s)");
+      else if (n_triggers > 1)
+        d.error(e.loc(), name + " has " + std::to_string(n_triggers) + " triggers (" + triggers +
+                             "); an event has exactly one");
+      if (n_actions == 0)
+        d.error(e.loc(), name +
+                             " has no action (expected one of: switch_to, remove, add, "
+                             "conductor_speed_m_s)");
+      else if (n_actions > 1)
+        d.error(e.loc(), name + " has " + std::to_string(n_actions) + " actions (" + actions +
+                             "); an event has exactly one");
+
+      model::WorldEvent ev;
+      double v = 0.0;
+      if (e.number("at_conductor_travel_m", v, Range::ge(0))) ev.at_conductor_travel_m = v;
+      if (e.number("at_time_s", v, Range::ge(0))) ev.at_time_s = v;
+      std::string f;
+      if (e.string("switch_to", f)) {
+        if (std::find(formation_names.begin(), formation_names.end(), f) == formation_names.end())
+          d.error(e.loc_of("switch_to"), "unknown formation '" + f + "' for " +
+                                             yaml::quote(e.path_of("switch_to")) +
+                                             " (expected one of: " + join(formation_names) + ")");
+        else
+          ev.switch_to = f;
+      }
+      if (const Node* r = e.get("remove"))
+        remove_targets(*r, e.path_of("remove"), known, ev.remove);
+      if (e.has("add")) {
+        const MapView a = e.map("add", {"id", "pose", "heading_random_deg"});
+        model::RobotStart s;
+        if (a.valid() && robot_start(a, s) && claim_id(known, s.id, a.loc_of("id"))) ev.add = s;
+      }
+      if (e.number("conductor_speed_m_s", v, Range::ge(0))) ev.conductor_speed_m_s = v;
+      out.push_back(std::move(ev));
+    }
+  }
+
   void read(const Node& root, model::World& w) {
-    const MapView top(
-        root, "",
-        {"name", "physics", "duration", "floor", "lights", "obstacles", "robot_model", "robots",
-         "camera", "laser", "controller", "formation", "evaluation", "perception"},
-        d);
+    const MapView top(root, "",
+                      {"name", "physics", "duration", "floor", "lights", "obstacles", "robot_model",
+                       "robots", "camera", "laser", "controller", "radio", "formation",
+                       "evaluation", "events", "removal", "perception"},
+                      d);
     if (!top.valid()) return;
 
     if (top.require("name") && top.string("name", w.name) && w.name.empty())
@@ -344,7 +507,9 @@ struct WorldReader {
     lights(top, w.lights);
     obstacles(top, w.obstacles);
     robot_model(top, w.robot);
+    const std::size_t errors_before_robots = d.items().size();
     robots(top, w.robots);
+    robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
 
     const MapView cam = top.map("camera", {"width", "height", "hfov_deg", "rate_hz", "pan_max_deg",
                                            "pan_speed_max_deg_s", "near_m", "far_m"});
@@ -374,7 +539,9 @@ struct WorldReader {
     const MapView ctl =
         top.map("controller",
                 {"rate_hz", "conductor_speed_m_s", "follower_speed_max_m_s", "rspeed_max_deg_s",
-                 "k_bearing", "k_distance", "k_pan", "pan_near_factor", "search_pan_speed_deg_s"});
+                 "k_bearing", "k_distance", "k_pan", "pan_near_factor", "search_pan_speed_deg_s",
+                 "aheadbuffer_high_factor", "lookahead_horizon_s", "k_avoid", "out_of_place_long_s",
+                 "sonar_stop_m", "heading_return_gain", "dead_zone", "dead_zone_m"});
     auto& c = w.controller;
     const bool ctl_rate_ok = ctl.number("rate_hz", c.rate_hz, Range::gt(0)) || !ctl.has("rate_hz");
     ctl.number("conductor_speed_m_s", c.conductor_speed_m_s, Range::ge(0));
@@ -385,8 +552,41 @@ struct WorldReader {
     ctl.number("k_pan", c.k_pan, Range::ge(0));
     ctl.number("pan_near_factor", c.pan_near_factor, Range::ge(1));
     ctl.degrees("search_pan_speed_deg_s", c.search_pan_speed_rad_s, Range::gt(0));
+    ctl.number("aheadbuffer_high_factor", c.aheadbuffer_high_factor, Range::ge(0));
+    ctl.number("lookahead_horizon_s", c.lookahead_horizon_s, Range::gt(0));
+    ctl.number("k_avoid", c.k_avoid, Range::ge(0));
+    ctl.number("out_of_place_long_s", c.out_of_place_long_s, Range::gt(0));
+    ctl.number("sonar_stop_m", c.sonar_stop_m, Range::ge(0));
+    ctl.number("heading_return_gain", c.heading_return_gain, Range::ge(0));
+    ctl.boolean("dead_zone", c.dead_zone);
+    ctl.number("dead_zone_m", c.dead_zone_m, Range::ge(0));
+
+    const MapView radio = top.map(
+        "radio", {"heartbeat_hz", "conductor_msg_hz", "loss", "latency_s", "range_m", "timeout_s"});
+    auto& ra = w.radio;
+    const bool hb_ok =
+        radio.number("heartbeat_hz", ra.heartbeat_hz, Range::gt(0)) || !radio.has("heartbeat_hz");
+    const bool cm_ok = radio.number("conductor_msg_hz", ra.conductor_msg_hz, Range::gt(0)) ||
+                       !radio.has("conductor_msg_hz");
+    radio.number("loss", ra.loss, Range::closed(0, 1));
+    radio.number("latency_s", ra.latency_s, Range::ge(0));
+    radio.number("range_m", ra.range_m, Range::ge(0));
+    const bool timeout_ok =
+        radio.number("timeout_s", ra.timeout_s, Range::gt(0)) || !radio.has("timeout_s");
 
     formation(top, w.formation);
+    events(top, w.events);
+
+    std::string removal;
+    if (top.string("removal", removal)) {
+      if (removal == "remove")
+        w.removal = model::RemovalMode::remove;
+      else if (removal == "inert")
+        w.removal = model::RemovalMode::inert;
+      else
+        d.error(top.loc_of("removal"),
+                "unknown removal mode '" + removal + "' (expected one of: remove, inert)");
+    }
 
     const MapView ev = top.map("evaluation", {"eps_d1_frac", "eps_d2_frac", "eps_a_deg"});
     ev.number("eps_d1_frac", w.evaluation.eps_d1_frac, Range::open(0, 1));
@@ -425,6 +625,23 @@ struct WorldReader {
     };
     same_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
     same_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
+    // Radio messages leave on control ticks: at most one per tick.
+    auto at_most_rate = [&](std::string_view key, bool ok, double hz) {
+      if (!ok || !ctl_rate_ok || hz <= c.rate_hz) return;
+      d.error(radio.has(key) ? radio.loc_of(key) : ctl_rate_at,
+              yaml::quote(radio.path_of(key)) + " (" + yaml::format_number(hz) +
+                  ") must be <= 'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
+                  "): messages are sent on control ticks");
+    };
+    at_most_rate("heartbeat_hz", hb_ok, ra.heartbeat_hz);
+    at_most_rate("conductor_msg_hz", cm_ok, ra.conductor_msg_hz);
+    if (hb_ok && timeout_ok && !(ra.timeout_s > 1.0 / ra.heartbeat_hz)) {
+      d.error(loc_in(radio, radio.has("timeout_s") ? "timeout_s" : "heartbeat_hz", top.loc()),
+              "'radio.timeout_s' (" + yaml::format_number(ra.timeout_s) +
+                  ") must be greater than the heartbeat period (1 / 'radio.heartbeat_hz' = " +
+                  yaml::format_number(1.0 / ra.heartbeat_hz) +
+                  " s), else every robot times out between heartbeats");
+    }
   }
 };
 
@@ -444,7 +661,7 @@ std::optional<model::World> load_world(const std::filesystem::path& path,
     if (root->is_map()) {
       for (const auto& o : overrides) yaml::apply_override(*root, o, local);
     }
-    WorldReader reader{path.parent_path(), local};
+    WorldReader reader{path.parent_path(), local, {}, false, {}};
     reader.read(*root, w);
   } else {
     // Still report malformed overrides.

@@ -118,15 +118,6 @@ std::optional<double> parse_double(std::string_view s) {
   return v;
 }
 
-std::optional<long long> parse_integer(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return std::nullopt;
-  long long v = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
 // Reports the bound that v breaks ("'camera.width' must be >= 16, got 4").
 bool check_range(const Node& n, const std::string& path, double v, const Range& r,
                  Diagnostics& diags) {
@@ -303,6 +294,15 @@ std::string Range::describe() const {
   if (lo) return std::string(lo_inclusive ? ">= " : "> ") + format_number(*lo);
   if (hi) return std::string(hi_inclusive ? "<= " : "< ") + format_number(*hi);
   return "any number";
+}
+
+std::optional<long long> parse_integer(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return std::nullopt;
+  long long v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+  return v;
 }
 
 std::string format_number(double v) {

@@ -77,6 +77,9 @@ struct Range {
   std::string describe() const;
 };
 
+// The whole of `s` as a decimal integer (an optional leading '+'), else nullopt.
+std::optional<long long> parse_integer(std::string_view s);
+
 // Shortest decimal text that reads back as v ("0.1", "240", "1e-06").
 std::string format_number(double v);
 

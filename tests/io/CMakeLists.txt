@@ -3,6 +3,7 @@ formsim_add_test(io_test
     atomic_file_test.cc
     mesh_loader_test.cc
     overrides_test.cc
+    paper_worlds_test.cc
     robot_model_test.cc
     video_writer_test.cc
     world_loader_test.cc

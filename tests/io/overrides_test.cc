@@ -80,7 +80,7 @@ TEST(Overrides, UnknownKey) {
   EXPECT_EQ(load_errors({"cmaera.width=3"}),
             "--set cmaera.width=3: error: unknown key 'cmaera' at top level (expected one of: "
             "name, physics, duration, floor, lights, obstacles, robot_model, robots, camera, "
-            "laser, controller, formation, evaluation, perception)\n");
+            "laser, controller, radio, formation, evaluation, events, removal, perception)\n");
 }
 
 TEST(Overrides, NotAScalarOfTheSchema) {
@@ -117,6 +117,65 @@ TEST(Overrides, ErrorsOfSeveralOverridesComeFirstInTheirOrder) {
             "--set camera.width=3: error: 'camera.width' must be >= 16, got 3\n"
             "--set bogus: error: malformed override (expected dotted.key=value)\n"
             "--set camera.height=5000: error: 'camera.height' must be <= 4096, got 5000\n");
+}
+
+std::string data(const std::string& rel) {
+  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/" + rel;
+}
+
+TEST(Overrides, EventFieldByIndex) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/events.yaml"),
+                            {"events.0.at_conductor_travel_m=8", "events.7.remove.3=peripheral:3",
+                             "events.5.add.pose.yaw_deg=-90"},
+                            diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  EXPECT_EQ(w->events[0].at_conductor_travel_m, 8.0);
+  EXPECT_EQ(w->events[0].switch_to, "wedge");
+  ASSERT_EQ(w->events[7].remove.size(), 4u);
+  EXPECT_EQ(w->events[7].remove[3].kind, model::RemoveTarget::Kind::peripheral);
+  EXPECT_EQ(w->events[7].remove[3].value, 3);
+  EXPECT_NEAR(w->events[5].add->pose_W.yaw_rad, -kPi / 2, 1e-12);
+}
+
+TEST(Overrides, EventsCreatedFromTheCommandLine) {
+  // An index equal to the length appends: a new event on a file without events.
+  const auto w = load_ok({"events.0.at_time_s=3", "events.0.switch_to=line",
+                          "events.1.at_conductor_travel_m=2", "events.1.remove=[1, peripheral:1]",
+                          "removal=remove"});
+  ASSERT_EQ(w.events.size(), 2u);
+  EXPECT_EQ(w.events[0].at_time_s, 3.0);
+  EXPECT_EQ(w.events[0].switch_to, "line");
+  ASSERT_EQ(w.events[1].remove.size(), 2u);
+  EXPECT_EQ(w.events[1].remove[0].value, 1);
+  EXPECT_EQ(w.events[1].remove[1].kind, model::RemoveTarget::Kind::peripheral);
+  EXPECT_EQ(w.removal, model::RemovalMode::remove);
+}
+
+TEST(Overrides, EventErrorsNameTheOverride) {
+  EXPECT_EQ(load_errors({"events.0.at_conductor_travel_m=8"}),
+            "--set events.0.at_conductor_travel_m=8: error: event 0 has no action (expected one "
+            "of: switch_to, remove, add, conductor_speed_m_s)\n");
+  EXPECT_EQ(load_errors({"events.0.at_time_s=1", "events.0.remove=7"}),
+            "--set events.0.remove=7: error: 'events.0.remove' names robot 7, which is neither a "
+            "robot of the world nor added by an earlier event (known ids: 1, 2, 3, 4)\n");
+  EXPECT_EQ(load_errors({"removal=vanish"}),
+            "--set removal=vanish: error: unknown removal mode 'vanish' (expected one of: "
+            "remove, inert)\n");
+}
+
+TEST(Overrides, RadioCrossChecksWithDefaults) {
+  // The default timeout (1 s) is not longer than one heartbeat period at 0.5 Hz: reported at
+  // the heartbeat, since timeout_s is not given.
+  EXPECT_EQ(load_errors({"radio.heartbeat_hz=0.5"}),
+            "--set radio.heartbeat_hz=0.5: error: 'radio.timeout_s' (1) must be greater than the "
+            "heartbeat period (1 / 'radio.heartbeat_hz' = 2 s), else every robot times out "
+            "between heartbeats\n");
+  EXPECT_EQ(load_ok({"radio.heartbeat_hz=0.5", "radio.timeout_s=2.5"}).radio.timeout_s, 2.5);
+  // A slower control rate than the default heartbeat: at controller.rate_hz.
+  EXPECT_EQ(load_errors({"controller.rate_hz=4", "camera.rate_hz=4", "laser.rate_hz=4"}),
+            "--set controller.rate_hz=4: error: 'radio.heartbeat_hz' (5) must be <= "
+            "'controller.rate_hz' (4): messages are sent on control ticks\n");
 }
 
 TEST(Overrides, FixAnErrorInTheFile) {

@@ -40,6 +40,65 @@ TEST(RobotModel, FieldsLandInTheModel) {
   EXPECT_EQ(m->visual.triangle_count(), 38u);
 }
 
+TEST(RobotModel, SonarRing) {
+  Diagnostics diags;
+  const auto m = load_robot_model(data("robot/test_robot.yaml"), diags);
+  ASSERT_TRUE(m.has_value()) << diags.format_all();
+  EXPECT_EQ(m->sonar_range_min_m, 0.2);
+  EXPECT_EQ(m->sonar_range_max_m, 4.0);
+  ASSERT_EQ(m->sonars.size(), 3u);
+  EXPECT_EQ(m->sonars[0].position_B_m, Vec3(0.15, 0.10, 0.2));
+  EXPECT_NEAR(m->sonars[0].yaw_rad, kPi / 4, 1e-12);
+  EXPECT_EQ(m->sonars[1].position_B_m, Vec3(0.15, -0.10, 0.2));
+  EXPECT_NEAR(m->sonars[1].yaw_rad, -kPi / 4, 1e-12);
+  EXPECT_EQ(m->sonars[2].position_B_m, Vec3(-0.15, 0.0, 0.2));
+  EXPECT_NEAR(m->sonars[2].yaw_rad, -kPi / 2, 1e-12);  // 270 deg, wrapped
+}
+
+TEST(RobotModel, NoSonarSectionMeansNoSonar) {
+  Diagnostics diags;
+  const auto m = load_robot_model(data("robot/no_sonar.yaml"), diags);
+  ASSERT_TRUE(m.has_value()) << diags.format_all();
+  const model::RobotModel def;
+  EXPECT_TRUE(m->sonars.empty());
+  EXPECT_EQ(m->sonar_range_min_m, def.sonar_range_min_m);
+  EXPECT_EQ(m->sonar_range_max_m, def.sonar_range_max_m);
+  EXPECT_EQ(m->chassis_size_m, def.chassis_size_m);
+}
+
+std::string robot_errors(const std::string& rel) {
+  Diagnostics diags;
+  const auto m = load_robot_model(data(rel), diags);
+  EXPECT_FALSE(m.has_value()) << rel;
+  return diags.format_all();
+}
+
+TEST(RobotModel, SonarErrors) {
+  const std::string f = data("robot/bad_sonar.yaml");
+  EXPECT_EQ(robot_errors("robot/bad_sonar.yaml"),
+            f +
+                ":5:16: error: 'sonar.range_max_m' (0.4) must be greater than "
+                "'sonar.range_min_m' (0.5)\n" +
+                f +
+                ":7:20: error: expected a list of 3 numbers for 'sonar.ring.0.position_m', got 2 "
+                "elements\n" +
+                f + ":8:7: error: missing required key 'yaw_deg' in 'sonar.ring.1'\n" + f +
+                ":9:46: error: expected a number for 'sonar.ring.2.yaw_deg', got 'left'\n" + f +
+                ":9:52: error: unknown key 'pitch_deg' in 'sonar.ring.2' (expected one of: "
+                "position_m, yaw_deg)\n" +
+                f + ":10:7: error: expected a map for 'sonar.ring.3', got '12'\n");
+  const std::string f2 = data("robot/bad_sonar2.yaml");
+  EXPECT_EQ(robot_errors("robot/bad_sonar2.yaml"),
+            f2 + ":4:16: error: 'sonar.range_min_m' must be > 0, got 0\n" + f2 +
+                ":5:9: error: expected a list for 'sonar.ring', got a map\n");
+  // range_max_m below the default range_min_m; ring is required in a sonar section.
+  const std::string f3 = data("robot/bad_sonar3.yaml");
+  EXPECT_EQ(robot_errors("robot/bad_sonar3.yaml"),
+            f3 + ":3:8: error: missing required key 'ring' in 'sonar'\n" + f3 +
+                ":3:22: error: 'sonar.range_max_m' (0.1) must be greater than 'sonar.range_min_m' "
+                "(0.15)\n");
+}
+
 TEST(RobotModel, MarkerGeometryComesFromTheMesh) {
   Diagnostics diags;
   const auto m = load_robot_model(data("robot/test_robot.yaml"), diags);
@@ -86,6 +145,15 @@ TEST(RobotModel, Pioneer2dx) {
   EXPECT_GT(m->visual.triangle_count(), 0u);
   EXPECT_GT(m->marker_radius_m, 0.0);
   EXPECT_GT(m->marker_height_m, 0.0);
+  // The front ring of 8 at -90, -50, -30, -10, 10, 30, 50, 90 deg, 0.15-5 m.
+  EXPECT_EQ(m->sonar_range_min_m, 0.15);
+  EXPECT_EQ(m->sonar_range_max_m, 5.0);
+  ASSERT_EQ(m->sonars.size(), 8u);
+  const double yaws_deg[] = {90, 50, 30, 10, -10, -30, -50, -90};
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_NEAR(m->sonars[i].yaw_rad, deg_to_rad(yaws_deg[i]), 1e-12) << i;
+    EXPECT_GT(m->sonars[i].position_B_m.x(), 0.0) << i;  // on the front half
+  }
   bool has_ptz = false;
   for (const auto& p : m->visual.parts) has_ptz |= p.role == model::PartRole::ptz;
   EXPECT_TRUE(has_ptz);

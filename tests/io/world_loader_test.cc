@@ -130,6 +130,32 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_EQ(w->evaluation.eps_d2_frac, 0.15);
   EXPECT_NEAR(w->evaluation.eps_a_rad, deg_to_rad(5.0), kTol);
   EXPECT_EQ(w->perception, model::Perception::vision);
+
+  // Look-ahead, sonar and dead-zone parameters of the controller.
+  EXPECT_EQ(c.aheadbuffer_high_factor, 0.8);
+  EXPECT_EQ(c.lookahead_horizon_s, 1.5);
+  EXPECT_EQ(c.k_avoid, 0.9);
+  EXPECT_EQ(c.out_of_place_long_s, 4.0);
+  EXPECT_EQ(c.sonar_stop_m, 0.3);
+  EXPECT_EQ(c.heading_return_gain, 0.7);
+  EXPECT_TRUE(c.dead_zone);
+  EXPECT_EQ(c.dead_zone_m, 0.08);
+
+  EXPECT_EQ(w->radio.heartbeat_hz, 4.0);
+  EXPECT_EQ(w->radio.conductor_msg_hz, 1.0);
+  EXPECT_EQ(w->radio.loss, 0.1);
+  EXPECT_EQ(w->radio.latency_s, 0.05);
+  EXPECT_EQ(w->radio.range_m, 6.0);
+  EXPECT_EQ(w->radio.timeout_s, 1.5);
+
+  ASSERT_EQ(w->events.size(), 2u);
+  EXPECT_EQ(w->events[0].at_conductor_travel_m, 3.0);
+  EXPECT_EQ(w->events[0].switch_to, "arrow");
+  EXPECT_EQ(w->events[1].at_time_s, 20.0);
+  ASSERT_EQ(w->events[1].remove.size(), 1u);
+  EXPECT_EQ(w->events[1].remove[0].kind, model::RemoveTarget::Kind::id);
+  EXPECT_EQ(w->events[1].remove[0].value, 2);
+  EXPECT_EQ(w->removal, model::RemovalMode::remove);
 }
 
 TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
@@ -143,6 +169,23 @@ TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
   EXPECT_EQ(w->controller.k_bearing, def.controller.k_bearing);
   EXPECT_EQ(w->formation.initial, def.formation.initial);
   EXPECT_EQ(w->evaluation.eps_a_rad, def.evaluation.eps_a_rad);
+  const model::ControllerSpec& c = w->controller;
+  EXPECT_EQ(c.aheadbuffer_high_factor, def.controller.aheadbuffer_high_factor);
+  EXPECT_EQ(c.lookahead_horizon_s, def.controller.lookahead_horizon_s);
+  EXPECT_EQ(c.k_avoid, def.controller.k_avoid);
+  EXPECT_EQ(c.out_of_place_long_s, def.controller.out_of_place_long_s);
+  EXPECT_EQ(c.sonar_stop_m, def.controller.sonar_stop_m);
+  EXPECT_EQ(c.heading_return_gain, def.controller.heading_return_gain);
+  EXPECT_EQ(c.dead_zone, def.controller.dead_zone);
+  EXPECT_EQ(c.dead_zone_m, def.controller.dead_zone_m);
+  EXPECT_EQ(w->radio.heartbeat_hz, def.radio.heartbeat_hz);
+  EXPECT_EQ(w->radio.conductor_msg_hz, def.radio.conductor_msg_hz);
+  EXPECT_EQ(w->radio.loss, def.radio.loss);
+  EXPECT_EQ(w->radio.latency_s, def.radio.latency_s);
+  EXPECT_EQ(w->radio.range_m, def.radio.range_m);
+  EXPECT_EQ(w->radio.timeout_s, def.radio.timeout_s);
+  EXPECT_TRUE(w->events.empty());
+  EXPECT_EQ(w->removal, def.removal);
   EXPECT_TRUE(w->obstacles.empty());
   ASSERT_EQ(w->lights.directional.size(), 1u);  // absent -> one default light
   EXPECT_EQ(w->lights.directional[0].direction_W, model::DirectionalLight{}.direction_W);
@@ -188,6 +231,65 @@ TEST(WorldLoader, RobotListIsSortedById) {
   EXPECT_EQ(w->robots[1].id, 5);
   EXPECT_NEAR(w->robots[1].pose_W.yaw_rad, kPi, kTol);
   EXPECT_FALSE(w->robots[1].yaw_random_half_range_rad.has_value());
+}
+
+TEST(WorldLoader, EventsEveryTriggerAndAction) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/events.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  using Kind = model::RemoveTarget::Kind;
+  const auto& ev = w->events;
+  ASSERT_EQ(ev.size(), 10u);
+  // Exactly one trigger and one action each.
+  for (const auto& e : ev) {
+    EXPECT_EQ(int(e.at_conductor_travel_m.has_value()) + int(e.at_time_s.has_value()), 1);
+    EXPECT_EQ(int(e.switch_to.has_value()) + int(!e.remove.empty()) + int(e.add.has_value()) +
+                  int(e.conductor_speed_m_s.has_value()),
+              1);
+  }
+  EXPECT_EQ(ev[0].at_conductor_travel_m, 2.5);
+  EXPECT_EQ(ev[0].switch_to, "wedge");
+  EXPECT_EQ(ev[1].at_time_s, 10.0);
+  EXPECT_EQ(ev[1].switch_to, "hook");  // a custom formation
+
+  ASSERT_EQ(ev[2].remove.size(), 1u);
+  EXPECT_EQ(ev[2].remove[0].kind, Kind::id);
+  EXPECT_EQ(ev[2].remove[0].value, 3);
+  ASSERT_EQ(ev[3].remove.size(), 1u);
+  EXPECT_EQ(ev[3].remove[0].kind, Kind::conductor);
+  ASSERT_EQ(ev[4].remove.size(), 1u);
+  EXPECT_EQ(ev[4].remove[0].kind, Kind::peripheral);
+  EXPECT_EQ(ev[4].remove[0].value, 2);
+
+  ASSERT_TRUE(ev[5].add.has_value());
+  EXPECT_EQ(ev[5].at_time_s, 12.5);
+  EXPECT_EQ(ev[5].add->id, 9);
+  EXPECT_EQ(ev[5].add->pose_W.x_m, -3.0);
+  EXPECT_EQ(ev[5].add->pose_W.y_m, 1.5);
+  EXPECT_NEAR(ev[5].add->pose_W.yaw_rad, kPi / 2, kTol);
+  ASSERT_TRUE(ev[5].add->yaw_random_half_range_rad.has_value());
+  EXPECT_NEAR(*ev[5].add->yaw_random_half_range_rad, kPi / 6, kTol);
+  ASSERT_TRUE(ev[6].add.has_value());
+  EXPECT_EQ(ev[6].add->id, 7);
+  EXPECT_EQ(ev[6].add->pose_W.x_m, -4.0);
+  EXPECT_EQ(ev[6].add->pose_W.y_m, 0.0);
+  EXPECT_FALSE(ev[6].add->yaw_random_half_range_rad.has_value());
+
+  // A list of every kind; 9 was added by an earlier event.
+  ASSERT_EQ(ev[7].remove.size(), 4u);
+  EXPECT_EQ(ev[7].remove[0].kind, Kind::id);
+  EXPECT_EQ(ev[7].remove[0].value, 1);
+  EXPECT_EQ(ev[7].remove[1].kind, Kind::conductor);
+  EXPECT_EQ(ev[7].remove[2].kind, Kind::peripheral);
+  EXPECT_EQ(ev[7].remove[2].value, 1);
+  EXPECT_EQ(ev[7].remove[3].kind, Kind::id);
+  EXPECT_EQ(ev[7].remove[3].value, 9);
+
+  EXPECT_EQ(ev[8].at_time_s, 0.0);
+  EXPECT_EQ(ev[8].conductor_speed_m_s, 0.45);
+  EXPECT_EQ(ev[9].at_conductor_travel_m, 0.0);
+  EXPECT_EQ(ev[9].conductor_speed_m_s, 0.0);
+  EXPECT_EQ(w->removal, model::RemovalMode::inert);
 }
 
 TEST(WorldLoaderErrors, UnknownKey) {
@@ -295,6 +397,121 @@ TEST(WorldLoaderErrors, CustomFormations) {
           f + ":8:14: error: duplicate custom formation 'hook' (first at 7:14)\n" + f +
           ":8:41: error: 'formation.custom.1.right_camangles_deg' must list at least one "
           "camangle\n");
+}
+
+TEST(WorldLoaderErrors, CustomFormationsMustFoldForward) {
+  // formation_def_problem()'s message, located at the entry; a formation named by an event is
+  // still known (no follow-on error).
+  const std::string f = data("worlds/bad/custom_behind.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/custom_behind.yaml"),
+            f +
+                ":7:7: error: custom formation 'bad': right cadre position 2 looks behind it "
+                "(camangle 120.000000 deg; the chain must fold forward, |camangle| <= 90 deg)\n" +
+                f +
+                ":8:7: error: custom formation 'worse': left cadre position 2 looks behind it "
+                "(camangle -95.000000 deg; the chain must fold forward, |camangle| <= 90 deg)\n");
+}
+
+TEST(WorldLoaderErrors, ControllerLookAheadSonarAndDeadZone) {
+  const std::string f = data("worlds/bad/controller_new.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/controller_new.yaml"),
+            f + ":5:28: error: 'controller.aheadbuffer_high_factor' must be >= 0, got -1\n" +  //
+                f + ":6:24: error: 'controller.lookahead_horizon_s' must be > 0, got 0\n" +    //
+                f + ":7:12: error: 'controller.k_avoid' must be >= 0, got -0.1\n" +            //
+                f + ":8:24: error: 'controller.out_of_place_long_s' must be > 0, got 0\n" +    //
+                f + ":9:17: error: 'controller.sonar_stop_m' must be >= 0, got -1\n" +         //
+                f + ":10:24: error: 'controller.heading_return_gain' must be >= 0, got -0.5\n" + f +
+                ":11:14: error: expected true or false for 'controller.dead_zone', got 'yes'\n" +
+                f + ":12:16: error: 'controller.dead_zone_m' must be >= 0, got -0.01\n");
+}
+
+TEST(WorldLoaderErrors, RadioValues) {
+  const std::string f = data("worlds/bad/radio.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/radio.yaml"),
+            f + ":5:17: error: 'radio.heartbeat_hz' must be > 0, got 0\n" +           //
+                f + ":6:21: error: 'radio.conductor_msg_hz' must be > 0, got -1\n" +  //
+                f + ":7:9: error: 'radio.loss' must be <= 1, got 1.5\n" +             //
+                f + ":8:14: error: 'radio.latency_s' must be >= 0, got -0.1\n" +      //
+                f + ":9:12: error: 'radio.range_m' must be >= 0, got -1\n" +          //
+                f + ":10:14: error: 'radio.timeout_s' must be > 0, got 0\n" +         //
+                f +
+                ":11:3: error: unknown key 'power_dbm' in 'radio' (expected one of: "
+                "heartbeat_hz, conductor_msg_hz, loss, latency_s, range_m, timeout_s)\n");
+}
+
+TEST(WorldLoaderErrors, RadioCrossChecks) {
+  const std::string f = data("worlds/bad/radio_cross.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/radio_cross.yaml"),
+            f +
+                ":5:23: error: 'radio.heartbeat_hz' (20) must be <= 'controller.rate_hz' (10): "
+                "messages are sent on control ticks\n" +
+                f +
+                ":5:45: error: 'radio.conductor_msg_hz' (12) must be <= 'controller.rate_hz' "
+                "(10): messages are sent on control ticks\n" +
+                f +
+                ":5:60: error: 'radio.timeout_s' (0.05) must be greater than the heartbeat period "
+                "(1 / 'radio.heartbeat_hz' = 0.05 s), else every robot times out between "
+                "heartbeats\n");
+}
+
+TEST(WorldLoaderErrors, Events) {
+  const std::string f = data("worlds/bad/events.yaml");
+  const std::string e = ": error: ";
+  EXPECT_EQ(
+      errors_of("worlds/bad/events.yaml"),
+      // No trigger, two triggers, no action, two actions: at the event map.
+      f + ":8:5" + e + "event 0 has no trigger (expected at_conductor_travel_m or at_time_s)\n" +
+          f + ":9:5" + e +
+          "event 1 has 2 triggers (at_conductor_travel_m, at_time_s); an event has exactly "
+          "one\n" +
+          f + ":10:5" + e +
+          "event 2 has no action (expected one of: switch_to, remove, add, "
+          "conductor_speed_m_s)\n" +
+          f + ":11:5" + e +
+          "event 3 has 2 actions (switch_to, remove); an event has exactly one\n" +
+          // Unknown formation (custom names are known).
+          f + ":12:31" + e +
+          "unknown formation 'triangle' for 'events.4.switch_to' (expected one of: line, column, "
+          "diamond, wedge, circle, hook)\n" +
+          // Remove of an unknown id.
+          f + ":13:28" + e +
+          "'events.5.remove' names robot 8, which is neither a robot of the world nor added by "
+          "an earlier event (known ids: 1, 2, 3, 4)\n" +
+          // Add with the id of a robot of the world, then with that of an earlier add.
+          f + ":14:30" + e + "duplicate robot id 2 (first at 3:19)\n" +  //
+          f + ":16:30" + e + "duplicate robot id 6 (first at 15:30)\n" +
+          // peripheral:0
+          f + ":17:29" + e +
+          "K in 'peripheral:K' for 'events.9.remove' must be >= 1, got 'peripheral:0'\n" +
+          // A list: a wrong kind, a robot added earlier (fine), id 0, bad K, a repeat.
+          f + ":18:30" + e +
+          "expected a robot id, 'conductor' or 'peripheral:K' for 'events.10.remove.0', got "
+          "'leader'\n" +
+          f + ":18:41" + e + "'events.10.remove.2' must be a robot id > 0, got 0\n" +  //
+          f + ":18:44" + e +
+          "expected an integer K in 'peripheral:K' for 'events.10.remove.3', got "
+          "'peripheral:x'\n" +
+          f + ":18:58" + e + "'events.10.remove.4' repeats '6'\n" +
+          // Ranges of a trigger and of conductor_speed_m_s.
+          f + ":19:29" + e + "'events.11.at_conductor_travel_m' must be >= 0, got -1\n" +  //
+          f + ":19:54" + e + "'events.11.conductor_speed_m_s' must be >= 0, got -0.2\n" +  //
+          f + ":20:29" + e + "'events.12.remove' must name at least one robot\n" +         //
+          f + ":21:26" + e + "missing required key 'id' in 'events.13.add'\n" +            //
+          f + ":21:42" + e +
+          "unknown key 'when' in 'events.13' (expected one of: at_conductor_travel_m, "
+          "at_time_s, switch_to, remove, add, conductor_speed_m_s)\n" +
+          f + ":22:5" + e + "expected a map for 'events.14', got '5'\n" +
+          // 10 is added only by a later event.
+          f + ":23:29" + e +
+          "'events.15.remove' names robot 10, which is neither a robot of the world nor added "
+          "by an earlier event (known ids: 1, 2, 3, 4, 6)\n" +
+          f + ":25:29" + e +
+          "'peripheral:6' for 'events.17.remove' would leave no robot: at most 6 exist (the "
+          "world's and those added by earlier events)\n" +
+          f + ":26:29" + e +
+          "expected a robot id, 'conductor' or 'peripheral:K' for 'events.18.remove', got a "
+          "map\n" +
+          f + ":27:10" + e + "unknown removal mode 'vanish' (expected one of: remove, inert)\n");
 }
 
 TEST(WorldLoaderErrors, RobotsNeedIdsOrAList) {

@@ -22,3 +22,11 @@ limits:
 sensors:
   camera_mount_m: [0.12, 0.0, 0.35]
   laser_mount_m: [0.15, 0.0, 0.18]
+sonar:
+  range_min_m: 0.2
+  range_max_m: 4.0
+  ring:
+    - {position_m: [0.15, 0.10, 0.2], yaw_deg: 45}
+    - position_m: [0.15, -0.10, 0.2]
+      yaw_deg: -45
+    - {position_m: [-0.15, 0.0, 0.2], yaw_deg: 270}   # wraps to -90

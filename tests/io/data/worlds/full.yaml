@@ -37,6 +37,21 @@ controller:
   k_pan: 2.5
   pan_near_factor: 2
   search_pan_speed_deg_s: 30
+  aheadbuffer_high_factor: 0.8
+  lookahead_horizon_s: 1.5
+  k_avoid: 0.9
+  out_of_place_long_s: 4
+  sonar_stop_m: 0.3
+  heading_return_gain: 0.7
+  dead_zone: true
+  dead_zone_m: 0.08
+radio:
+  heartbeat_hz: 4
+  conductor_msg_hz: 1
+  loss: 0.1
+  latency_s: 0.05
+  range_m: 6
+  timeout_s: 1.5
 formation:
   initial: zigzag
   d_desired_m: 0.9
@@ -47,4 +62,8 @@ formation:
       left_camangles_deg: [-45]
       right_camangles_deg: [45, 60]
 evaluation: {eps_d1_frac: 0.2, eps_d2_frac: 0.15, eps_a_deg: 5}
+events:
+  - {at_conductor_travel_m: 3.0, switch_to: arrow}
+  - {at_time_s: 20, remove: 2}
+removal: remove
 perception: vision

@@ -1,0 +1,28 @@
+# Paper Table 1 (stability, N = 4), row "column": ft2 3.0 m, 100.0 % (0.0) in formation after ft2.
+# 4 robots form a column and hold it for the 19 m course.
+# Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
+# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+name: t1-column-n4
+physics: {step_hz: 240, solver_iterations: 10}
+duration: {conductor_travel_m: 19.0, max_sim_s: 150}
+floor: {size_m: [40, 12], albedo: [0.55, 0.55, 0.55]}
+lights:
+  ambient: {color: [1, 1, 1], intensity: 0.35}
+  directional:
+    - {direction: [-0.3, 0.2, -1.0], color: [1, 0.97, 0.9], intensity: 0.9, shadows: false}
+obstacles: []
+robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
+# In chain order, abreast: ids 1..4 from left (+y) to right, 0.8 m apart. The conductor
+# (id 1, the leftmost robot) starts at (-9.5, 0) heading +x, so the 19 m course ends at
+# (+9.5, 0); the runner keeps its heading, the seed draws the others' in +-60 deg.
+robots:
+  ids: [1, 2, 3, 4]
+  start: {layout: line, spacing_m: 0.8, origin: {x: -9.5, y: -1.2}, heading_deg: 0, heading_random_deg: 60}
+camera: {width: 160, height: 120, hfov_deg: 48.8, rate_hz: 10, pan_max_deg: 100, pan_speed_max_deg_s: 80}
+laser: {fov_deg: 180, beams: 181, range_m: 8.0, rate_hz: 10}
+controller: {rate_hz: 10, conductor_speed_m_s: 0.3, follower_speed_max_m_s: 0.6}
+radio: {heartbeat_hz: 5, conductor_msg_hz: 2, loss: 0.0, latency_s: 0.0, range_m: 0, timeout_s: 1.0}
+formation: {initial: column, d_desired_m: 0.7}
+evaluation: {eps_d1_frac: 0.10, eps_d2_frac: 0.10, eps_a_deg: 3.6}
+events: []
+perception: vision
