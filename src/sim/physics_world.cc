@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace formsim::sim {
 namespace {
@@ -69,6 +71,36 @@ constexpr double kBoxMargin = 0.005;
 // about +y; a wheel spinning +y (top moving forward) rolls B forward, so both are negated.
 constexpr double kHingeSign = -1.0;
 
+// Every body carries a tag in its user index and, for robots and obstacles, the robot or obstacle
+// index in its second user index, so contacts map to stable indices without pointer lookups.
+enum BodyTag : int { kTagNone = -1, kTagFloor = 0, kTagObstacle = 1, kTagRobot = 2 };
+
+// Contact detection with hysteresis on the closest manifold point of a pair (Bullet's
+// getDistance(), measured in this step's collision pass; negative = penetration). Measured with
+// the Pioneer at 240 Hz (single-precision Bullet):
+//  - impacts: 0.01 m/s -> -3.7e-5 m, 0.02 -> -7.7e-5, 0.05 -> -2.1e-4, 0.3 -> -4e-4 .. -1e-3;
+//  - a robot stalled against a wall or robot, or two robots driving flank to flank touching,
+//    settles at -3e-5 .. +3e-6 m (the split-impulse solver pushes bodies back out, so a lasting
+//    push mostly reads a small positive distance);
+//  - bodies further apart read their true gap; single-precision positions 20 m from the origin
+//    resolve ~2e-6 m.
+// So a pair enters contact when it penetrates deeper than 10 um (-1e-4 m would miss every bump
+// slower than ~0.04 m/s) and touches while its gap stays under 0.1 mm, 30x the resting gap;
+// without the hysteresis a lasting push would flicker in and out and count an onset per flicker.
+// A negative distance only occurs for overlapping geometry, so the entry threshold never fires
+// for bodies apart (resting on the floor does not count at all). Box-box pairs also report an
+// empty manifold for a step now and then while pressed (the chassis rocks a micrometre off the
+// face), so a pair leaves contact only after kContactHold_s without touching; a rebound that
+// separates the bodies for longer is a new contact.
+constexpr double kContactEnter_m = -1e-5;
+constexpr double kContactRelease_m = 1e-4;
+constexpr double kContactHold_s = 0.025;
+
+// Sonar rays start this far behind the transducer, inside the robot's own (ignored) chassis: the
+// Pioneer's front transducers sit on the chassis face, and a ray that starts inside a wall the
+// robot is pressed against does not hit it (it read max range instead of min).
+constexpr double kSonarRayBackoff_m = 0.05;
+
 // A closest-hit ray that passes through a given robot's own bodies (the laser sits inside the
 // chassis box).
 struct IgnoringRayCallback : btCollisionWorld::ClosestRayResultCallback {
@@ -92,6 +124,11 @@ struct Robot {
   btRigidBody* caster = nullptr;
   btHingeConstraint* hinge_left = nullptr;
   btHingeConstraint* hinge_right = nullptr;
+  btTypedConstraint* caster_joint = nullptr;
+
+  bool in_world = true;                            // false once remove_robot took its bodies out
+  bool inert = false;                              // make_inert: braking, commands ignored
+  Isometry3 X_W_B_frozen = Isometry3::Identity();  // the pose at removal
 
   // Encoders: hinge angles wrap at +-pi, so increments are accumulated each step.
   double last_hinge_left_rad = 0.0;
@@ -136,6 +173,14 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
   std::vector<Robot> robots;
 
+  // Contacts of the last step (sorted, unique), the step each last touched, and onset counts
+  // since construction.
+  std::vector<PhysicsWorld::Contact> contacts;
+  std::vector<long long> contact_last_touch;  // parallel to contacts
+  long long contact_hold_steps = 1;
+  int robot_robot_onsets = 0;
+  int robot_obstacle_onsets = 0;
+
   btCollisionShape* chassis_shape = nullptr;
   btCollisionShape* wheel_shape = nullptr;
   btCollisionShape* caster_shape = nullptr;
@@ -149,7 +194,7 @@ struct PhysicsWorld::Impl {
   }
 
   btRigidBody* add_body(btCollisionShape* shape, double mass_kg, const Isometry3& X_W,
-                        double friction) {
+                        double friction, BodyTag tag, int index) {
     btVector3 inertia(0, 0, 0);
     if (mass_kg > 0.0) shape->calculateLocalInertia(bt(mass_kg), inertia);
     btRigidBody::btRigidBodyConstructionInfo info(bt(mass_kg), nullptr, shape, inertia);
@@ -158,6 +203,8 @@ struct PhysicsWorld::Impl {
     info.m_restitution = 0;
     auto body = std::make_unique<btRigidBody>(info);
     btRigidBody* raw = body.get();
+    raw->setUserIndex(tag);
+    raw->setUserIndex2(index);
     bodies.push_back(std::move(body));
     dyn->addRigidBody(raw);
     return raw;
@@ -166,6 +213,9 @@ struct PhysicsWorld::Impl {
   void build_static();
   void update_motors(Robot& r);
   void add_robot(const RobotInit& init);
+  void update_contacts();
+  void scan(const Robot& r, const Vec3& from_B, const Vec3& dir_B, double range_m, double backoff_m,
+            double& out_m) const;
   const Robot& robot(int i) const {
     if (i < 0 || i >= static_cast<int>(robots.size()))
       throw std::out_of_range("sim: robot index " + std::to_string(i) + " out of range");
@@ -173,6 +223,7 @@ struct PhysicsWorld::Impl {
   }
   Robot& robot(int i) { return const_cast<Robot&>(static_cast<const Impl*>(this)->robot(i)); }
   Isometry3 X_W_B(const Robot& r) const {
+    if (!r.in_world) return r.X_W_B_frozen;
     return from_bt(r.chassis->getCenterOfMassTransform()) *
            translation(-world.robot.chassis_center_B_m);
   }
@@ -190,9 +241,10 @@ void PhysicsWorld::Impl::build_static() {
   // Floor: an infinite static plane at z = 0. Convex-vs-plane contacts are exact and robust,
   // unlike GJK against a 40 m box in single precision; floor.size_m is what the renderer draws.
   auto* floor_shape = make_shape<btStaticPlaneShape>(btVector3(0, 0, 1), btScalar(0));
-  add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction);
+  add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction, kTagFloor, 0);
 
-  for (const auto& ob : world.obstacles) {
+  for (std::size_t oi = 0; oi < world.obstacles.size(); ++oi) {
+    const model::Obstacle& ob = world.obstacles[oi];
     btCollisionShape* shape = nullptr;
     double z = 0.0;
     switch (ob.shape) {
@@ -224,7 +276,9 @@ void PhysicsWorld::Impl::build_static() {
         break;
       }
     }
-    add_body(shape, 0.0, planar(ob.pose_W, z), kObstacleFriction);
+    // Tagged with its index in world.obstacles (skipped empty meshes leave gaps, not shifts).
+    add_body(shape, 0.0, planar(ob.pose_W, z), kObstacleFriction, kTagObstacle,
+             static_cast<int>(oi));
   }
 }
 
@@ -233,21 +287,22 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
   Robot r;
   r.id = init.id;
   const Isometry3 X_W_B0 = planar(init.pose_W);
+  const int index = static_cast<int>(robots.size());
 
   // The chassis body's frame is the centre of its box (its COM), so B is recovered exactly as
   // X_W_chassis * translation(-chassis_center_B_m).
   r.chassis = add_body(chassis_shape, m.chassis_mass_kg, X_W_B0 * translation(m.chassis_center_B_m),
-                       kChassisFriction);
+                       kChassisFriction, kTagRobot, index);
 
   const double half_track = 0.5 * m.track_m;
   const Vec3 p_left_B(0.0, half_track, m.wheel_radius_m);
   const Vec3 p_right_B(0.0, -half_track, m.wheel_radius_m);
-  r.wheel_left =
-      add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_left_B), m.wheel_friction);
-  r.wheel_right =
-      add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_right_B), m.wheel_friction);
+  r.wheel_left = add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_left_B),
+                          m.wheel_friction, kTagRobot, index);
+  r.wheel_right = add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_right_B),
+                           m.wheel_friction, kTagRobot, index);
   r.caster = add_body(caster_shape, m.caster_mass_kg, X_W_B0 * translation(m.caster_center_B_m),
-                      kCasterFriction);
+                      kCasterFriction, kTagRobot, index);
 
   for (btRigidBody* b : {r.chassis, r.wheel_left, r.wheel_right, r.caster})
     b->setActivationState(DISABLE_DEACTIVATION);
@@ -277,6 +332,7 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
   auto p2p = std::make_unique<btPoint2PointConstraint>(
       *r.chassis, *r.caster, to_bt(Vec3(m.caster_center_B_m - c)), btVector3(0, 0, 0));
   dyn->addConstraint(p2p.get(), true);
+  r.caster_joint = p2p.get();
   constraints.push_back(std::move(p2p));
 
   r.last_hinge_left_rad = static_cast<double>(r.hinge_left->getHingeAngle());
@@ -290,6 +346,7 @@ PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotIni
   I.world = world;
   if (!(world.physics.step_hz > 0.0)) throw std::invalid_argument("sim: step_hz must be > 0");
   I.dt = 1.0 / world.physics.step_hz;
+  I.contact_hold_steps = std::max(1LL, std::llround(kContactHold_s * world.physics.step_hz));
 
   I.config = std::make_unique<btDefaultCollisionConfiguration>();
   I.dispatcher = std::make_unique<btCollisionDispatcher>(I.config.get());
@@ -334,6 +391,7 @@ double PhysicsWorld::time_s() const { return static_cast<double>(impl_->steps) *
 
 void PhysicsWorld::set_drive(int robot, double tspeed_m_s, double rspeed_rad_s) {
   Robot& r = impl_->robot(robot);
+  if (!r.in_world || r.inert) return;
   const model::RobotModel& m = impl_->world.robot;
   r.tspeed_cmd_m_s = std::clamp(tspeed_m_s, -m.max_speed_m_s, m.max_speed_m_s);
   r.rspeed_cmd_rad_s = std::clamp(rspeed_rad_s, -m.max_rspeed_rad_s, m.max_rspeed_rad_s);
@@ -360,19 +418,24 @@ void PhysicsWorld::Impl::update_motors(Robot& r) {
 }
 
 void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
+  Robot& r = impl_->robot(robot);
+  if (!r.in_world || r.inert) return;
   const double lim = impl_->world.camera.pan_max_rad;
-  impl_->robot(robot).pan_target_rad = std::clamp(pan_rad, -lim, lim);
+  r.pan_target_rad = std::clamp(pan_rad, -lim, lim);
 }
 
 void PhysicsWorld::step() {
   Impl& I = *impl_;
-  for (Robot& r : I.robots) I.update_motors(r);
+  for (Robot& r : I.robots)
+    if (r.in_world) I.update_motors(r);
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation or time accumulator.
   I.dyn->stepSimulation(bt(I.dt), 0, bt(I.dt));
   ++I.steps;
+  I.update_contacts();
 
   const double max_step = I.world.camera.pan_speed_max_rad_s * I.dt;
   for (Robot& r : I.robots) {
+    if (!r.in_world) continue;
     const double hl = static_cast<double>(r.hinge_left->getHingeAngle());
     const double hr = static_cast<double>(r.hinge_right->getHingeAngle());
     r.odo_left_rad += kHingeSign * wrap_angle_rad(hl - r.last_hinge_left_rad);
@@ -404,6 +467,7 @@ WheelOdometry PhysicsWorld::wheel_odometry(int robot) const {
 
 Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
   const Robot& r = impl_->robot(robot);
+  if (!r.in_world) return Vec2::Zero();
   // Velocity of B's origin (not of the chassis COM, which also moves when turning in place).
   const btVector3 rel = r.chassis->getCenterOfMassTransform().getBasis() *
                         to_bt(Vec3(-impl_->world.robot.chassis_center_B_m));
@@ -418,27 +482,49 @@ Isometry3 PhysicsWorld::X_W_C(int robot) const {
   return X;
 }
 
+// One ray from a point of B along a unit direction of B (both taken through the current 3-D
+// X_W_B), cast from backoff_m behind the point; out_m (the distance from the point, negative for
+// a hit behind it) is left unchanged on a miss.
+void PhysicsWorld::Impl::scan(const Robot& r, const Vec3& from_B, const Vec3& dir_B, double range_m,
+                              double backoff_m, double& out_m) const {
+  const Isometry3 X = X_W_B(r);
+  const Vec3 dir = X.linear() * dir_B;
+  const Vec3 from = X * from_B - dir * backoff_m;
+  const double length = range_m + backoff_m;
+  const btVector3 from_b = to_bt(from);
+  const btVector3 to_b = to_bt(Vec3(from + dir * length));
+  IgnoringRayCallback cb(from_b, to_b, r.bodies());
+  dyn->rayTest(from_b, to_b, cb);
+  if (cb.hasHit()) out_m = static_cast<double>(cb.m_closestHitFraction) * length - backoff_m;
+}
+
 void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
   const Impl& I = *impl_;
   const Robot& r = I.robot(robot);
   const model::LaserSpec& L = I.world.laser;
   const int n = std::max(0, L.beams);
   ranges_m.assign(static_cast<std::size_t>(n), L.range_m);
-  if (n == 0) return;
-  const Isometry3 X = I.X_W_B(r);
-  const Mat3 R = X.linear();
-  const Vec3 from = X * I.world.robot.laser_mount_B_m;
-  const btVector3 from_b = to_bt(from);
-  const auto ignore = r.bodies();
+  if (n == 0 || !r.in_world) return;
   for (int i = 0; i < n; ++i) {
     const double a = n == 1 ? 0.0 : -0.5 * L.fov_rad + L.fov_rad * i / (n - 1);
-    const Vec3 to = from + R * Vec3(std::cos(a), std::sin(a), 0.0) * L.range_m;
-    const btVector3 to_b = to_bt(to);
-    IgnoringRayCallback cb(from_b, to_b, ignore);
-    I.dyn->rayTest(from_b, to_b, cb);
-    if (cb.hasHit())
-      ranges_m[static_cast<std::size_t>(i)] =
-          static_cast<double>(cb.m_closestHitFraction) * L.range_m;
+    I.scan(r, I.world.robot.laser_mount_B_m, Vec3(std::cos(a), std::sin(a), 0.0), L.range_m, 0.0,
+           ranges_m[static_cast<std::size_t>(i)]);
+  }
+}
+
+void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
+  const Impl& I = *impl_;
+  const Robot& r = I.robot(robot);
+  const model::RobotModel& m = I.world.robot;
+  const double lo = m.sonar_range_min_m, hi = m.sonar_range_max_m;
+  ranges_m.assign(m.sonars.size(), hi);
+  if (!r.in_world) return;
+  for (std::size_t i = 0; i < m.sonars.size(); ++i) {
+    const auto& s = m.sonars[i];
+    double d = hi;
+    I.scan(r, s.position_B_m, Vec3(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0.0), hi,
+           kSonarRayBackoff_m, d);
+    ranges_m[i] = std::clamp(d, std::min(lo, hi), hi);
   }
 }
 
@@ -453,5 +539,163 @@ bool PhysicsWorld::state_finite() const {
   }
   return true;
 }
+
+namespace {
+
+bool contact_less(const PhysicsWorld::Contact& x, const PhysicsWorld::Contact& y) {
+  if (x.a != y.a) return x.a < y.a;
+  if (x.b != y.b) return x.b < y.b;
+  return static_cast<int>(x.kind) < static_cast<int>(y.kind);
+}
+
+bool contact_equal(const PhysicsWorld::Contact& x, const PhysicsWorld::Contact& y) {
+  return x.a == y.a && x.b == y.b && x.kind == y.kind;
+}
+
+}  // namespace
+
+void PhysicsWorld::Impl::update_contacts() {
+  using Kind = PhysicsWorld::Contact::Kind;
+  // Candidate pairs with the closest point over all their manifolds (a robot pair may touch
+  // through several body pairs, e.g. chassis-chassis and chassis-wheel).
+  std::vector<std::pair<PhysicsWorld::Contact, double>> cand;
+  const int n = dispatcher->getNumManifolds();
+  for (int i = 0; i < n; ++i) {
+    const btPersistentManifold* mf = dispatcher->getManifoldByIndexInternal(i);
+    if (mf->getNumContacts() == 0) continue;
+    const btCollisionObject* o0 = mf->getBody0();
+    const btCollisionObject* o1 = mf->getBody1();
+    int t0 = o0->getUserIndex(), t1 = o1->getUserIndex();
+    int i0 = o0->getUserIndex2(), i1 = o1->getUserIndex2();
+    if (t0 != kTagRobot) {  // put a robot first
+      std::swap(t0, t1);
+      std::swap(i0, i1);
+    }
+    PhysicsWorld::Contact c{};
+    if (t0 != kTagRobot) continue;
+    if (t1 == kTagRobot) {
+      if (i0 == i1) continue;  // a robot's own parts
+      c = {Kind::robot_robot, std::min(i0, i1), std::max(i0, i1)};
+    } else if (t1 == kTagObstacle) {
+      c = {Kind::robot_obstacle, i0, i1};
+    } else {
+      continue;  // the floor
+    }
+    double d = static_cast<double>(mf->getContactPoint(0).getDistance());
+    for (int k = 1; k < mf->getNumContacts(); ++k)
+      d = std::min(d, static_cast<double>(mf->getContactPoint(k).getDistance()));
+    cand.emplace_back(c, d);
+  }
+  // The manifolds' order follows Bullet's pair cache; sorting makes the list (and the onset count
+  // below) independent of it. Ties sort by distance, so each pair's first entry is its closest.
+  std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) {
+    if (contact_less(x.first, y.first)) return true;
+    if (contact_less(y.first, x.first)) return false;
+    return x.second < y.second;
+  });
+  // Merge the pairs touching this step with those in contact before (both sorted).
+  std::vector<PhysicsWorld::Contact> now;
+  std::vector<long long> now_touch;
+  std::size_t j = 0;  // into contacts
+  const auto keep_old_until = [&](const PhysicsWorld::Contact* c) {
+    for (; j < contacts.size() && (c == nullptr || contact_less(contacts[j], *c)); ++j) {
+      if (steps - contact_last_touch[j] < contact_hold_steps) {  // not touching, still held
+        now.push_back(contacts[j]);
+        now_touch.push_back(contact_last_touch[j]);
+      }
+    }
+  };
+  for (std::size_t i = 0; i < cand.size(); ++i) {
+    const auto& [c, d] = cand[i];
+    if (i > 0 && contact_equal(cand[i - 1].first, c)) continue;
+    keep_old_until(&c);
+    const bool was = j < contacts.size() && contact_equal(contacts[j], c);
+    const bool touching = d < kContactEnter_m || (was && d < kContactRelease_m);
+    if (was) {
+      const long long last = touching ? steps : contact_last_touch[j];
+      if (steps - last < contact_hold_steps) {
+        now.push_back(c);
+        now_touch.push_back(last);
+      }
+      ++j;
+    } else if (touching) {
+      now.push_back(c);
+      now_touch.push_back(steps);
+      if (c.kind == Kind::robot_robot)
+        ++robot_robot_onsets;
+      else
+        ++robot_obstacle_onsets;
+    }
+  }
+  keep_old_until(nullptr);
+  contacts = std::move(now);
+  contact_last_touch = std::move(now_touch);
+}
+
+const std::vector<PhysicsWorld::Contact>& PhysicsWorld::contacts() const { return impl_->contacts; }
+int PhysicsWorld::robot_robot_contact_count() const { return impl_->robot_robot_onsets; }
+int PhysicsWorld::robot_obstacle_contact_count() const { return impl_->robot_obstacle_onsets; }
+
+void PhysicsWorld::remove_robot(int robot) {
+  Impl& I = *impl_;
+  Robot& r = I.robot(robot);
+  if (!r.in_world) return;
+  r.X_W_B_frozen = I.X_W_B(r);
+  r.in_world = false;
+  r.pan_target_rad = r.pan_rad;
+  r.pan_rate_rad_s = 0.0;
+  r.tspeed_cmd_m_s = r.rspeed_cmd_rad_s = r.tspeed_ramped_m_s = 0.0;
+
+  // Constraints first (they reference the bodies), then the bodies; removing a body also drops
+  // its broadphase pairs and their manifolds. Erasing keeps the other entries in their order.
+  const std::array<const btTypedConstraint*, 3> joints{r.hinge_left, r.hinge_right, r.caster_joint};
+  for (const btTypedConstraint* j : joints)
+    for (auto& c : I.constraints)
+      if (c.get() == j) I.dyn->removeConstraint(c.get());
+  std::erase_if(I.constraints, [&](const std::unique_ptr<btTypedConstraint>& c) {
+    return std::find(joints.begin(), joints.end(), c.get()) != joints.end();
+  });
+  const auto parts = r.bodies();
+  for (const btCollisionObject* p : parts)
+    for (auto& b : I.bodies)
+      if (b.get() == p) I.dyn->removeRigidBody(b.get());
+  std::erase_if(I.bodies, [&](const std::unique_ptr<btRigidBody>& b) {
+    return std::find(parts.begin(), parts.end(), b.get()) != parts.end();
+  });
+  r.chassis = r.wheel_left = r.wheel_right = r.caster = nullptr;
+  r.hinge_left = r.hinge_right = nullptr;
+  r.caster_joint = nullptr;
+
+  // It touches nothing any more (it can never come back, so its onsets stay counted).
+  for (std::size_t k = I.contacts.size(); k-- > 0;) {
+    const Contact& c = I.contacts[k];
+    if (c.a == robot || (c.kind == Contact::Kind::robot_robot && c.b == robot)) {
+      I.contacts.erase(I.contacts.begin() + static_cast<std::ptrdiff_t>(k));
+      I.contact_last_touch.erase(I.contact_last_touch.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
+}
+
+void PhysicsWorld::make_inert(int robot) {
+  Impl& I = *impl_;
+  Robot& r = I.robot(robot);
+  if (!r.in_world || r.inert) return;
+  r.inert = true;
+  // Brake: zero wheel velocity targets from the next step on (no ramp: a dead robot's wheels
+  // lock), at the motors' full torque; the PTZ stops where it is.
+  r.tspeed_cmd_m_s = r.rspeed_cmd_rad_s = r.tspeed_ramped_m_s = 0.0;
+  r.pan_target_rad = r.pan_rad;
+  const btScalar max_impulse = bt(I.world.robot.wheel_max_torque_nm * I.dt);
+  r.hinge_left->enableAngularMotor(true, 0, max_impulse);
+  r.hinge_right->enableAngularMotor(true, 0, max_impulse);
+}
+
+int PhysicsWorld::add_robot(const RobotInit& init) {
+  const int index = robot_count();
+  impl_->add_robot(init);
+  return index;
+}
+
+bool PhysicsWorld::robot_in_world(int robot) const { return impl_->robot(robot).in_world; }
 
 }  // namespace formsim::sim

@@ -70,9 +70,13 @@ class PhysicsWorld {
   // False once any body's state is not finite (a numerical blow-up).
   bool state_finite() const;
 
-  // Contacts with penetration (distance < 0) after the last step, between a robot and another
-  // robot or an obstacle (the floor does not count). Sorted by (a, b); robot indices, obstacle
-  // index for robot-obstacle pairs.
+  // Contacts after the last step between a robot and another robot or an obstacle (the floor and
+  // a robot's own parts do not count; an inert robot still counts as a robot). A pair comes into
+  // contact when its bodies penetrate (deeper than 10 um, past solver noise), touches while its
+  // gap stays under 0.1 mm (a lasting push rests at a few um either side of zero), and leaves
+  // contact after 25 ms without touching (Bullet drops a pressed box-box manifold for a step now
+  // and then). Sorted by (a, b, kind), one entry per pair; robot indices, index into
+  // world.obstacles for robot-obstacle pairs.
   struct Contact {
     enum class Kind { robot_robot, robot_obstacle };
     Kind kind;
@@ -87,7 +91,9 @@ class PhysicsWorld {
   // Drop-outs and late-comers. remove_robot takes the robot's bodies out of the world; its poses
   // stay readable (frozen at removal). make_inert keeps it as an obstacle: motors brake the wheels
   // and drive/pan commands are ignored from then on. add_robot appends a robot (index =
-  // robot_count() before the call) at a pose; call it only between steps.
+  // robot_count() before the call) at a pose; call it only between steps. A removed robot's
+  // velocity reads zero, its scans read max range, and its indices are never reused; both calls
+  // are idempotent. state_finite() looks only at bodies still in the world.
   void remove_robot(int robot);
   void make_inert(int robot);
   int add_robot(const RobotInit& init);

@@ -1,5 +1,6 @@
-// PhysicsWorld against real Bullet: drive kinematics, resting contact, laser, collisions, PTZ,
-// encoders and determinism, with the Pioneer 2-DX defaults of model::RobotModel.
+// PhysicsWorld against real Bullet: drive kinematics, resting contact, laser, sonar, collisions
+// and contact reports, PTZ, encoders, drop-outs and late-comers, and determinism, with the Pioneer
+// 2-DX defaults of model::RobotModel.
 #include "sim/physics_world.h"
 
 #include <gtest/gtest.h>
@@ -377,6 +378,399 @@ TEST(PhysicsWorld, BrakingDoesNotPitchTheChassis) {
   EXPECT_LT(pw.robot_velocity_W_m_s(0).norm(), 1e-2);
 }
 
+// ---- Sonar ----------------------------------------------------------------------------------
+
+// The Pioneer 2-DX front ring.
+model::World make_sonar_world() {
+  model::World w = make_world();
+  const double z = 0.18;
+  w.robot.sonars.clear();
+  const struct {
+    double x, y, deg;
+  } ring[] = {{0.08, -0.19, -90}, {0.14, -0.15, -50}, {0.17, -0.09, -30}, {0.18, -0.03, -10},
+              {0.18, 0.03, 10},   {0.17, 0.09, 30},   {0.14, 0.15, 50},   {0.08, 0.19, 90}};
+  for (const auto& t : ring) w.robot.sonars.push_back({{t.x, t.y, z}, deg_to_rad(t.deg)});
+  return w;
+}
+
+TEST(PhysicsWorldSonar, ReadsAWallAhead) {
+  model::World w = make_sonar_world();
+  const double face_x = 1.0, thick = 0.2;
+  w.obstacles.push_back(box(face_x + 0.5 * thick, 0.0, 0.0, {thick, 8.0, 1.0}));
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+  std::vector<double> r;
+  for (int pass = 0; pass < 2; ++pass) {  // at the start pose and after settling
+    pw.sonar_scan(0, r);
+    ASSERT_EQ(r.size(), 8u);
+    const double front = (face_x - 0.18) / std::cos(deg_to_rad(10.0));
+    EXPECT_NEAR(r[3], front, 0.01);
+    EXPECT_NEAR(r[4], front, 0.01);
+    EXPECT_NEAR(r[2], (face_x - 0.17) / std::cos(deg_to_rad(30.0)), 0.01);
+    EXPECT_NEAR(r[5], (face_x - 0.17) / std::cos(deg_to_rad(30.0)), 0.01);
+    EXPECT_NEAR(r[1], (face_x - 0.14) / std::cos(deg_to_rad(50.0)), 0.01);
+    EXPECT_EQ(r[0], w.robot.sonar_range_max_m);  // -90: parallel to the wall
+    EXPECT_EQ(r[7], w.robot.sonar_range_max_m);
+    run(pw, 1.0);
+  }
+}
+
+TEST(PhysicsWorldSonar, BeamsTurnWithTheRobot) {
+  model::World w = make_sonar_world();
+  const double face_x = 2.0, thick = 0.2;
+  w.obstacles.push_back(box(face_x + 0.5 * thick, 0.0, 0.0, {thick, 8.0, 1.0}));
+  const double yaw = deg_to_rad(10.0);
+  PhysicsWorld pw(w, {{1, {0.3, -0.4, yaw}}});
+  std::vector<double> r;
+  pw.sonar_scan(0, r);
+  // The -10 degree transducer now points along +x.
+  const Vec3 p = pw.X_W_B(0) * w.robot.sonars[3].position_B_m;
+  EXPECT_NEAR(r[3], face_x - p.x(), 0.01);
+  const Vec3 q = pw.X_W_B(0) * w.robot.sonars[4].position_B_m;  // +10: 20 degrees off +x
+  EXPECT_NEAR(r[4], (face_x - q.x()) / std::cos(2.0 * yaw), 0.01);
+}
+
+TEST(PhysicsWorldSonar, CloseWallReadsTheMinimum) {
+  model::World w = make_sonar_world();
+  const double face_x = 0.18 + 0.05, thick = 0.2;
+  w.obstacles.push_back(box(face_x + 0.5 * thick, 0.0, 0.0, {thick, 8.0, 1.0}));
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+  run(pw, 0.5);
+  std::vector<double> r;
+  pw.sonar_scan(0, r);
+  ASSERT_EQ(r.size(), 8u);
+  for (std::size_t i = 1; i <= 6; ++i) EXPECT_EQ(r[i], w.robot.sonar_range_min_m) << i;
+  EXPECT_EQ(r[0], w.robot.sonar_range_max_m);
+  EXPECT_EQ(r[7], w.robot.sonar_range_max_m);
+}
+
+// The front transducers sit on the chassis face: pressed against a wall they must read the
+// minimum, not miss the wall their beams start in.
+TEST(PhysicsWorldSonar, PressedAgainstAWallReadsTheMinimum) {
+  model::World w = make_sonar_world();
+  const double face_x = 0.18 + 0.3;
+  w.obstacles.push_back(box(face_x + 0.1, 0.0, 0.0, {0.2, 4.0, 0.5}));
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+  pw.set_drive(0, 0.5, 0.0);
+  int pressed_steps = 0;
+  std::vector<double> r;
+  for (int i = 0, n = steps_for(pw, 3.0); i < n; ++i) {
+    pw.step();
+    if (pw.contacts().empty()) continue;
+    ++pressed_steps;
+    pw.sonar_scan(0, r);
+    for (std::size_t k = 1; k <= 6; ++k) ASSERT_EQ(r[k], w.robot.sonar_range_min_m) << k;
+  }
+  EXPECT_GT(pressed_steps, steps_for(pw, 1.0));
+}
+
+TEST(PhysicsWorldSonar, EmptyWorldReadsMaxAndNotItself) {
+  const model::World w = make_sonar_world();
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+  run(pw, 0.5);
+  std::vector<double> r;
+  pw.sonar_scan(0, r);
+  ASSERT_EQ(r.size(), 8u);
+  for (double v : r) EXPECT_EQ(v, w.robot.sonar_range_max_m);
+}
+
+TEST(PhysicsWorldSonar, NoRingGivesNoRanges) {
+  PhysicsWorld pw(make_world(), {{1, {0, 0, 0}}});
+  std::vector<double> r{1.0, 2.0};
+  pw.sonar_scan(0, r);
+  EXPECT_TRUE(r.empty());
+}
+
+TEST(PhysicsWorldSonar, SeesAnotherRobotToTheSide) {
+  const model::World w = make_sonar_world();
+  // Robot 2 one metre to the left, broadside: the +90 transducer at y = 0.19 reads the gap to
+  // robot 2's right flank at y = 1 - 0.19.
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {0.04, 1.0, 0}}});
+  std::vector<double> r;
+  pw.sonar_scan(0, r);
+  EXPECT_NEAR(r[7], 1.0 - 2 * 0.19, 0.01);
+  EXPECT_EQ(r[0], w.robot.sonar_range_max_m);
+}
+
+// ---- Contacts -------------------------------------------------------------------------------
+
+bool has_contact(const PhysicsWorld& pw, PhysicsWorld::Contact::Kind kind, int a, int b) {
+  for (const auto& c : pw.contacts())
+    if (c.kind == kind && c.a == a && c.b == b) return true;
+  return false;
+}
+
+using Kind = PhysicsWorld::Contact::Kind;
+
+TEST(PhysicsWorldContacts, RobotsDrivenIntoEachOther) {
+  const model::World w = make_world();
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {1.5, 0, kPi}}});
+  pw.set_drive(0, 0.5, 0.0);
+  pw.set_drive(1, 0.5, 0.0);
+  EXPECT_TRUE(pw.contacts().empty());
+  int steps_touching = 0;
+  for (int i = 0, n = steps_for(pw, 4.0); i < n; ++i) {
+    pw.step();
+    for (const auto& c : pw.contacts()) {
+      EXPECT_EQ(c.kind, Kind::robot_robot);
+      EXPECT_EQ(c.a, 0);
+      EXPECT_EQ(c.b, 1);
+    }
+    if (has_contact(pw, Kind::robot_robot, 0, 1)) ++steps_touching;
+  }
+  // Still pushing against each other at the end.
+  EXPECT_TRUE(has_contact(pw, Kind::robot_robot, 0, 1));
+  EXPECT_EQ(pw.contacts().size(), 1u);
+  EXPECT_EQ(pw.robot_robot_contact_count(), 1);  // one collision, not one per step
+  EXPECT_GT(steps_touching, steps_for(pw, 1.0));
+  EXPECT_EQ(pw.robot_obstacle_contact_count(), 0);
+}
+
+TEST(PhysicsWorldContacts, RobotDrivenIntoAWall) {
+  model::World w = make_world();
+  w.obstacles.push_back(box(0.0, 3.0, 0.0, {0.5, 0.5, 0.5}));  // index 0: out of the way
+  w.obstacles.push_back(box(1.6, 0.0, 0.0, {0.2, 4.0, 0.5}));  // index 1: the wall
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+  pw.set_drive(0, 0.5, 0.0);
+  run(pw, 6.0);
+  EXPECT_EQ(pw.robot_obstacle_contact_count(), 1);
+  EXPECT_EQ(pw.robot_robot_contact_count(), 0);
+  ASSERT_EQ(pw.contacts().size(), 1u);
+  EXPECT_EQ(pw.contacts()[0].kind, Kind::robot_obstacle);
+  EXPECT_EQ(pw.contacts()[0].a, 0);
+  EXPECT_EQ(pw.contacts()[0].b, 1);
+}
+
+// A lasting push rests at a few micrometres either side of zero distance: the contact must hold
+// without flicker (one onset) for gentle bumps as well as hard ones.
+TEST(PhysicsWorldContacts, OneOnsetPerCollisionAtAnySpeed) {
+  for (const double v : {0.02, 0.1, 0.5, 1.6}) {
+    model::World w = make_world();
+    const double face_x = 0.18 + 1.0 * v;  // reached after ~1 s
+    w.obstacles.push_back(box(face_x + 0.1, 0.0, 0.0, {0.2, 4.0, 0.5}));
+    PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+    pw.set_drive(0, v, 0.0);
+    int first = -1, last = -1;
+    for (int i = 0, n = steps_for(pw, 5.0); i < n; ++i) {
+      pw.step();
+      if (!pw.contacts().empty()) {
+        if (first < 0) first = i;
+        last = i;
+      }
+    }
+    // At top speed the chassis rebounds off the wall (~0.7 mm for ~70 ms) and hits it again.
+    EXPECT_GE(pw.robot_obstacle_contact_count(), 1) << "v " << v;
+    EXPECT_LE(pw.robot_obstacle_contact_count(), v > 1.0 ? 2 : 1) << "v " << v;
+    ASSERT_GE(first, 0) << "v " << v;
+    EXPECT_EQ(last, steps_for(pw, 5.0) - 1) << "v " << v;  // held to the end
+    EXPECT_GT(last - first, steps_for(pw, 1.0)) << "v " << v;
+  }
+}
+
+TEST(PhysicsWorldContacts, ContactsAreSortedAndCounted) {
+  model::World w = make_world();
+  w.obstacles.push_back(box(1.6, 0.0, 0.0, {0.2, 4.0, 0.5}));   // wall in front of 0 and 1
+  w.obstacles.push_back(box(1.6, -3.0, 0.0, {0.2, 1.0, 0.5}));  // wall in front of 2
+  // Robots 1 and 2 start side by side and are driven into the walls; robot 0 drives into 1.
+  PhysicsWorld pw(w, {{1, {-1.0, 0, 0}}, {2, {0.5, 0, 0}}, {3, {0.5, -3.0, 0}}});
+  for (int r = 0; r < 3; ++r) pw.set_drive(r, 0.4, 0.0);
+  run(pw, 6.0);
+  const auto& c = pw.contacts();
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].kind, Kind::robot_robot);
+  EXPECT_EQ(c[0].a, 0);
+  EXPECT_EQ(c[0].b, 1);
+  EXPECT_EQ(c[1].kind, Kind::robot_obstacle);
+  EXPECT_EQ(c[1].a, 1);
+  EXPECT_EQ(c[1].b, 0);
+  EXPECT_EQ(c[2].kind, Kind::robot_obstacle);
+  EXPECT_EQ(c[2].a, 2);
+  EXPECT_EQ(c[2].b, 1);
+  EXPECT_GE(pw.robot_robot_contact_count(), 1);
+  EXPECT_GE(pw.robot_obstacle_contact_count(), 2);
+}
+
+TEST(PhysicsWorldContacts, NoneWhenRestingOrDrivingApart) {
+  const model::World w = make_world();
+  {
+    PhysicsWorld pw(w, {{1, {0, 0, 0}}});
+    for (int i = 0, n = steps_for(pw, 5.0); i < n; ++i) {
+      pw.step();
+      ASSERT_TRUE(pw.contacts().empty()) << "step " << i;
+    }
+    EXPECT_EQ(pw.robot_robot_contact_count(), 0);
+    EXPECT_EQ(pw.robot_obstacle_contact_count(), 0);
+  }
+  {
+    PhysicsWorld pw(w, {{1, {-1, 0, 0}}, {2, {-1, 1.0, 0}}});
+    pw.set_drive(0, 0.4, 0.0);
+    pw.set_drive(1, 0.4, 0.0);
+    for (int i = 0, n = steps_for(pw, 5.0); i < n; ++i) {
+      pw.step();
+      ASSERT_TRUE(pw.contacts().empty()) << "step " << i;
+    }
+    EXPECT_EQ(pw.robot_robot_contact_count(), 0);
+    EXPECT_EQ(pw.robot_obstacle_contact_count(), 0);
+  }
+}
+
+// ---- Drop-outs and late-comers --------------------------------------------------------------
+
+TEST(PhysicsWorldEvents, RemovedRobotIsGone) {
+  const model::World w = make_sonar_world();
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {1.0, 0, 0.2}}});
+  run(pw, 0.5);
+  std::vector<double> r;
+  pw.laser_scan(0, r);
+  ASSERT_LT(r[90], 1.0);  // robot 1 is in the way
+  const Pose2 p1 = pw.robot_pose_W(1);
+  const Isometry3 X1 = pw.X_W_B(1);
+  const Isometry3 C1 = pw.X_W_C(1);
+  const WheelOdometry o1 = pw.wheel_odometry(1);
+  const double pan1 = pw.pan_rad(1);
+
+  pw.remove_robot(1);
+  EXPECT_FALSE(pw.robot_in_world(1));
+  EXPECT_TRUE(pw.robot_in_world(0));
+  EXPECT_EQ(pw.robot_count(), 2);
+  pw.remove_robot(1);  // idempotent
+  pw.laser_scan(0, r);
+  EXPECT_EQ(r[90], w.laser.range_m);
+  pw.sonar_scan(0, r);
+  for (double v : r) EXPECT_EQ(v, w.robot.sonar_range_max_m);
+
+  // Commands to the removed robot are no-ops; its scans read max.
+  pw.set_drive(1, 0.5, 0.5);
+  pw.set_pan_target(1, 1.0);
+  pw.laser_scan(1, r);
+  ASSERT_EQ(r.size(), 181u);
+  for (double v : r) EXPECT_EQ(v, w.laser.range_m);
+  pw.sonar_scan(1, r);
+  ASSERT_EQ(r.size(), 8u);
+  for (double v : r) EXPECT_EQ(v, w.robot.sonar_range_max_m);
+
+  // Robot 0 drives through robot 1's former place without touching anything.
+  pw.set_drive(0, 0.5, 0.0);
+  for (int i = 0, n = steps_for(pw, 4.0); i < n; ++i) {
+    pw.step();
+    ASSERT_TRUE(pw.contacts().empty());
+  }
+  EXPECT_GT(pw.robot_pose_W(0).x_m, 1.5);
+  EXPECT_LT(std::abs(pw.robot_pose_W(0).y_m), 0.05);
+  EXPECT_EQ(pw.robot_robot_contact_count(), 0);
+  EXPECT_TRUE(pw.state_finite());
+
+  // Robot 1's readings are frozen.
+  const Pose2 q1 = pw.robot_pose_W(1);
+  EXPECT_EQ(q1.x_m, p1.x_m);
+  EXPECT_EQ(q1.y_m, p1.y_m);
+  EXPECT_EQ(q1.yaw_rad, p1.yaw_rad);
+  EXPECT_TRUE(pw.X_W_B(1).matrix() == X1.matrix());
+  EXPECT_TRUE(pw.X_W_C(1).matrix() == C1.matrix());
+  EXPECT_EQ(pw.wheel_odometry(1).left_angle_rad, o1.left_angle_rad);
+  EXPECT_EQ(pw.wheel_odometry(1).right_angle_rad, o1.right_angle_rad);
+  EXPECT_EQ(pw.pan_rad(1), pan1);
+  EXPECT_EQ(pw.pan_rate_rad_s(1), 0.0);
+  EXPECT_EQ(pw.robot_velocity_W_m_s(1).norm(), 0.0);
+}
+
+TEST(PhysicsWorldEvents, RemovalEndsAContact) {
+  PhysicsWorld pw(make_world(), {{1, {0, 0, 0}}, {2, {1.5, 0, kPi}}});
+  pw.set_drive(0, 0.5, 0.0);
+  pw.set_drive(1, 0.5, 0.0);
+  run(pw, 4.0);
+  ASSERT_TRUE(has_contact(pw, Kind::robot_robot, 0, 1));
+  const int count = pw.robot_robot_contact_count();
+  pw.remove_robot(0);
+  EXPECT_TRUE(pw.contacts().empty());
+  run(pw, 2.0);
+  EXPECT_TRUE(pw.contacts().empty());
+  EXPECT_EQ(pw.robot_robot_contact_count(), count);
+  EXPECT_LT(pw.robot_pose_W(1).x_m, 0.5);  // robot 1 drove on through
+  EXPECT_TRUE(pw.state_finite());
+}
+
+TEST(PhysicsWorldEvents, InertRobotIsAnObstacle) {
+  const model::World w = make_world();
+  const auto& m = w.robot;
+  // Robot 1 drives off, is made inert, and is then commanded (or, in the twin run, not).
+  struct Result {
+    Pose2 stopped, later;
+    double pan_stopped = 0.0, pan_later = 0.0;
+    std::vector<double> scan;
+    int rr = 0;
+    bool touching = false, finite = false;
+  };
+  const auto scenario = [&](bool command) {
+    PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {1.5, 0, 0}}});
+    pw.set_drive(1, 0.3, 0.0);
+    pw.set_pan_target(1, 0.5);
+    run(pw, 0.5);
+    pw.make_inert(1);
+    pw.make_inert(1);  // idempotent
+    EXPECT_TRUE(pw.robot_in_world(1));
+    run(pw, 1.0);  // it brakes to a stop
+    Result res;
+    res.stopped = pw.robot_pose_W(1);
+    res.pan_stopped = pw.pan_rad(1);
+    if (command) {
+      pw.set_drive(1, 0.5, 1.0);
+      pw.set_pan_target(1, -1.0);
+    }
+    run(pw, 2.0);
+    res.later = pw.robot_pose_W(1);
+    res.pan_later = pw.pan_rad(1);
+    pw.laser_scan(0, res.scan);
+    pw.set_drive(0, 0.4, 0.0);  // robot 0 pushes into it
+    run(pw, 5.0);
+    res.rr = pw.robot_robot_contact_count();
+    res.touching = has_contact(pw, Kind::robot_robot, 0, 1);
+    res.finite = pw.state_finite();
+    return res;
+  };
+  const Result a = scenario(true), b = scenario(false);
+
+  // Commands are ignored: bit-identical to the run without them, and it stays put (braked wheels
+  // creep well under a millimetre a second).
+  EXPECT_EQ(a.later.x_m, b.later.x_m);
+  EXPECT_EQ(a.later.y_m, b.later.y_m);
+  EXPECT_EQ(a.later.yaw_rad, b.later.yaw_rad);
+  EXPECT_NEAR(a.later.x_m, a.stopped.x_m, 2e-3);
+  EXPECT_NEAR(a.later.y_m, a.stopped.y_m, 2e-3);
+  EXPECT_NEAR(a.later.yaw_rad, a.stopped.yaw_rad, 2e-3);
+  EXPECT_EQ(a.pan_later, a.pan_stopped);
+  EXPECT_GT(a.pan_stopped, 0.3);  // it had panned before dying, and stopped there
+
+  // Robot 0's laser hits its rear face.
+  const double rear_x = a.later.x_m + m.chassis_center_B_m.x() - 0.5 * m.chassis_size_m.x();
+  EXPECT_NEAR(a.scan[90], rear_x - m.laser_mount_B_m.x(), 0.01);
+
+  // Pushing it records a contact.
+  EXPECT_GE(a.rr, 1);
+  EXPECT_TRUE(a.touching);
+  EXPECT_TRUE(a.finite);
+}
+
+TEST(PhysicsWorldEvents, LateComerDrives) {
+  PhysicsWorld pw(make_world(), {{1, {0, 0, 0}}});
+  run(pw, 1.0);
+  const Pose2 start{-1.0, 2.0, 0.0};
+  const int idx = pw.add_robot({7, start});
+  EXPECT_EQ(idx, 1);
+  EXPECT_EQ(pw.robot_count(), 2);
+  EXPECT_TRUE(pw.robot_in_world(1));
+  EXPECT_NEAR(pw.robot_pose_W(1).x_m, start.x_m, 1e-6);
+  pw.set_drive(1, 0.3, 0.0);
+  run(pw, 5.0);
+  const Pose2 p = pw.robot_pose_W(1);
+  EXPECT_NEAR((p.position() - start.position()).norm(), 1.5, 0.05 * 1.5);
+  EXPECT_LT(std::abs(p.y_m - start.y_m), 0.05);
+  EXPECT_TRUE(pw.contacts().empty());
+  EXPECT_TRUE(pw.state_finite());
+  std::vector<double> r;
+  pw.laser_scan(0, r);  // robot 0 sees nothing: the late-comer is beside and behind it
+  EXPECT_EQ(r.size(), 181u);
+}
+
 struct Snapshot {
   std::vector<Pose2> poses;
   std::vector<Isometry3> X;
@@ -409,6 +803,77 @@ Snapshot run_scenario() {
   pw.laser_scan(0, s.scan);
   EXPECT_TRUE(pw.state_finite());
   return s;
+}
+
+// Events: a late-comer at 1 s that drives into robot 0, robot 1 removed at 2 s, robot 2 made
+// inert at 3 s and pushed.
+struct EventSnapshot {
+  Snapshot s;
+  std::vector<PhysicsWorld::Contact> contacts;
+  int rr = 0, ro = 0;
+};
+
+EventSnapshot run_event_scenario() {
+  model::World w = make_sonar_world();
+  w.obstacles.push_back(box(3.0, 0.5, 0.3, {0.5, 0.5, 0.5}));
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {1.0, 0.1, 0.0}}, {3, {2.2, -0.5, kPi / 2}}});
+  EventSnapshot e;
+  int added = -1;
+  for (int i = 0; i < 2400; ++i) {
+    if (i == 240) added = pw.add_robot({9, {0.5, -1.5, kPi / 2}});
+    if (i == 480) pw.remove_robot(1);
+    if (i == 720) pw.make_inert(2);
+    if (i % 24 == 0) {
+      const double t = i * pw.step_s();
+      pw.set_drive(0, 0.5, 0.2 * std::sin(t));
+      pw.set_drive(1, 0.2, 0.0);
+      pw.set_drive(2, 0.3, 0.3);
+      if (added >= 0) pw.set_drive(added, 0.6, 0.1 * std::cos(t));
+      pw.set_pan_target(0, std::sin(t));
+    }
+    pw.step();
+  }
+  for (int r = 0; r < pw.robot_count(); ++r) {
+    e.s.poses.push_back(pw.robot_pose_W(r));
+    e.s.X.push_back(pw.X_W_B(r));
+    e.s.odo.push_back(pw.wheel_odometry(r));
+  }
+  pw.laser_scan(0, e.s.scan);
+  std::vector<double> sonar;
+  pw.sonar_scan(0, sonar);
+  e.s.scan.insert(e.s.scan.end(), sonar.begin(), sonar.end());
+  e.contacts = pw.contacts();
+  e.rr = pw.robot_robot_contact_count();
+  e.ro = pw.robot_obstacle_contact_count();
+  EXPECT_TRUE(pw.state_finite());
+  return e;
+}
+
+TEST(PhysicsWorld, IsDeterministicWithEvents) {
+  const EventSnapshot a = run_event_scenario();
+  const EventSnapshot b = run_event_scenario();
+  ASSERT_EQ(a.s.poses.size(), 4u);
+  ASSERT_EQ(b.s.poses.size(), 4u);
+  for (std::size_t i = 0; i < a.s.poses.size(); ++i) {
+    EXPECT_EQ(a.s.poses[i].x_m, b.s.poses[i].x_m) << i;
+    EXPECT_EQ(a.s.poses[i].y_m, b.s.poses[i].y_m) << i;
+    EXPECT_EQ(a.s.poses[i].yaw_rad, b.s.poses[i].yaw_rad) << i;
+    EXPECT_TRUE(a.s.X[i].matrix() == b.s.X[i].matrix()) << i;
+    EXPECT_EQ(a.s.odo[i].left_angle_rad, b.s.odo[i].left_angle_rad) << i;
+    EXPECT_EQ(a.s.odo[i].right_angle_rad, b.s.odo[i].right_angle_rad) << i;
+  }
+  EXPECT_EQ(a.s.scan, b.s.scan);
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+    EXPECT_EQ(a.contacts[i].kind, b.contacts[i].kind);
+    EXPECT_EQ(a.contacts[i].a, b.contacts[i].a);
+    EXPECT_EQ(a.contacts[i].b, b.contacts[i].b);
+  }
+  EXPECT_EQ(a.rr, b.rr);
+  EXPECT_EQ(a.ro, b.ro);
+  // The scenario is not trivial: something collided and the late-comer moved.
+  EXPECT_GE(a.rr + a.ro, 1);
+  EXPECT_GT((a.s.poses[3].position() - Vec2(0.5, -1.5)).norm(), 1.0);
 }
 
 TEST(PhysicsWorld, IsDeterministic) {
