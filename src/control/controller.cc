@@ -98,6 +98,7 @@ bool listen(const ControllerParams& p, ControllerState& s, const Observation& ob
     k.formation = *obs.orders.switch_to;
     update_chain(k, p.formations);
     s.last_conductor_msg_s = -1e9;  // announce the switch at once
+    s.announce_switch_until_s = obs.t_s + 3.0 * p.conductor_msg_period_s;
   }
   channel_c_listener(k, obs.inbox, p.formations);
   return k.slot.friend_id != friend_before;
@@ -109,8 +110,8 @@ void talk(const ControllerParams& p, ControllerState& s, const Observation& obs,
     cmd.outbox.heartbeat = true;
     s.last_heartbeat_s = obs.t_s;
   }
-  if (s.know.slot.conductor &&
-      obs.t_s - s.last_conductor_msg_s >= p.conductor_msg_period_s - kEps) {
+  const bool announcing = s.know.slot.conductor || obs.t_s < s.announce_switch_until_s;
+  if (announcing && obs.t_s - s.last_conductor_msg_s >= p.conductor_msg_period_s - kEps) {
     cmd.outbox.conductor = ConductorMessage{s.know.my_id, s.know.formation};
     s.last_conductor_msg_s = obs.t_s;
   }

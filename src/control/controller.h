@@ -68,6 +68,9 @@ struct ControllerState {
   FriendTrack track;
   double last_heartbeat_s = -1e9;
   double last_conductor_msg_s = -1e9;
+  // A conductor that switches formation keeps announcing the switch for a while even when the
+  // new formation makes another robot the conductor (line -> column hands over to the lowest id).
+  double announce_switch_until_s = -1e9;
   double search_pan_target_rad = 0.0;
   int search_sweeps = 0;
   // Diagnostics for logs and tests.

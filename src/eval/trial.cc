@@ -424,14 +424,17 @@ void Trial::Impl::record_tick() {
     }
   }
   // Simple in-formation test (Definition 1 replaces it in the evaluation issue): every follower
-  // of the true chain within eps_d1 of the desired distance to its friend and within eps_a of
-  // camangle, the friend's bearing measured from the follower's true heading.
+  // of the true chain within eps_d1 of the desired distance to its friend, and the friend's
+  // bearing within eps_a of camangle. Like Definition 1 it judges positions against the
+  // formation's heading (the conductor's), not each robot's own heading.
   bool in_formation = true;
   double max_de = 0.0, max_be = 0.0;
+  const double heading = conductor_index >= 0 ? physics->robot_pose_W(conductor_index).yaw_rad : 0;
   for (const auto& slot : chain) {
     if (slot.conductor) continue;
     const int me = index_of(slot.id), fr = index_of(slot.friend_id);
-    const Vec2 rel = physics->robot_pose_W(me).to_local(physics->robot_pose_W(fr).position());
+    const Pose2 shape_frame{physics->robot_pose_W(me).x_m, physics->robot_pose_W(me).y_m, heading};
+    const Vec2 rel = shape_frame.to_local(physics->robot_pose_W(fr).position());
     const double de = std::abs(rel.norm() - d);
     const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
     max_de = std::max(max_de, de);

@@ -88,7 +88,8 @@ struct ControllerSpec {
   double rate_hz = 10.0;
   double conductor_speed_m_s = 0.3;
   double follower_speed_max_m_s = 0.6;
-  double rspeed_max_rad_s = 1.5;
+  // Below the PTZ's 80 deg/s, so that the camera can counter-rotate and keep the friend in view.
+  double rspeed_max_rad_s = deg_to_rad(45.0);
   // Proportional gains of the follower.
   double k_bearing = 1.5;        // rad/s of rspeed per rad of bearing error
   double k_distance = 1.0;       // m/s of tspeed per m of distance error

@@ -1,0 +1,179 @@
+// The paper's behaviours, closed loop with real rendering and blob detection: each shape forms,
+// the conductor's death promotes the next middle id and the rest re-form, line -> column
+// re-assigns friends and the column forms, wall1 is passed without contact, and 30 % radio loss
+// causes no spurious promotion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "eval/trial.h"
+#include "test_world.h"
+
+namespace formsim::eval {
+namespace {
+
+// Every follower of the true chain within tol_frac * d of its spot relative to its friend and
+// its friend's bearing within tol_deg of camangle, in the conductor's heading frame.
+bool shape_matches(const Trial& t, double d, double tol_frac, double tol_deg, std::string* why) {
+  const auto& chain = t.true_chain();
+  int conductor = -1;
+  for (const auto& s : chain)
+    if (s.conductor) conductor = t.robot_index(s.id);
+  const double heading = t.physics().robot_pose_W(conductor).yaw_rad;
+  bool ok = true;
+  std::ostringstream out;
+  for (const auto& s : chain) {
+    if (s.conductor) continue;
+    const Pose2 me = t.physics().robot_pose_W(t.robot_index(s.id));
+    const Vec2 rel = Pose2{me.x_m, me.y_m, heading}.to_local(
+        t.physics().robot_pose_W(t.robot_index(s.friend_id)).position());
+    const Vec2 want = d * Vec2(std::cos(s.camangle_rad), std::sin(s.camangle_rad));
+    const double bearing_err =
+        rad_to_deg(std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - s.camangle_rad)));
+    if ((rel - want).norm() > tol_frac * d || bearing_err > tol_deg) {
+      ok = false;
+      out << "robot " << s.id << " -> " << s.friend_id << ": off its spot by "
+          << (rel - want).norm() << " m, bearing error " << bearing_err << " deg; ";
+    }
+  }
+  if (why) *why = out.str();
+  return ok;
+}
+
+class ShapeForms : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(ShapeForms, WithVisionWithinTheCourse) {
+  const model::World world = testing::load_project_world(std::get<0>(GetParam()));
+  TrialConfig cfg;
+  cfg.seed = static_cast<std::uint64_t>(std::get<1>(GetParam()));
+  Trial trial(world, cfg, testing::gl_context());
+  const io::TrialRecord rec = trial.run();
+  ASSERT_FALSE(trial.failed()) << rec.summary.failure_reason;
+  ASSERT_TRUE(rec.summary.ft2_m[0].has_value()) << "never in formation";
+  EXPECT_LT(*rec.summary.ft2_m[0], world.duration.conductor_travel_m);
+  std::string why;
+  EXPECT_TRUE(shape_matches(trial, world.formation.d_desired_m, 0.10, 5.0, &why)) << why;
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, ShapeForms,
+                         ::testing::Combine(::testing::Values("worlds/paper/t1-line-n4.yaml",
+                                                              "worlds/paper/t1-column-n4.yaml",
+                                                              "worlds/paper/t1-diamond-n4.yaml",
+                                                              "worlds/paper/t1-wedge-n4.yaml",
+                                                              "worlds/paper/t2-circle-n6.yaml"),
+                                            ::testing::Values(1, 2)),
+                         [](const auto& p) {
+                           std::string name = std::get<0>(p.param);
+                           name = name.substr(name.rfind('/') + 1);
+                           name = name.substr(0, name.find('.'));
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name + "_seed" + std::to_string(std::get<1>(p.param));
+                         });
+
+// Which robots believe they lead, by their own WhatDoIKnow.
+std::vector<int> believed_conductors(const Trial& t) {
+  std::vector<int> ids;
+  for (const auto& r : t.robots())
+    if (r.alive && r.controller.know.slot.conductor) ids.push_back(r.id);
+  return ids;
+}
+
+TEST(Robustness, ConductorDeathPromotesNextMiddleIdAndTheRestReform) {
+  const model::World world =
+      testing::load_project_world("worlds/paper/t3-circle-n6-conductor-out.yaml");
+  Trial trial(world, TrialConfig{}, testing::gl_context());
+  double removed_s = -1, promoted_s = -1;
+  while (!trial.done()) {
+    trial.tick();
+    if (removed_s < 0 && !trial.robots()[static_cast<std::size_t>(trial.robot_index(4))].alive)
+      removed_s = trial.time_s();
+    if (removed_s >= 0 && promoted_s < 0 && believed_conductors(trial) == std::vector<int>{3})
+      promoted_s = trial.time_s();
+  }
+  const io::TrialRecord rec = trial.finish();
+  ASSERT_GE(removed_s, 0.0) << "the conductor was never removed";
+  ASSERT_GE(promoted_s, 0.0) << "robot 3 (the middle of 1, 2, 3, 5, 6) was never promoted";
+  EXPECT_LE(promoted_s - removed_s, 2 * world.radio.timeout_s);
+  ASSERT_EQ(rec.summary.ft2_m.size(), 2u);
+  EXPECT_TRUE(rec.summary.ft2_m[1].has_value()) << "the five did not re-form";
+  std::string why;
+  EXPECT_TRUE(shape_matches(trial, world.formation.d_desired_m, 0.10, 5.0, &why)) << why;
+}
+
+TEST(Switching, LineToColumnReassignsFriendsAndTheColumnForms) {
+  const model::World world = testing::load_project_world("worlds/paper/t4-line-to-column-n4.yaml");
+  Trial trial(world, TrialConfig{}, testing::gl_context());
+  bool line_seen = false;
+  while (!trial.done()) {
+    trial.tick();
+    if (trial.formation() == "line" && trial.time_s() > 5.0) {
+      // Before the switch: conductor 3, friends 1 -> 2, 2 -> 3, 4 -> 3.
+      const auto& r = trial.robots();
+      line_seen = r[0].controller.know.slot.friend_id == 2 &&
+                  r[1].controller.know.slot.friend_id == 3 && r[2].controller.know.slot.conductor &&
+                  r[3].controller.know.slot.friend_id == 3;
+    }
+  }
+  const io::TrialRecord rec = trial.finish();
+  EXPECT_TRUE(line_seen);
+  // After it: conductor 1 (the lowest id), friends 2 -> 1, 3 -> 2, 4 -> 3.
+  const auto& r = trial.robots();
+  EXPECT_TRUE(r[0].controller.know.slot.conductor);
+  EXPECT_EQ(r[1].controller.know.slot.friend_id, 1);
+  EXPECT_EQ(r[2].controller.know.slot.friend_id, 2);
+  EXPECT_EQ(r[3].controller.know.slot.friend_id, 3);
+  ASSERT_EQ(rec.summary.ft2_m.size(), 2u);
+  EXPECT_TRUE(rec.summary.ft2_m[1].has_value()) << "the column never formed";
+}
+
+TEST(Obstacles, ColumnPassesWall1WithoutContact) {
+  const model::World world = testing::load_project_world("worlds/paper/t5-column-wall1-n4.yaml");
+  Trial trial(world, TrialConfig{}, testing::gl_context());
+  int rr_at_formed = -1, ro_at_formed = -1;
+  const double wall_x = world.obstacles.at(0).pose_W.x_m;
+  while (!trial.done()) {
+    trial.tick();
+    // Count from 4 m on (formed by then, the wall is at 7.5 m): bumps while the robots sort
+    // themselves out at the start are not the look-ahead's business.
+    if (rr_at_formed < 0 && trial.conductor_travel_m() > 4.0) {
+      rr_at_formed = trial.physics().robot_robot_contact_count();
+      ro_at_formed = trial.physics().robot_obstacle_contact_count();
+    }
+  }
+  ASSERT_GE(rr_at_formed, 0);
+  EXPECT_EQ(trial.physics().robot_obstacle_contact_count(), 0);
+  EXPECT_EQ(trial.physics().robot_robot_contact_count(), rr_at_formed);
+  EXPECT_EQ(ro_at_formed, 0);
+  // Everybody got past the wall.
+  for (std::size_t i = 0; i < trial.robots().size(); ++i)
+    EXPECT_GT(trial.physics().robot_pose_W(static_cast<int>(i)).x_m, wall_x + 1.0);
+}
+
+TEST(Radio, ThirtyPercentLossCausesNoSpuriousPromotion) {
+  // With a 1 s timeout, 5 lost heartbeats in a row (0.3^5 = 0.24 % per second and pair) would
+  // declare a robot dead about twice a minute among 12 pairs; a 2 s timeout (10 in a row) makes
+  // that 6e-6. The test checks that loss itself does not disturb N or the election.
+  const model::World world =
+      testing::load_project_world("worlds/paper/t1-diamond-n4.yaml",
+                                  {"radio.loss=0.3", "radio.timeout_s=2.0", "duration.max_sim_s=60",
+                                   "duration.conductor_travel_m=100"});
+  Trial trial(world, TrialConfig{}, testing::gl_context());
+  int bad_ticks = 0;
+  while (!trial.done()) {
+    trial.tick();
+    if (trial.time_s() < 1.0) continue;  // everybody has been heard by then
+    for (const auto& r : trial.robots())
+      if (r.controller.know.n != 4) ++bad_ticks;
+    if (believed_conductors(trial) != std::vector<int>{3}) ++bad_ticks;
+  }
+  const io::TrialRecord rec = trial.finish();
+  EXPECT_GE(trial.time_s(), 59.9);
+  EXPECT_EQ(bad_ticks, 0);
+  EXPECT_GT(rec.summary.radio_lost, rec.summary.radio_delivered / 3);  // the loss was real
+}
+
+}  // namespace
+}  // namespace formsim::eval
