@@ -3,11 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/diagnostics.h"
+#include "eval/battery.h"
 #include "eval/trial.h"
 #include "io/trial_record.h"
 #include "io/world_loader.h"
@@ -84,6 +87,80 @@ int run_command(const RunArgs& a) {
   return 0;
 }
 
+struct BatteryArgs {
+  std::vector<std::string> paths;
+  int seeds = 10;
+  int jobs = 2;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string paper_tables;
+  bool quiet = false;
+};
+
+int battery_command(const BatteryArgs& a) {
+  namespace fs = std::filesystem;
+  auto bad = [](const std::string& message) {
+    std::cerr << "formsim battery: error: " << message << '\n';
+    return kExitBadInput;
+  };
+  eval::BatteryOptions o;
+  try {
+    o.worlds = eval::expand_world_paths(a.paths);
+  } catch (const eval::BatteryArgError& e) {
+    return bad(e.what());
+  }
+  for (const auto& s : a.sets) {
+    if (s.find('=') == std::string::npos || s.front() == '=') {
+      std::string m = "--set '";
+      m += s;
+      m += "': expected dotted.key=value";
+      return bad(m);
+    }
+  }
+  fs::path tables = a.paper_tables;
+  if (tables.empty()) {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    std::vector<fs::path> searched;
+    if (auto found = eval::find_paper_tables(o.worlds, exe, &searched)) {
+      tables = *found;
+    } else {
+      std::string m = "cannot find the paper's tables (paper-tables.json); looked in";
+      for (const auto& p : searched) {
+        m += ' ';
+        m += p.string();
+      }
+      m += "; pass --paper-tables FILE";
+      return bad(m);
+    }
+  }
+  try {
+    std::ifstream f(tables, std::ios::binary);
+    if (!f) throw Error("cannot read it");
+    std::stringstream text;
+    text << f.rdbuf();
+    o.paper = eval::parse_paper_tables(text.str());
+  } catch (const std::exception& e) {
+    std::string m = tables.string();
+    m += ": ";
+    m += e.what();
+    return bad(m);
+  }
+  o.seeds = a.seeds;
+  o.jobs = a.jobs;
+  o.out = a.out;
+  o.sets = a.sets;
+  o.quiet = a.quiet;
+  try {
+    return eval::run_battery(o);
+  } catch (const eval::BatteryArgError& e) {
+    return bad(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "formsim battery: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,7 +192,44 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "surfaceless", "device"}));
   cmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
 
-  CLI11_PARSE(app, argc, argv);
+  BatteryArgs battery;
+  CLI::App* bat = app.add_subcommand(
+      "battery",
+      "Run every world x seed as a separate `formsim run` worker, then write runs.csv, "
+      "report.json and report.md (beside the paper's Tables 1-5). Runs that already have a "
+      "summary.json are not run again; ^C stops launching and waits for the running workers.");
+  bat->add_option("paths", battery.paths,
+                  "World files, or directories whose *.yaml are taken (not recursively)")
+      ->required();
+  bat->add_option("--seeds", battery.seeds, "Seeds 1..N per world")
+      ->default_val(10)
+      ->check(CLI::Range(1, 1000000));
+  bat->add_option("-j,--jobs", battery.jobs,
+                  "Workers at once (each with its own EGL context; LP_NUM_THREADS=1 is set for "
+                  "them when above 1, unless set already)")
+      ->default_val(2)
+      ->check(CLI::Range(1, 1024));
+  bat->add_option("--out", battery.out,
+                  "Output directory: runs/<world>/seed-<s>/, runs.csv, report.json, report.md")
+      ->required();
+  bat->add_option("--set", battery.sets,
+                  "Override a scalar of every world: dotted.key=value (repeatable), passed to "
+                  "each run")
+      ->allow_extra_args(false);  // one value per --set, so that world paths may follow
+  bat->add_option("--paper-tables", battery.paper_tables,
+                  "The paper's tables (default: data/paper-tables.json found beside the worlds "
+                  "or the binary)")
+      ->check(CLI::ExistingFile);
+  bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    // Bad arguments to the battery exit with 2, as bad input does elsewhere.
+    return rc != 0 && bat->parsed() ? kExitBadInput : rc;
+  }
   if (cmd->parsed()) return run_command(run);
+  if (bat->parsed()) return battery_command(battery);
   return 0;
 }

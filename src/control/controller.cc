@@ -117,20 +117,23 @@ void talk(const ControllerParams& p, ControllerState& s, const Observation& obs,
   }
 }
 
-// Conductor's get-in-place: straight ahead, or gradually back to the heading it had when an
-// obstacle made it swerve.
+// Conductor's get-in-place: straight ahead on the heading it had when it took the lead, and
+// gradually back to it after an obstacle (or a bump) turned it away. The paper stores the heading
+// when the obstacle is met; the heading at promotion is the same heading unless something
+// already pushed the robot off it, so holding it from promotion on also undoes collisions.
 void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const Observation& obs,
                             Command& cmd) {
   WhatDoIKnow& k = s.know;
   cmd.tspeed_m_s = k.conductor_speed_m_s;
   cmd.rspeed_rad_s = 0.0;
   cmd.pan_target_rad = 0.0;
-  if (k.heading_stored) {
-    const double err = wrap_angle_rad(k.stored_heading_rad - obs.odometry.yaw_rad);
-    cmd.rspeed_rad_s =
-        std::clamp(p.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
-    if (std::abs(err) < deg_to_rad(0.5)) k.heading_stored = false;
+  if (!k.heading_stored) {
+    k.heading_stored = true;
+    k.stored_heading_rad = obs.odometry.yaw_rad;
   }
+  const double err = wrap_angle_rad(k.stored_heading_rad - obs.odometry.yaw_rad);
+  cmd.rspeed_rad_s =
+      std::clamp(p.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 }
 
 // Follower's get-in-place. Returns the friend's position in B when it is tracked.
@@ -245,6 +248,7 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
   if (obs.t_s < k.listening_until_s) return cmd;  // not yet heard who is out there
 
   std::optional<Vec2> friend_B;
+  if (!k.slot.conductor) k.heading_stored = false;  // a later promotion stores its own heading
   if (k.slot.conductor) {
     conductor_get_in_place(p, s, obs, cmd);
   } else {
@@ -258,10 +262,6 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
   s.obstacle_ahead = la.obstacle;
   cmd.tspeed_m_s = la.tspeed_m_s;
   cmd.rspeed_rad_s = std::clamp(la.rspeed_rad_s, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
-  if (la.obstacle && k.slot.conductor && !k.heading_stored) {
-    k.heading_stored = true;
-    k.stored_heading_rad = obs.odometry.yaw_rad;
-  }
 
   // Last resort: no forward motion with something right in front (sonar, then laser).
   if (cmd.tspeed_m_s > 0.0) {

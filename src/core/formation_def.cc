@@ -13,7 +13,8 @@ std::optional<std::string> formation_def_problem(const FormationDef& def) {
     return "a non-centred formation has no left cadre";
   // A small tolerance so that exactly +-90 deg written in degrees passes.
   constexpr double kLimit = kPi / 2 + 1e-9;
-  auto check = [&](const std::vector<double>& list, const char* side) -> std::optional<std::string> {
+  auto check = [&](const std::vector<double>& list,
+                   const char* side) -> std::optional<std::string> {
     for (std::size_t j = 0; j < list.size(); ++j) {
       if (std::abs(list[j]) > kLimit) {
         return std::string(side) + " cadre position " + std::to_string(j + 1) +

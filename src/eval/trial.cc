@@ -25,18 +25,19 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Dead reckoning from wheel encoder increments (midpoint integration), as the Pioneer's own
-// odometry does; wheel slip in the physics shows up here as odometry error.
+// Dead reckoning as a Pioneer with the gyro kit does it: distance from the wheel encoders
+// (midpoint integration; slip shows up as odometry error), heading change from the gyro, so that
+// a bump that slides the wheels sideways does not corrupt the heading. The gyro is ideal for now
+// (the chassis' true yaw change).
 void integrate_odometry(Pose2& odom, const sim::WheelOdometry& prev, const sim::WheelOdometry& now,
-                        double wheel_radius_m, double track_m) {
+                        double gyro_dyaw_rad, double wheel_radius_m) {
   const double dl = (now.left_angle_rad - prev.left_angle_rad) * wheel_radius_m;
   const double dr = (now.right_angle_rad - prev.right_angle_rad) * wheel_radius_m;
   const double ds = 0.5 * (dl + dr);
-  const double dth = (dr - dl) / track_m;
-  const double mid = odom.yaw_rad + 0.5 * dth;
+  const double mid = odom.yaw_rad + 0.5 * gyro_dyaw_rad;
   odom.x_m += ds * std::cos(mid);
   odom.y_m += ds * std::sin(mid);
-  odom.yaw_rad = wrap_angle_rad(odom.yaw_rad + dth);
+  odom.yaw_rad = wrap_angle_rad(odom.yaw_rad + gyro_dyaw_rad);
 }
 
 }  // namespace
@@ -108,6 +109,7 @@ struct Trial::Impl {
   int conductor_index = -1;
   Vec2 conductor_last_W = Vec2::Zero();
   std::vector<bool> event_fired;
+  bool obstacle_sighted = false;
   control::OperatorOrders pending_orders;  // heard by every robot at the next control tick
   bool failed = false;
   bool finished = false;
@@ -116,6 +118,10 @@ struct Trial::Impl {
   Clock::time_point wall_start = Clock::now();
   // Scoring: one phase per event; ft2 of each phase, % in formation after the first ft2.
   std::vector<std::optional<double>> phase_ft2;
+  // An obstacle phase only counts the re-forming: its ft2 is taken once the formation has broken
+  // (and is the sighting's travel if it never breaks).
+  bool phase_waits_for_break = false;
+  double phase_start_travel_m = 0.0;
   int ticks_after_ft2 = 0;
   int in_formation_after_ft2 = 0;
 
@@ -167,6 +173,7 @@ void Trial::Impl::add_runtime(int id, double t_s) {
   rt.id = id;
   rt.controller = control::initial_controller_state(params, id, world.formation.initial, t_s);
   rt.last_wheels = physics->wheel_odometry(static_cast<int>(robots.size()));
+  rt.last_gyro_yaw_rad = physics->robot_pose_W(static_cast<int>(robots.size())).yaw_rad;
   robots.push_back(std::move(rt));
 }
 
@@ -281,7 +288,10 @@ void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
   }
   update_true_chain();
   record.summary.events.push_back({index, t, conductor_travel_m, action});
-  if (e.switch_to || !e.remove.empty() || e.add) phase_ft2.push_back(std::nullopt);
+  if (e.switch_to || !e.remove.empty() || e.add) {
+    phase_ft2.push_back(std::nullopt);
+    phase_waits_for_break = false;
+  }
 }
 
 void Trial::Impl::fire_events() {
@@ -346,9 +356,12 @@ void Trial::Impl::sense() {
     physics->laser_scan(k, robots[i].laser_ranges_m);
     physics->sonar_scan(k, robots[i].sonar_ranges_m);
     const auto wheels = physics->wheel_odometry(k);
+    const double yaw = physics->robot_pose_W(k).yaw_rad;
     integrate_odometry(robots[i].odometry, robots[i].last_wheels, wheels,
-                       world.robot.wheel_radius_m, world.robot.track_m);
+                       wrap_angle_rad(yaw - robots[i].last_gyro_yaw_rad),
+                       world.robot.wheel_radius_m);
     robots[i].last_wheels = wheels;
+    robots[i].last_gyro_yaw_rad = yaw;
   }
   record.summary.stage_times.physics_s += seconds_since(t0);
 }
@@ -391,6 +404,16 @@ void Trial::Impl::control_all() {
     radio.send(r.id, physics->robot_pose_W(idx).position(), r.command.outbox, t);
   }
   pending_orders = {};
+  // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
+  // when the conductor's look-ahead first sights one.
+  if (!obstacle_sighted && conductor_index >= 0 &&
+      robots[static_cast<std::size_t>(conductor_index)].controller.obstacle_ahead) {
+    obstacle_sighted = true;
+    record.summary.events.push_back({-1, t, conductor_travel_m, "conductor sights an obstacle"});
+    phase_ft2.push_back(std::nullopt);
+    phase_waits_for_break = true;
+    phase_start_travel_m = conductor_travel_m;
+  }
   record.summary.stage_times.control_s += seconds_since(t0);
 }
 
@@ -444,7 +467,9 @@ void Trial::Impl::record_tick() {
   }
   record.formation.push_back({t, conductor_travel_m, formation, static_cast<int>(chain.size()),
                               in_formation, max_de, max_be});
-  if (!phase_ft2.back() && in_formation) phase_ft2.back() = conductor_travel_m;
+  if (phase_waits_for_break && !in_formation) phase_waits_for_break = false;
+  if (!phase_ft2.back() && in_formation && !phase_waits_for_break)
+    phase_ft2.back() = conductor_travel_m;
   if (phase_ft2.front()) {
     ++ticks_after_ft2;
     if (in_formation) ++in_formation_after_ft2;
@@ -543,6 +568,7 @@ io::TrialRecord Trial::finish() {
   s.wall_seconds = seconds_since(m.wall_start);
   s.conductor_travel_m = m.conductor_travel_m;
   s.control_ticks = m.tick_index;
+  if (m.phase_waits_for_break) m.phase_ft2.back() = m.phase_start_travel_m;  // never broke
   s.ft2_m = m.phase_ft2;
   if (m.phase_ft2.front() && m.ticks_after_ft2 > 0)
     s.pct_in_formation_after_ft2 = 100.0 * m.in_formation_after_ft2 / m.ticks_after_ft2;

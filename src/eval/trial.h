@@ -34,6 +34,7 @@ struct RobotRuntime {
   control::Command command;
   Pose2 odometry;
   sim::WheelOdometry last_wheels;
+  double last_gyro_yaw_rad = 0.0;
   std::vector<Blob> blobs;
   std::vector<double> laser_ranges_m;
   std::vector<double> sonar_ranges_m;

@@ -33,7 +33,7 @@ struct StageTimes {
 };
 
 struct EventRecord {
-  int index;  // in the world file's events list
+  int index;  // in the world file's events list; -1 for events of the run (an obstacle sighted)
   double t_s;
   double conductor_travel_m;
   std::string action;  // e.g. "switch_to wedge", "remove 4", "add 7", "conductor_speed 0.2"

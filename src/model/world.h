@@ -130,9 +130,9 @@ struct RemoveTarget {
 struct WorldEvent {
   std::optional<double> at_conductor_travel_m;
   std::optional<double> at_time_s;
-  std::optional<std::string> switch_to;      // formation name
-  std::vector<RemoveTarget> remove;          // robots that die
-  std::optional<RobotStart> add;             // a late-comer
+  std::optional<std::string> switch_to;       // formation name
+  std::vector<RemoveTarget> remove;           // robots that die
+  std::optional<RobotStart> add;              // a late-comer
   std::optional<double> conductor_speed_m_s;  // new default speed of the conductor
 };
 

@@ -1,3 +1,6 @@
 formsim_add_test(app_test SOURCES app_test.cc LIBS formsim_core LABELS gl)
 target_compile_definitions(app_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>")
 add_dependencies(app_test formsim)
+formsim_add_test(battery_test SOURCES battery_test.cc LIBS formsim_core nlohmann_json::nlohmann_json LABELS gl)
+target_compile_definitions(battery_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>")
+add_dependencies(battery_test formsim)

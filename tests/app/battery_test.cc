@@ -1,0 +1,193 @@
+// `formsim battery` run as a user would: a 1-seed smoke battery over two paper worlds on short
+// courses, its three reports, resumption without re-running, a world that makes its worker fail,
+// and bad arguments.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ShellResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+ShellResult sh(const std::string& cmd) {
+  ShellResult r{0, {}};
+  std::string full = cmd;
+  full += " 2>&1";
+  FILE* p = popen(full.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string l; std::getline(s, l);) out.push_back(l);
+  return out;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("formsim_battery_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kBin = FORMSIM_BINARY;
+const std::string kSrc = FORMSIM_SOURCE_DIR;
+// A paper world copied to `to`, its robot model at `robot_model` (the source tree's if empty).
+void copy_world(const std::string& name, const fs::path& to, std::string robot_model = {}) {
+  std::string world = slurp(kSrc + "/worlds/paper/" + name + ".yaml");
+  const std::string key = "robot_model: ../../models/pioneer2dx/pioneer2dx.yaml";
+  const auto pos = world.find(key);
+  ASSERT_NE(pos, std::string::npos);
+  if (robot_model.empty()) robot_model = kSrc + "/models/pioneer2dx/pioneer2dx.yaml";
+  world.replace(pos, key.size(), "robot_model: " + robot_model);
+  fs::create_directories(to.parent_path());
+  std::ofstream(to) << world;
+}
+
+const std::string kShort = " --set duration.conductor_travel_m=3 --set duration.max_sim_s=15";
+
+TEST(Battery, HelpDocumentsEveryFlag) {
+  const ShellResult r = sh(kBin + " battery --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* flag : {"--seeds", "-j", "--out", "--set", "--paper-tables", "-q"})
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
+  EXPECT_NE(sh(kBin + " --help").output.find("battery"), std::string::npos);
+}
+
+TEST(Battery, SmokeBatteryThenResumeWithoutRerunning) {
+  const fs::path d = scratch("smoke");
+  const std::string cmd = kBin + " battery " + kSrc + "/worlds/paper/t1-line-n4.yaml " + kSrc +
+                          "/worlds/paper/t4-diamond-to-wedge-n4.yaml --seeds 1 -j 2 --out " +
+                          (d / "out").string() + kShort;
+  const ShellResult r = sh(cmd);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("[2/2] "), std::string::npos) << r.output;  // progress lines
+
+  const auto rows = lines(slurp(d / "out" / "runs.csv"));
+  ASSERT_EQ(rows.size(), 3u) << slurp(d / "out" / "runs.csv");
+  EXPECT_EQ(rows[0],
+            "world,seed,perception,ft2_1_m,ft2_2_m,pct_in_formation_after_ft2,success,"
+            "failure_reason,sim_s,wall_s");
+  EXPECT_EQ(rows[1].rfind("t1-line-n4,1,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("t4-diamond-to-wedge-n4,1,", 0), 0u) << rows[2];
+
+  const std::string md = slurp(d / "out" / "report.md");
+  EXPECT_NE(md.find("Table 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("Table 4"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.7 | 88.4 (4.9) |"), std::string::npos) << md;  // the paper's line
+  EXPECT_NE(md.find("3.6 (0.144)"), std::string::npos) << md;
+
+  const auto report = nlohmann::json::parse(slurp(d / "out" / "report.json"));
+  ASSERT_EQ(report["worlds"].size(), 2u);
+  EXPECT_EQ(report["worlds"][0]["world"], "t1-line-n4");
+  EXPECT_EQ(report["worlds"][0]["runs"], 1);
+  EXPECT_EQ(report["worlds"][0]["paper"]["table"], 1);
+  EXPECT_EQ(report["worlds"][1]["paper"]["table"], 4);  // (its switch at 6 m is past this course)
+  EXPECT_GT(report["battery"]["real_time_factor"].get<double>(), 0.0);
+  EXPECT_EQ(report["battery"]["runs_done"], 2);
+
+  // Again into the same directory: nothing is run again.
+  const fs::path s1 = d / "out" / "runs" / "t1-line-n4" / "seed-1" / "summary.json";
+  const fs::path s2 = d / "out" / "runs" / "t4-diamond-to-wedge-n4" / "seed-1" / "summary.json";
+  const auto m1 = fs::last_write_time(s1), m2 = fs::last_write_time(s2);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ShellResult again = sh(cmd);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_LT(secs, 2.0);
+  EXPECT_EQ(fs::last_write_time(s1), m1);
+  EXPECT_EQ(fs::last_write_time(s2), m2);
+  EXPECT_NE(again.output.find("2 of 2 runs already done"), std::string::npos) << again.output;
+  EXPECT_EQ(lines(slurp(d / "out" / "runs.csv")), rows);
+  EXPECT_EQ(
+      nlohmann::json::parse(slurp(d / "out" / "report.json"))["battery"]["runs_skipped_existing"],
+      2);
+}
+
+TEST(Battery, FailingWorkerIsAFailedRowAndTheBatteryGoesOn) {
+  const fs::path d = scratch("fail");
+  // A copy of a paper world whose robot model does not exist: its worker exits with status 2.
+  copy_world("t1-column-n4", d / "worlds" / "broken-model.yaml", "no/such/robot.yaml");
+  copy_world("t1-line-n4", d / "worlds" / "t1-line-n4.yaml");
+
+  // The paper's tables are not beside these worlds; they are found from the binary's tree.
+  const ShellResult r = sh(kBin + " battery " + (d / "worlds").string() + " --seeds 1 -j 2" +
+                           kShort + " -q --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto rows = lines(slurp(d / "out" / "runs.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].rfind("broken-model,1,,,,,false,", 0), 0u) << rows[1];
+  EXPECT_NE(rows[1].find("exit status 2: "), std::string::npos) << rows[1];
+  EXPECT_NE(rows[1].find("robot.yaml"), std::string::npos) << rows[1];
+  EXPECT_EQ(rows[2].rfind("t1-line-n4,1,vision,", 0), 0u) << rows[2];
+  const std::string md = slurp(d / "out" / "report.md");
+  EXPECT_NE(md.find("## Other worlds"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `broken-model` | — | — | 0/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Failed runs"), std::string::npos) << md;
+  EXPECT_TRUE(r.output.empty()) << r.output;  // -q
+}
+
+TEST(Battery, BadArgumentsExitWith2) {
+  const fs::path d = scratch("badargs");
+  const std::string out = " --out " + (d / "out").string();
+  EXPECT_EQ(sh(kBin + " battery " + (d / "nope.yaml").string() + out).status, 2);
+  EXPECT_EQ(sh(kBin + " battery " + kSrc + "/worlds/paper --seeds 0" + out).status, 2);
+  EXPECT_EQ(sh(kBin + " battery " + kSrc + "/worlds/paper -j 0" + out).status, 2);
+  EXPECT_EQ(sh(kBin + " battery " + kSrc + "/worlds/paper").status, 2);  // no --out
+  EXPECT_EQ(sh(kBin + " battery " + kSrc + "/worlds/paper --set nokey" + out).status, 2);
+  fs::create_directories(d / "empty");
+  const ShellResult empty = sh(kBin + " battery " + (d / "empty").string() + out);
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_NE(empty.output.find("no *.yaml"), std::string::npos) << empty.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(Battery, MissingPaperTablesIsAClearError) {
+  // A copy of the binary outside the source tree, with worlds outside it too: nothing to find.
+  const fs::path d = scratch("notables");
+  fs::create_directories(d / "a" / "b" / "c");
+  fs::copy_file(kBin, d / "a" / "b" / "c" / "formsim");
+  fs::permissions(d / "a" / "b" / "c" / "formsim", fs::perms::owner_all);
+  copy_world("t1-line-n4", d / "w" / "x" / "t1-line-n4.yaml");
+  const ShellResult r = sh((d / "a" / "b" / "c" / "formsim").string() + " battery " +
+                           (d / "w" / "x").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("paper-tables.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--paper-tables"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // Given with --paper-tables, it runs.
+  const ShellResult given =
+      sh((d / "a" / "b" / "c" / "formsim").string() + " battery " + (d / "w" / "x").string() +
+         " --seeds 1 -q" + kShort + " --paper-tables " + kSrc + "/data/paper-tables.json --out " +
+         (d / "out").string());
+  EXPECT_EQ(given.status, 0) << given.output;
+  EXPECT_NE(slurp(d / "out" / "report.md").find("Table 1"), std::string::npos);
+  EXPECT_EQ(lines(slurp(d / "out" / "runs.csv"))[1].rfind("t1-line-n4,1,vision,", 0), 0u);
+}
+
+}  // namespace
