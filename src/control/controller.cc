@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <vector>
 
 namespace formsim::control {
 namespace {
@@ -51,21 +52,75 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   const Vec2& cam = p.body.camera_mount_B_m;
   const Vec2& las = p.body.laser_mount_B_m;
 
-  // Range along the marker's bearing from the laser; the beam hits the friend's chassis, whose
-  // outline is a box around its marker axis. Assume the friend shares our heading (true once in
-  // formation) to convert the surface hit into the distance to its centre.
-  const double r_laser = laser_min_in(obs, bearing, half_width_rad + deg_to_rad(2.0));
+  // Range from the laser. The friend's marker axis lies on the camera ray; its chassis is a box
+  // around it, with our heading (true once in formation). Find the distance along the ray at
+  // which that box explains the laser ranges near the ray best: this accounts for the laser
+  // sitting ahead of the camera and for beams grazing the box's corners, either of which biases
+  // a single-beam reading by a few degrees at 45-90 deg.
+  const Vec2 u = unit(bearing);
+  const Vec2 box_offset = p.body.chassis_center_B_m - p.body.marker_B_m;
+  const Vec2 h = p.body.chassis_half_size_m;
+  const double window = half_width_rad + deg_to_rad(4.0);
+  const auto n = obs.laser_ranges_m.size();
+  std::vector<std::pair<double, double>> beams;  // (angle, range) of hits near the ray
+  if (n >= 2) {
+    const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
+      if (std::abs(wrap_angle_rad(a - bearing)) <= window &&
+          obs.laser_ranges_m[i] < obs.laser_range_max_m * 0.999)
+        beams.emplace_back(a, obs.laser_ranges_m[i]);
+    }
+  }
+  // Distance at which a beam from the laser along `a` enters the box centred at c (slab test).
+  auto box_range = [&](const Vec2& c, double a) {
+    const Vec2 d = unit(a);
+    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 2; ++k) {
+      const double lo = c[k] - h[k] - las[k], hi = c[k] + h[k] - las[k];
+      if (std::abs(d[k]) < 1e-12) {
+        if (lo > 0.0 || hi < 0.0) return std::numeric_limits<double>::infinity();
+        continue;
+      }
+      double a0 = lo / d[k], a1 = hi / d[k];
+      if (a0 > a1) std::swap(a0, a1);
+      t0 = std::max(t0, a0);
+      t1 = std::min(t1, a1);
+    }
+    return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
+  };
+  auto cost = [&](double t) {
+    const Vec2 c = cam + t * u + box_offset;
+    double sum = 0.0;
+    int used = 0;
+    for (const auto& [a, r] : beams) {
+      const double pred = box_range(c, a);
+      if (!std::isfinite(pred)) continue;  // this beam misses the box: it saw something else
+      const double e = std::min(std::abs(r - pred), 0.3);
+      sum += e * e;
+      ++used;
+    }
+    return used > 0 ? sum / used : std::numeric_limits<double>::infinity();
+  };
   Vec2 marker_B;
   bool from_laser = false;
-  if (r_laser < obs.laser_range_max_m * 0.999) {
-    const Vec2 u = unit(bearing);
-    const Vec2 h = p.body.chassis_half_size_m;
-    const double support =
-        std::min(h.x() / std::max(std::abs(u.x()), 1e-6), h.y() / std::max(std::abs(u.y()), 1e-6));
-    const Vec2 box_center = las + (r_laser + support) * u;
-    marker_B = box_center + (p.body.marker_B_m - p.body.chassis_center_B_m);
-    from_laser = true;
-  } else {
+  if (!beams.empty()) {
+    // Coarse scan over the laser's reach, then refine around the best.
+    double best_t = -1.0, best_c = std::numeric_limits<double>::infinity();
+    for (double t = 0.2; t <= obs.laser_range_max_m; t += 0.05) {
+      const double c = cost(t);
+      if (c < best_c) best_c = c, best_t = t;
+    }
+    if (best_t > 0.0) {
+      for (double t = best_t - 0.05; t <= best_t + 0.05; t += 0.002) {
+        const double c = cost(t);
+        if (c < best_c) best_c = c, best_t = t;
+      }
+      marker_B = cam + best_t * u;
+      from_laser = true;
+    }
+  }
+  if (!from_laser) {
     // Nothing in laser range along that bearing: use the marker's apparent width.
     if (half_width_rad <= 0.0) return std::nullopt;
     const double dist = p.body.marker_radius_m / std::sin(half_width_rad);

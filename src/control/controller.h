@@ -27,7 +27,7 @@ struct ControllerParams {
   double k_distance = 1.0;  // 1/s: m/s of correction per m of position error
   double pan_max_rad = deg_to_rad(100.0);
   double search_pan_speed_rad_s = deg_to_rad(60.0);
-  double lost_timeout_s = 1.5;     // keep predicting a friend not seen for this long
+  double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
   double min_clearance_m = 0.12;   // last resort: no forward drive with anything this close ahead
   BodyGeometry body;

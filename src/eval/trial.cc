@@ -10,6 +10,7 @@
 #include "control/what_do_i_know.h"
 #include "core/diagnostics.h"
 #include "core/rng.h"
+#include "eval/definition1.h"
 #include "eval/radio.h"
 #include "io/video_writer.h"
 #include "model/marker_color.h"
@@ -465,8 +466,27 @@ void Trial::Impl::record_tick() {
     if (de >= world.evaluation.eps_d1_frac * d || be >= world.evaluation.eps_a_rad)
       in_formation = false;
   }
+  // Definition 1 decides (the per-link test above is kept as a diagnostic column).
+  std::vector<RobotPosition> positions;
+  std::vector<int> ids;
+  for (const auto& slot : chain) {
+    const Pose2 p = physics->robot_pose_W(index_of(slot.id));
+    positions.push_back({slot.id, p.x_m, p.y_m});
+    ids.push_back(slot.id);
+  }
+  Definition1Tolerances tol;
+  tol.eps_d1_m = world.evaluation.eps_d1_frac * d;
+  tol.eps_d2_m = world.evaluation.eps_d2_frac * d;
+  tol.eps_a_rad = world.evaluation.eps_a_rad;
+  const Definition1Result def1 =
+      evaluate_definition1(positions, formation_for(world, formation, static_cast<int>(ids.size())),
+                           ids, d, heading, tol);
+  const bool links_in_place = in_formation;
+  in_formation = def1.in_formation;
   record.formation.push_back({t, conductor_travel_m, formation, static_cast<int>(chain.size()),
-                              in_formation, max_de, max_be});
+                              in_formation, links_in_place, max_de, max_be,
+                              def1.dispersion.margin_m, def1.shape.distance_margin_m,
+                              def1.shape.angle_margin_rad, def1.orientation.margin_rad});
   if (phase_waits_for_break && !in_formation) phase_waits_for_break = false;
   if (!phase_ft2.back() && in_formation && !phase_waits_for_break)
     phase_ft2.back() = conductor_travel_m;

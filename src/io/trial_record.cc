@@ -31,11 +31,15 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
 
 std::string formation_csv(const std::vector<FormationRow>& rows) {
   std::string out =
-      "t,conductor_travel_m,formation,n_alive,in_formation,max_distance_error_m,"
-      "max_bearing_error_rad\n";
+      "t,conductor_travel_m,formation,n_alive,in_formation,links_in_place,max_distance_error_m,"
+      "max_bearing_error_rad,dispersion_margin_m,shape_distance_margin_m,shape_angle_margin_rad,"
+      "orientation_margin_rad\n";
   for (const auto& r : rows) {
-    append(out, "%.3f,%.4f,%s,%d,%d,%.4f,%.4f\n", r.t_s, r.conductor_travel_m, r.formation.c_str(),
-           r.n_alive, r.in_formation ? 1 : 0, r.max_distance_error_m, r.max_bearing_error_rad);
+    append(out, "%.3f,%.4f,%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", r.t_s,
+           r.conductor_travel_m, r.formation.c_str(), r.n_alive, r.in_formation ? 1 : 0,
+           r.links_in_place ? 1 : 0, r.max_distance_error_m, r.max_bearing_error_rad,
+           r.dispersion_margin_m, r.shape_distance_margin_m, r.shape_angle_margin_rad,
+           r.orientation_margin_rad);
   }
   return out;
 }

@@ -23,9 +23,15 @@ struct FormationRow {
   double conductor_travel_m;
   std::string formation;
   int n_alive;
-  bool in_formation;
+  bool in_formation;             // Definition 1 of the paper (all three criteria)
+  bool links_in_place;           // every friend pair within eps_d1 and eps_a of its spot
   double max_distance_error_m;   // worst |dist - d_desired| over friend pairs
   double max_bearing_error_rad;  // worst |bearing - camangle| over friend pairs
+  // Definition 1's margins (tolerance minus worst value; positive passes).
+  double dispersion_margin_m;
+  double shape_distance_margin_m;
+  double shape_angle_margin_rad;
+  double orientation_margin_rad;
 };
 
 struct StageTimes {

@@ -17,9 +17,12 @@ struct Geometry {
 };
 
 // Friend (robot index 0) as seen from the follower (index 1): true distance and bearing.
+// The bearing is measured in the friend's heading frame (the formation's, as Definition 1 judges
+// positions), so that the follower's own heading wobble does not count.
 Geometry truth(const Trial& t) {
   const Pose2 follower = t.physics().robot_pose_W(1);
-  const Vec2 rel = follower.to_local(t.physics().robot_pose_W(0).position());
+  const Pose2 leader = t.physics().robot_pose_W(0);
+  const Vec2 rel = Pose2{follower.x_m, follower.y_m, leader.yaw_rad}.to_local(leader.position());
   return {rel.norm(), std::atan2(rel.y(), rel.x())};
 }
 
