@@ -131,7 +131,7 @@ TEST(PaperWorlds, EveryFileLoadsAndSetsUpItsRow) {
     EXPECT_EQ(w->radio.timeout_s, default_radio.timeout_s);
     EXPECT_EQ(w->formation.initial, x.initial);
 
-    // Robots 1..N abreast in chain order (lowest id at +y), 0.8 m apart, heading +x, random
+    // Robots 1..N abreast in chain order (lowest id at +y), 1.0 m apart, heading +x, random
     // +-60 deg; the conductor (middle id, or id 1 for the column) at (-9.5, 0).
     ASSERT_EQ(w->robots.size(), static_cast<std::size_t>(x.n));
     const int conductor = x.initial == "column" ? 1 : x.n / 2 + 1;
@@ -139,7 +139,7 @@ TEST(PaperWorlds, EveryFileLoadsAndSetsUpItsRow) {
       const auto& r = w->robots[i];
       EXPECT_EQ(r.id, i + 1);
       EXPECT_NEAR(r.pose_W.x_m, -9.5, kTol);
-      EXPECT_NEAR(r.pose_W.y_m, (conductor - r.id) * 0.8, kTol) << r.id;
+      EXPECT_NEAR(r.pose_W.y_m, (conductor - r.id) * 1.0, kTol) << r.id;
       EXPECT_EQ(r.pose_W.yaw_rad, 0.0);
       ASSERT_TRUE(r.yaw_random_half_range_rad.has_value());
       EXPECT_NEAR(*r.yaw_random_half_range_rad, deg_to_rad(60), kTol);

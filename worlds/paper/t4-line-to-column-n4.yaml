@@ -18,7 +18,7 @@ robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
 # (+9.5, 0); the runner keeps its heading, the seed draws the others' in +-60 deg.
 robots:
   ids: [1, 2, 3, 4]
-  start: {layout: line, spacing_m: 0.8, origin: {x: -9.5, y: 0.4}, heading_deg: 0, heading_random_deg: 60}
+  start: {layout: line, spacing_m: 1.0, origin: {x: -9.5, y: 0.5}, heading_deg: 0, heading_random_deg: 60}
 camera: {width: 160, height: 120, hfov_deg: 48.8, rate_hz: 10, pan_max_deg: 100, pan_speed_max_deg_s: 80}
 laser: {fov_deg: 180, beams: 181, range_m: 8.0, rate_hz: 10}
 controller: {rate_hz: 10, conductor_speed_m_s: 0.3, follower_speed_max_m_s: 0.6}
