@@ -125,6 +125,14 @@ struct Trial::Impl {
   double phase_start_travel_m = 0.0;
   int ticks_after_ft2 = 0;
   int in_formation_after_ft2 = 0;
+  // Quality metrics (see io::TrialSummary).
+  bool was_in_formation = false;
+  double out_since_s = 0.0;
+  struct ErrorSums {
+    int ticks = 0;
+    double de2 = 0.0, be2 = 0.0;
+  };
+  std::map<int, ErrorSums> error_sums;  // by robot id
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
       : world(w), config(c), gl(g), radio(w.radio, c.seed) {}
@@ -463,6 +471,12 @@ void Trial::Impl::record_tick() {
     const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
     max_de = std::max(max_de, de);
     max_be = std::max(max_be, be);
+    if (record.summary.time_to_form_s) {  // holding the formation, not forming it
+      ErrorSums& e = error_sums[slot.id];
+      ++e.ticks;
+      e.de2 += de * de;
+      e.be2 += be * be;
+    }
     if (de >= world.evaluation.eps_d1_frac * d || be >= world.evaluation.eps_a_rad)
       in_formation = false;
   }
@@ -494,6 +508,16 @@ void Trial::Impl::record_tick() {
     ++ticks_after_ft2;
     if (in_formation) ++in_formation_after_ft2;
   }
+  auto& sum = record.summary;
+  if (in_formation && !sum.time_to_form_s) sum.time_to_form_s = t;
+  if (sum.time_to_form_s) {
+    if (was_in_formation && !in_formation) {
+      ++sum.times_lost;
+      out_since_s = t;
+    }
+    if (!in_formation) sum.longest_out_spell_s = std::max(sum.longest_out_spell_s, t - out_since_s);
+  }
+  was_in_formation = in_formation;
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 
@@ -592,6 +616,8 @@ io::TrialRecord Trial::finish() {
   s.ft2_m = m.phase_ft2;
   if (m.phase_ft2.front() && m.ticks_after_ft2 > 0)
     s.pct_in_formation_after_ft2 = 100.0 * m.in_formation_after_ft2 / m.ticks_after_ft2;
+  for (const auto& [id, e] : m.error_sums)
+    s.robot_errors.push_back({id, e.ticks, std::sqrt(e.de2 / e.ticks), std::sqrt(e.be2 / e.ticks)});
   s.robot_robot_contacts = m.physics->robot_robot_contact_count();
   s.robot_obstacle_contacts = m.physics->robot_obstacle_contact_count();
   s.radio_sent = m.radio.stats().sent;

@@ -70,6 +70,17 @@ std::string summary_json(const TrialSummary& s) {
                       {"conductor_travel_m", e.conductor_travel_m},
                       {"action", e.action}});
   j["events"] = events;
+  j["time_to_form_s"] = s.time_to_form_s ? nlohmann::ordered_json(*s.time_to_form_s)
+                                         : nlohmann::ordered_json(nullptr);
+  j["times_lost"] = s.times_lost;
+  j["longest_out_spell_s"] = s.longest_out_spell_s;
+  auto errors = nlohmann::ordered_json::array();
+  for (const auto& e : s.robot_errors)
+    errors.push_back({{"id", e.id},
+                      {"ticks", e.ticks},
+                      {"rms_distance_error_m", e.rms_distance_error_m},
+                      {"rms_bearing_error_rad", e.rms_bearing_error_rad}});
+  j["robot_errors"] = errors;
   j["contacts"] = {{"robot_robot", s.robot_robot_contacts},
                    {"robot_obstacle", s.robot_obstacle_contacts}};
   j["radio"] = {{"sent", s.radio_sent}, {"delivered", s.radio_delivered}, {"lost", s.radio_lost}};

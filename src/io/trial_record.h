@@ -60,7 +60,17 @@ struct TrialSummary {
   int control_ticks = 0;
   StageTimes stage_times;
   std::vector<EventRecord> events;
-  int robot_robot_contacts = 0;  // contact onsets reported by Bullet
+  // Formation quality beyond the paper's ft2 and %: from the first formation on.
+  std::optional<double> time_to_form_s;
+  int times_lost = 0;  // in -> out transitions after first forming
+  double longest_out_spell_s = 0.0;
+  struct RobotErrors {
+    int id;
+    int ticks;  // control ticks as a follower in the true chain, after the first formation
+    double rms_distance_error_m, rms_bearing_error_rad;  // to its friend vs d and camangle
+  };
+  std::vector<RobotErrors> robot_errors;  // sorted by id
+  int robot_robot_contacts = 0;           // contact onsets reported by Bullet
   int robot_obstacle_contacts = 0;
   long radio_sent = 0, radio_delivered = 0, radio_lost = 0;
   std::string gl_renderer;

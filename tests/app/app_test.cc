@@ -90,8 +90,10 @@ TEST(App, RunWritesContractOutputsAndVideo) {
   const std::string form = slurp(d / "out" / "formation.csv");
   EXPECT_EQ(form.rfind("t,conductor_travel_m,formation,n_alive,in_formation", 0), 0u);
   const std::string summary = slurp(d / "out" / "summary.json");
-  for (const char* key : {"\"world\"", "\"seed\"", "\"sim_seconds\"", "\"wall_seconds\"",
-                          "\"ft2_m\"", "\"pct_in_formation_after_ft2\"", "\"success\""})
+  for (const char* key :
+       {"\"world\"", "\"seed\"", "\"sim_seconds\"", "\"wall_seconds\"", "\"ft2_m\"",
+        "\"pct_in_formation_after_ft2\"", "\"success\"", "\"time_to_form_s\"", "\"times_lost\"",
+        "\"longest_out_spell_s\"", "\"robot_errors\"", "\"contacts\"", "\"events\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
   // 4 s at 10 Hz: 40 control ticks, one trajectory row per robot per tick, one video frame each.
   std::size_t lines = 0;

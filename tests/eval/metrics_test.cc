@@ -1,0 +1,52 @@
+// The quality metrics of a trial summary against the per-tick record.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <optional>
+
+#include "eval/trial.h"
+#include "test_world.h"
+
+namespace formsim::eval {
+namespace {
+
+// The summary's quality metrics agree with the per-tick record they are computed from.
+TEST(Metrics, SummaryAgreesWithTheFormationRecord) {
+  const model::World world = testing::load_project_world("worlds/paper/t1-line-n4.yaml");
+  TrialConfig cfg;
+  cfg.seed = 2;
+  Trial trial(world, cfg, testing::gl_context());
+  const io::TrialRecord rec = trial.run();
+  const auto& s = rec.summary;
+  std::optional<double> first;
+  int lost = 0, ticks_after = 0, in_after = 0;
+  double longest = 0.0, out_since = 0.0;
+  bool prev = false;
+  for (const auto& r : rec.formation) {
+    if (r.in_formation && !first) first = r.t_s;
+    if (first) {
+      if (prev && !r.in_formation) {
+        ++lost;
+        out_since = r.t_s;
+      }
+      if (!r.in_formation) longest = std::max(longest, r.t_s - out_since);
+      ++ticks_after;
+      in_after += r.in_formation ? 1 : 0;
+    }
+    prev = r.in_formation;
+  }
+  ASSERT_TRUE(first.has_value());
+  EXPECT_DOUBLE_EQ(*s.time_to_form_s, *first);
+  EXPECT_EQ(s.times_lost, lost);
+  EXPECT_DOUBLE_EQ(s.longest_out_spell_s, longest);
+  EXPECT_NEAR(*s.pct_in_formation_after_ft2, 100.0 * in_after / ticks_after, 1e-9);
+  EXPECT_GT(lost, 0);  // the +-90 deg line without the dead zone does drop out now and then
+  ASSERT_EQ(s.robot_errors.size(), 3u);
+  for (const auto& e : s.robot_errors) {
+    EXPECT_GT(e.ticks, 100);
+    EXPECT_LT(e.rms_distance_error_m, 0.1);
+  }
+}
+
+}  // namespace
+}  // namespace formsim::eval
