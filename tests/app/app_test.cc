@@ -2,6 +2,8 @@
 // checked with ffprobe.
 #include <gtest/gtest.h>
 
+#include "shell.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,35 +14,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ShellResult {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-ShellResult sh(const std::string& cmd) {
-  ShellResult r{0, {}};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formsim_app_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using formsim::testing::scratch;
+using formsim::testing::sh;
+using formsim::testing::ShellResult;
+using formsim::testing::slurp;
 
 const std::string kBin = FORMSIM_BINARY;
 const std::string kSrc = FORMSIM_SOURCE_DIR;

@@ -3,6 +3,8 @@
 // and bad arguments.
 #include <gtest/gtest.h>
 
+#include "shell.h"
+
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -16,43 +18,16 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ShellResult {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-ShellResult sh(const std::string& cmd) {
-  ShellResult r{0, {}};
-  std::string full = cmd;
-  full += " 2>&1";
-  FILE* p = popen(full.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using formsim::testing::scratch;
+using formsim::testing::sh;
+using formsim::testing::ShellResult;
+using formsim::testing::slurp;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream s(text);
   for (std::string l; std::getline(s, l);) out.push_back(l);
   return out;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formsim_battery_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 const std::string kBin = FORMSIM_BINARY;

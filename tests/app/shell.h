@@ -1,0 +1,46 @@
+#pragma once
+// Running the formsim binary as a user would, from tests: a shell command's status and output,
+// whole files, and fresh scratch directories.
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace formsim::testing {
+
+struct ShellResult {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+inline ShellResult sh(const std::string& cmd) {
+  ShellResult r{0, {}};
+  std::string full = cmd;
+  full += " 2>&1";
+  FILE* p = popen(full.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// An empty directory of its own under the system temp dir (removed and re-made).
+inline std::filesystem::path scratch(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("formsim_test_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace formsim::testing
