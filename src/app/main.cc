@@ -181,7 +181,8 @@ int main(int argc, char** argv) {
       ->default_val(1);
   cmd->add_option("--set", run.sets,
                   "Override a scalar of the world: dotted.key=value (repeatable), e.g. "
-                  "--set camera.width=320 --set formation.initial=line");
+                  "--set camera.width=320 --set formation.initial=line")
+      ->allow_extra_args(false);  // one value per --set: a later positional is not swallowed
   cmd->add_option("--video", run.video,
                   "Write an H.264 MP4 at simulation time: overhead view plus one tile per robot "
                   "camera with the detected blob drawn");

@@ -55,6 +55,14 @@ TEST(App, BadOverrideIsAnError) {
   EXPECT_NE(r.output.find("widht"), std::string::npos) << r.output;
 }
 
+TEST(App, SetTakesOneValueSoTheWorldMayFollow) {
+  const fs::path d = scratch("setfirst");
+  const ShellResult r = sh(kBin + " run --set duration.max_sim_s=1 " + kSrc +
+                           "/worlds/demo-diamond-n4.yaml --out " + (d / "out").string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(slurp(d / "out" / "summary.json").find("\"control_ticks\": 10"), std::string::npos);
+}
+
 TEST(App, RunWritesContractOutputsAndVideo) {
   const fs::path d = scratch("run");
   const fs::path video = d / "v.mp4";
