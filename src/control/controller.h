@@ -17,7 +17,6 @@
 namespace formsim::control {
 
 struct ControllerParams {
-  double dt_s = 0.1;  // control period
   double d_desired_m = 0.7;
   double conductor_speed_m_s = 0.3;
   double speed_max_m_s = 0.6;
@@ -26,7 +25,6 @@ struct ControllerParams {
   double k_bearing = 1.5;   // rad/s of rspeed per rad of heading error toward the spot
   double k_distance = 1.0;  // 1/s: m/s of correction per m of position error
   double pan_max_rad = deg_to_rad(100.0);
-  double search_pan_speed_rad_s = deg_to_rad(60.0);
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
   double min_clearance_m = 0.12;   // last resort: no forward drive with anything this close ahead

@@ -421,11 +421,8 @@ class Progress {
   std::chrono::steady_clock::time_point last_finish_;
 };
 
-}  // namespace
-
-// -----------------------------------------------------------------------------------------------
-
-BatteryRun parse_summary(std::string_view json_text, const std::string& world, int seed) {
+// A JSON document that must be an object; throws formsim::Error saying what is wrong.
+Json parse_json_object(std::string_view json_text) {
   Json j;
   try {
     j = Json::parse(json_text.begin(), json_text.end());
@@ -433,6 +430,15 @@ BatteryRun parse_summary(std::string_view json_text, const std::string& world, i
     throw Error(std::string("not JSON: ") + e.what());
   }
   if (!j.is_object()) throw Error("not a JSON object");
+  return j;
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+BatteryRun parse_summary(std::string_view json_text, const std::string& world, int seed) {
+  const Json j = parse_json_object(json_text);
   BatteryRun r;
   r.world = world;
   r.seed = seed;
@@ -518,13 +524,7 @@ std::vector<WorldStats> aggregate(const std::vector<BatteryRun>& runs) {
 }
 
 PaperTables parse_paper_tables(std::string_view json_text) {
-  Json j;
-  try {
-    j = Json::parse(json_text.begin(), json_text.end());
-  } catch (const std::exception& e) {
-    throw Error(std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw Error("not a JSON object");
+  const Json j = parse_json_object(json_text);
   PaperTables p;
   try {
     p.source = opt_string(j, "source");

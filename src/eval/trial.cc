@@ -45,7 +45,6 @@ void integrate_odometry(Pose2& odom, const sim::WheelOdometry& prev, const sim::
 
 control::ControllerParams controller_params_for(const model::World& w) {
   control::ControllerParams p;
-  p.dt_s = 1.0 / w.controller.rate_hz;
   p.d_desired_m = w.formation.d_desired_m;
   p.conductor_speed_m_s = w.controller.conductor_speed_m_s;
   p.speed_max_m_s = std::min(w.controller.follower_speed_max_m_s, w.robot.max_speed_m_s);
@@ -53,7 +52,6 @@ control::ControllerParams controller_params_for(const model::World& w) {
   p.k_bearing = w.controller.k_bearing;
   p.k_distance = w.controller.k_distance;
   p.pan_max_rad = w.camera.pan_max_rad;
-  p.search_pan_speed_rad_s = w.controller.search_pan_speed_rad_s;
   const auto& r = w.robot;
   p.body.camera_mount_B_m = r.camera_mount_B_m.head<2>();
   p.body.laser_mount_B_m = r.laser_mount_B_m.head<2>();

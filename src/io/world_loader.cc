@@ -539,7 +539,7 @@ struct WorldReader {
     const MapView ctl =
         top.map("controller",
                 {"rate_hz", "conductor_speed_m_s", "follower_speed_max_m_s", "rspeed_max_deg_s",
-                 "k_bearing", "k_distance", "k_pan", "pan_near_factor", "search_pan_speed_deg_s",
+                 "k_bearing", "k_distance",
                  "aheadbuffer_high_factor", "lookahead_horizon_s", "k_avoid", "out_of_place_long_s",
                  "sonar_stop_m", "heading_return_gain", "dead_zone", "dead_zone_m"});
     auto& c = w.controller;
@@ -549,9 +549,6 @@ struct WorldReader {
     ctl.degrees("rspeed_max_deg_s", c.rspeed_max_rad_s, Range::gt(0));
     ctl.number("k_bearing", c.k_bearing, Range::ge(0));
     ctl.number("k_distance", c.k_distance, Range::ge(0));
-    ctl.number("k_pan", c.k_pan, Range::ge(0));
-    ctl.number("pan_near_factor", c.pan_near_factor, Range::ge(1));
-    ctl.degrees("search_pan_speed_deg_s", c.search_pan_speed_rad_s, Range::gt(0));
     ctl.number("aheadbuffer_high_factor", c.aheadbuffer_high_factor, Range::ge(0));
     ctl.number("lookahead_horizon_s", c.lookahead_horizon_s, Range::gt(0));
     ctl.number("k_avoid", c.k_avoid, Range::ge(0));

@@ -91,11 +91,8 @@ struct ControllerSpec {
   // Below the PTZ's 80 deg/s, so that the camera can counter-rotate and keep the friend in view.
   double rspeed_max_rad_s = deg_to_rad(45.0);
   // Proportional gains of the follower.
-  double k_bearing = 1.5;        // rad/s of rspeed per rad of bearing error
-  double k_distance = 1.0;       // m/s of tspeed per m of distance error
-  double k_pan = 2.0;            // rad/s of pan per rad toward camangle
-  double pan_near_factor = 1.5;  // pan toward camangle once friend is within this * d_desired
-  double search_pan_speed_rad_s = deg_to_rad(60.0);
+  double k_bearing = 1.5;   // rad/s of rspeed per rad of bearing error
+  double k_distance = 1.0;  // m/s of tspeed per m of distance error
   // Look-ahead (the paper's aheadbuffer): the box of the coming motion is widened by robot-size
   // on each side and by aheadbuffer in front. Low aheadbuffer = robot-size; high = this factor
   // * robot-size * N (a larger formation looks further ahead).

@@ -107,9 +107,6 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_NEAR(c.rspeed_max_rad_s, kPi / 2, kTol);
   EXPECT_EQ(c.k_bearing, 1.2);
   EXPECT_EQ(c.k_distance, 0.8);
-  EXPECT_EQ(c.k_pan, 2.5);
-  EXPECT_EQ(c.pan_near_factor, 2.0);
-  EXPECT_NEAR(c.search_pan_speed_rad_s, kPi / 6, kTol);
 
   EXPECT_EQ(w->formation.initial, "zigzag");
   EXPECT_EQ(w->formation.d_desired_m, 0.9);

@@ -34,9 +34,6 @@ controller:
   rspeed_max_deg_s: 90
   k_bearing: 1.2
   k_distance: 0.8
-  k_pan: 2.5
-  pan_near_factor: 2
-  search_pan_speed_deg_s: 30
   aheadbuffer_high_factor: 0.8
   lookahead_horizon_s: 1.5
   k_avoid: 0.9
