@@ -347,10 +347,12 @@ void Trial::Impl::sense() {
   for (std::size_t v = 0; v < views.size(); ++v) {
     RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
     targets.clear();
-    for (int id : r.command.watch_ids) targets.push_back({id, model::marker_hue_deg(id)});
+    for (int id : r.command.watch_ids)
+      targets.push_back({id, model::marker_hue_deg(world.appearance.marker, id)});
     const auto& slot = r.controller.know.slot;
     if (r.command.watch_ids.empty() && !slot.conductor && slot.friend_id >= 0)
-      targets.push_back({slot.friend_id, model::marker_hue_deg(slot.friend_id)});
+      targets.push_back(
+          {slot.friend_id, model::marker_hue_deg(world.appearance.marker, slot.friend_id)});
     r.blobs.clear();
     detector.detect(images[v], targets, r.blobs);
   }
@@ -387,7 +389,7 @@ void Trial::Impl::control_all() {
   intrinsics_view.hfov_rad = world.camera.hfov_rad;
   intrinsics_view.width_px = world.camera.width_px;
   intrinsics_view.height_px = world.camera.height_px;
-  const auto k = render::Intrinsics::from_view(intrinsics_view);
+  const auto k = render::intrinsics_of(intrinsics_view);
   for (std::size_t i = 0; i < robots.size(); ++i) {
     RobotRuntime& r = robots[i];
     if (!r.alive) continue;

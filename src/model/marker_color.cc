@@ -12,24 +12,47 @@ double marker_hue_deg(int robot_id) {
   return 45.0 + 30.0 * slot;
 }
 
-Vec3 marker_albedo(int robot_id) {
-  const double h = marker_hue_deg(robot_id) / 60.0;  // HSV -> RGB with S = 1, V = 0.9
-  const double v = 0.9;
-  const double x = v * (1.0 - std::fabs(std::fmod(h, 2.0) - 1.0));
+Vec3 hsv_to_rgb(double hue_deg, double saturation, double value) {
+  double h = std::fmod(hue_deg, 360.0);
+  if (h < 0.0) h += 360.0;
+  h /= 60.0;
+  const double c = value * saturation;
+  const double x = c * (1.0 - std::fabs(std::fmod(h, 2.0) - 1.0));
+  const double m = value - c;
+  Vec3 rgb;
   switch (static_cast<int>(h)) {
     case 0:
-      return {v, x, 0};
+      rgb = {c, x, 0};
+      break;
     case 1:
-      return {x, v, 0};
+      rgb = {x, c, 0};
+      break;
     case 2:
-      return {0, v, x};
+      rgb = {0, c, x};
+      break;
     case 3:
-      return {0, x, v};
+      rgb = {0, x, c};
+      break;
     case 4:
-      return {x, 0, v};
+      rgb = {x, 0, c};
+      break;
     default:
-      return {v, 0, x};
+      rgb = {c, 0, x};
+      break;
   }
+  return rgb + Vec3::Constant(m);
+}
+
+Vec3 marker_albedo(int robot_id) { return hsv_to_rgb(marker_hue_deg(robot_id), 1.0, 0.9); }
+
+double marker_hue_deg(const MarkerAppearance& a, int robot_id) {
+  if (a.hues_deg.empty()) return marker_hue_deg(robot_id);
+  const int n = static_cast<int>(a.hues_deg.size());
+  return a.hues_deg[static_cast<std::size_t>((robot_id % n + n) % n)];
+}
+
+Vec3 marker_albedo(const MarkerAppearance& a, int robot_id) {
+  return hsv_to_rgb(marker_hue_deg(a, robot_id) + a.hue_offset_deg, a.saturation, a.value);
 }
 
 }  // namespace formsim::model

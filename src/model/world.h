@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "core/camera_effects.h"
 #include "core/formation_def.h"
 #include "core/math.h"
+#include "core/pinhole.h"
 #include "core/pose2.h"
 #include "model/mesh.h"
 #include "model/robot_model.h"
@@ -41,9 +43,35 @@ struct DirectionalLight {
   bool shadows = false;
 };
 
+// A point light: radiance falls off as intensity / (1 + (d / falloff_m)^2) with distance d.
+struct PointLight {
+  Vec3 position_W{0.0, 0.0, 3.0};
+  Vec3 color{1.0, 1.0, 1.0};
+  double intensity = 1.0;
+  double falloff_m = 3.0;
+};
+
 struct LightsSpec {
   AmbientLight ambient;
   std::vector<DirectionalLight> directional;
+  std::vector<PointLight> point;
+};
+
+// How the colour markers look. The detector always looks for the nominal hue of an id
+// (hues_deg, else model::marker_hue_deg); hue_offset_deg shifts only the painted colour, so it
+// ablates a colour calibration that no longer matches the scene.
+struct MarkerAppearance {
+  std::vector<double> hues_deg;    // hue of id k is hues_deg[k % size]; empty: the built-in palette
+  double hue_offset_deg = 0.0;     // painted hue = nominal hue + this
+  double saturation = 1.0;         // HSV saturation of the painted albedo, in [0, 1]
+  double value = 0.9;              // HSV value of the painted albedo, in [0, 1]
+  double scale = 1.0;              // radius and height about the marker's centre
+  std::optional<double> specular;  // overrides the mesh material's specular strength
+  std::optional<double> shininess;
+};
+
+struct AppearanceSpec {
+  MarkerAppearance marker;
 };
 
 enum class ObstacleShape { box, cylinder, mesh };
@@ -66,15 +94,45 @@ struct RobotStart {
   std::optional<double> yaw_random_half_range_rad;
 };
 
+// The pan unit (Player's ptz interface): the controller commands a pan position or a pan
+// velocity; the head slews with limited speed and acceleration after a command latency; the
+// controller reads a quantised encoder, which lags the head's true angle by the backlash when
+// the direction of motion reverses.
+enum class PtzMode { position, velocity };
+
+struct PtzSpec {
+  PtzMode mode = PtzMode::position;
+  double accel_max_rad_s2 = 0.0;          // 0: the speed changes instantly
+  double command_latency_s = 0.0;         // a command takes effect this long after it is sent
+  double encoder_resolution_rad = 0.0;    // 0: exact encoder
+  double backlash_rad = 0.0;              // dead band between the encoder and the head on reversal
+  double k_velocity_rad_s_per_rad = 4.0;  // velocity mode: the controller's pan-rate gain
+};
+
 struct CameraSpec {
   int width_px = 160;
   int height_px = 120;
   double hfov_rad = deg_to_rad(48.8);
+  std::optional<double> fx_px, fy_px;      // override hfov_rad (fy defaults to fx)
+  std::optional<Vec2> principal_point_px;  // default: the image centre
   double rate_hz = 10.0;
   double pan_max_rad = deg_to_rad(100.0);
   double pan_speed_max_rad_s = deg_to_rad(80.0);
   double near_m = 0.05;
   double far_m = 30.0;
+  PtzSpec ptz;
+  CameraEffects effects;
+
+  Intrinsics intrinsics() const {
+    Intrinsics k = Intrinsics::from_hfov(width_px, height_px, hfov_rad);
+    if (fx_px) k.fx_px = k.fy_px = *fx_px;
+    if (fy_px) k.fy_px = *fy_px;
+    if (principal_point_px) {
+      k.cx_px = principal_point_px->x();
+      k.cy_px = principal_point_px->y();
+    }
+    return k;
+  }
 };
 
 struct LaserSpec {
@@ -150,7 +208,16 @@ struct EvaluationSpec {
   double eps_a_rad = deg_to_rad(3.6);
 };
 
-enum class Perception { vision };
+// What drives the controllers: blobs found in the rendered, corrupted pixels, or the Stage-style
+// geometric oracle. Both are computed every camera tick and logged either way.
+enum class Perception { vision, oracle };
+
+// The oracle blobfinder (Stage's blobfinder: true bearings and extents within fov and range).
+struct OracleSpec {
+  double range_max_m = 8.0;            // markers farther away are not reported
+  double min_visible_fraction = 0.05;  // markers occluded beyond this are not reported
+  int occlusion_samples = 24;          // rays per marker for the visible fraction
+};
 
 struct World {
   std::string name;
@@ -171,6 +238,8 @@ struct World {
   std::vector<WorldEvent> events;  // in file order
   RemovalMode removal = RemovalMode::inert;
   Perception perception = Perception::vision;
+  OracleSpec oracle;
+  AppearanceSpec appearance;
 };
 
 }  // namespace formsim::model

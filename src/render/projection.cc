@@ -4,14 +4,8 @@
 
 namespace formsim::render {
 
-Intrinsics Intrinsics::from_view(const CameraView& v) {
-  const double w = v.width_px, h = v.height_px;
-  const double fx = (w / 2.0) / std::tan(v.hfov_rad / 2.0);
-  return {fx, fx, w / 2.0, h / 2.0};
-}
-
-Vec2 project_C(const Intrinsics& k, const Vec3& p_C) {
-  return {k.cx_px - k.fx_px * (p_C.y() / p_C.x()), k.cy_px - k.fy_px * (p_C.z() / p_C.x())};
+Intrinsics intrinsics_of(const CameraView& v) {
+  return v.intrinsics ? *v.intrinsics : Intrinsics::from_hfov(v.width_px, v.height_px, v.hfov_rad);
 }
 
 Mat4 camera_clip_from_C(const Intrinsics& k, int width_px, int height_px, double near_m,

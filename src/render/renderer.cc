@@ -413,7 +413,7 @@ namespace {
 // Whether a sphere (centre in C, radius r) can touch the view's frustum: the four planes
 // through the image borders (from the same intrinsics as the projection), near and far.
 bool sphere_in_view(const CameraView& v, const Vec3& c, double r) {
-  const Intrinsics k = Intrinsics::from_view(v);
+  const Intrinsics k = intrinsics_of(v);
   const double w = v.width_px, h = v.height_px;
   auto outside = [&](double nx, double ny, double nz) {
     return (nx * c.x() + ny * c.y() + nz * c.z()) / std::sqrt(nx * nx + ny * ny + nz * nz) < -r;
@@ -653,7 +653,7 @@ void Renderer::Impl::render_views(const SceneState& scene, const CameraView* vie
       throw Error("render: camera view " + std::to_string(i) + " has no pixels");
     targets[i].ensure(v.width_px, v.height_px);
     begin_target(targets[i], v.width_px, v.height_px);
-    const Intrinsics k = Intrinsics::from_view(v);
+    const Intrinsics k = intrinsics_of(v);
     const Mat4 clip_from_W = camera_clip_from_C(k, v.width_px, v.height_px, v.near_m, v.far_m) *
                              isometry_matrix(v.X_W_C.inverse());
     const Vec3 eye = v.X_W_C.translation();

@@ -3,11 +3,13 @@
 // EGL never appear in this header; GlContext hides the platform (Mesa surfaceless on CPU
 // machines, the EGL device platform on NVIDIA servers).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/image.h"
 #include "core/math.h"
+#include "core/pinhole.h"
 #include "model/world.h"
 
 namespace formsim::render {
@@ -66,16 +68,14 @@ struct CameraView {
   int height_px = 120;
   double near_m = 0.05;
   double far_m = 30.0;
+  std::optional<Intrinsics> intrinsics;  // overrides hfov_rad (focal lengths, principal point)
 };
 
-// Pixel coordinates of a point in C under CameraView's projection (x right, y down, origin at the
-// top-left corner of the top-left pixel, so pixel centres sit at +0.5). The renderer uses exactly
-// this model; tests and the vision code rely on it.
-struct Intrinsics {
-  double fx_px, fy_px, cx_px, cy_px;
-  static Intrinsics from_view(const CameraView& v);
-};
-Vec2 project_C(const Intrinsics& k, const Vec3& p_C);
+// The pixel model of a view (core/pinhole.h): the intrinsics when set, else square pixels centred
+// from hfov_rad. The renderer uses exactly this model; tests and the vision code rely on it.
+using formsim::Intrinsics;
+using formsim::project_C;
+Intrinsics intrinsics_of(const CameraView& v);
 
 // How images are made; the defaults are what the simulation uses.
 struct RendererOptions {

@@ -12,7 +12,7 @@ TEST(Intrinsics, FromViewUsesHorizontalFovAndSquarePixels) {
   v.width_px = 160;
   v.height_px = 120;
   v.hfov_rad = deg_to_rad(48.8);
-  const Intrinsics k = Intrinsics::from_view(v);
+  const Intrinsics k = intrinsics_of(v);
   EXPECT_NEAR(k.fx_px, 80.0 / std::tan(deg_to_rad(24.4)), 1e-9);
   EXPECT_DOUBLE_EQ(k.fy_px, k.fx_px);
   EXPECT_DOUBLE_EQ(k.cx_px, 80.0);

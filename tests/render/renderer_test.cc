@@ -96,7 +96,7 @@ TEST_F(RendererTest, MarkerCentroidMatchesProjectC) {
     ImageRgba img;
     renderer.render_camera(scene, view, img);
     dump(img, std::string("marker_") + c.name);
-    const Intrinsics k = Intrinsics::from_view(view);
+    const Intrinsics k = intrinsics_of(view);
     const Vec2 expect = project_C(k, c.p_C);
     const PixelStats s = marker_pixels(img, 3);
     const double side_px = k.fx_px * kMarkerSide / c.p_C.x();
@@ -114,7 +114,7 @@ TEST_F(RendererTest, RobotsOnTheImageBorderAreDrawn) {
   world.floor.size_m = {0.01, 0.01};  // markers below floor level must not hide under it
   Renderer renderer(*ctx_, world);
   const CameraView view = camera_at(planar(0.0, 0.0, 0.0, 0.36));
-  const Intrinsics k = Intrinsics::from_view(view);
+  const Intrinsics k = intrinsics_of(view);
   for (const double depth : {0.6, 2.0, 8.0}) {
     const double half_w = depth * k.cx_px / k.fx_px, half_h = depth * k.cy_px / k.fy_px;
     const Vec3 borders[] = {
@@ -176,7 +176,7 @@ TEST_F(RendererTest, PanCentresTargetAtItsBearing) {
     renderer.render_camera(scene, view, img);
     dump(img, "pan_" + std::to_string(static_cast<int>(pan_deg)));
     const PixelStats s = marker_pixels(img, 2);
-    const Vec2 expect = project_C(Intrinsics::from_view(view), X_W_C.inverse() * target_W);
+    const Vec2 expect = project_C(intrinsics_of(view), X_W_C.inverse() * target_W);
     if (pan_deg == 0.0) {
       EXPECT_EQ(s.count, 0) << "30 degrees is outside a 48.8 degree field of view";
       continue;

@@ -73,9 +73,7 @@ struct Rig {
 
 TEST(RenderedBlob, BearingOfFriendMatchesTruth) {
   Rig rig;
-  const auto k = render::Intrinsics::from_view({Isometry3::Identity(), rig.world.camera.hfov_rad,
-                                                rig.world.camera.width_px,
-                                                rig.world.camera.height_px, 0.05, 30.0});
+  const auto k = rig.world.camera.intrinsics();
   struct Case {
     Pose2 friend_W;
     double pan_deg;

@@ -1,0 +1,45 @@
+#pragma once
+// What the camera does to the rendered picture before the blob detector sees it (Gazebo's noise
+// and lens vocabulary, Webots' image effects). Plain data: model::World holds it, the vision
+// module's CameraModel applies it to the RGBA readback on the CPU, so every GL driver gives the
+// same corrupted image. Every operator is off at its default.
+#include "core/math.h"
+
+namespace formsim {
+
+// Brown–Conrady lens distortion in normalised image coordinates (x = (u - cx) / fx, ...):
+// x_d = x (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x y + p2 (r^2 + 2 x^2), and likewise for y,
+// as OpenCV's projectPoints defines it.
+struct LensDistortion {
+  double k1 = 0.0, k2 = 0.0, k3 = 0.0, p1 = 0.0, p2 = 0.0;
+  bool any() const { return k1 != 0.0 || k2 != 0.0 || k3 != 0.0 || p1 != 0.0 || p2 != 0.0; }
+};
+
+struct CameraEffects {
+  LensDistortion distortion;
+  // Sensor response, in this order: optics (distortion, defocus, motion blur, vignetting), then
+  // exposure and gain with saturation at 255, white balance, shot and read noise, gamma,
+  // salt-and-pepper, JPEG.
+  double exposure_ev = 0.0;           // exposure in stops: signal x 2^ev
+  double gain = 1.0;                  // linear gain on the signal
+  Vec3 white_balance{1.0, 1.0, 1.0};  // per-channel (r, g, b) gains: colour temperature drift
+  double vignetting = 0.0;            // relative fall-off at the image corner: 1 - v (r/r_corner)^2
+  double gamma = 1.0;                 // output = 255 (signal/255)^(1/gamma)
+  double read_noise_dn = 0.0;         // Gaussian read noise sigma, in DN (8-bit digital numbers)
+  double shot_noise_dn_per_dn = 0.0;  // shot noise variance per DN of signal (sigma^2 = k * DN)
+  double salt_pepper_prob = 0.0;      // probability that a pixel is forced to 0 or 255
+  double defocus_sigma_px = 0.0;      // Gaussian defocus blur sigma, in pixels
+  double exposure_time_s = 0.0;       // motion blur: the camera's angular velocity over this time
+  int jpeg_quality = 0;               // 0: off; 1..100 compress and decompress at this quality
+  double frame_drop_prob = 0.0;       // a frame is lost with this probability
+  int latency_frames = 0;             // frames arrive this many camera ticks late
+
+  bool any_pixel_operator() const {
+    return distortion.any() || exposure_ev != 0.0 || gain != 1.0 ||
+           white_balance != Vec3(1.0, 1.0, 1.0) || vignetting != 0.0 || gamma != 1.0 ||
+           read_noise_dn != 0.0 || shot_noise_dn_per_dn != 0.0 || salt_pepper_prob != 0.0 ||
+           defocus_sigma_px != 0.0 || exposure_time_s != 0.0 || jpeg_quality != 0;
+  }
+};
+
+}  // namespace formsim
