@@ -15,6 +15,14 @@ struct LensDistortion {
   bool any() const { return k1 != 0.0 || k2 != 0.0 || k3 != 0.0 || p1 != 0.0 || p2 != 0.0; }
 };
 
+// Distorted normalised coordinates of the undistorted normalised point xy.
+inline Vec2 distort_normalised(const LensDistortion& d, const Vec2& xy) {
+  const double x = xy.x(), y = xy.y(), r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  return {x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x),
+          y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y};
+}
+
 struct CameraEffects {
   LensDistortion distortion;
   // Sensor response, in this order: optics (distortion, defocus, motion blur, vignetting), then
