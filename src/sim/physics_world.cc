@@ -10,6 +10,8 @@
 #include <string>
 #include <utility>
 
+#include "sim/ptz_unit.h"
+
 namespace formsim::sim {
 namespace {
 
@@ -116,7 +118,28 @@ struct IgnoringRayCallback : btCollisionWorld::ClosestRayResultCallback {
   std::array<const btCollisionObject*, 4> ignore_;
 };
 
+// Any hit on the segment, skipping every part of the listed robots (by the robot index in the
+// bodies' second user index). The first hit answers the query, so it ends the traversal.
+struct AnyHitIgnoringRobotsCallback : btCollisionWorld::RayResultCallback {
+  explicit AnyHitIgnoringRobotsCallback(const std::vector<int>& ignore) : ignore_(ignore) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    if (obj->getUserIndex() == kTagRobot &&
+        std::find(ignore_.begin(), ignore_.end(), obj->getUserIndex2()) != ignore_.end())
+      return false;
+    return RayResultCallback::needsCollision(proxy);
+  }
+  btScalar addSingleResult(btCollisionWorld::LocalRayResult& result, bool) override {
+    m_collisionObject = result.m_collisionObject;
+    m_closestHitFraction = 0;  // rayTest stops once the closest fraction reaches zero
+    return 0;
+  }
+  const std::vector<int>& ignore_;
+};
+
 struct Robot {
+  explicit Robot(const model::CameraSpec& camera) : ptz(camera) {}
+
   int id = 0;
   btRigidBody* chassis = nullptr;
   btRigidBody* wheel_left = nullptr;
@@ -141,10 +164,7 @@ struct Robot {
   double rspeed_cmd_rad_s = 0.0;
   double tspeed_ramped_m_s = 0.0;
 
-  // Kinematic PTZ.
-  double pan_rad = 0.0;
-  double pan_target_rad = 0.0;
-  double pan_rate_rad_s = 0.0;
+  PtzUnit ptz;  // kinematic pan axis
 
   std::array<const btCollisionObject*, 4> bodies() const {
     return {chassis, wheel_left, wheel_right, caster};
@@ -284,7 +304,7 @@ void PhysicsWorld::Impl::build_static() {
 
 void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
   const model::RobotModel& m = world.robot;
-  Robot r;
+  Robot r(world.camera);
   r.id = init.id;
   const Isometry3 X_W_B0 = planar(init.pose_W);
   const int index = static_cast<int>(robots.size());
@@ -418,14 +438,18 @@ void PhysicsWorld::Impl::update_motors(Robot& r) {
 }
 
 void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
+  set_pan_command(robot, PanCommand{model::PtzMode::position, pan_rad});
+}
+
+void PhysicsWorld::set_pan_command(int robot, const PanCommand& c) {
   Robot& r = impl_->robot(robot);
   if (!r.in_world || r.inert) return;
-  const double lim = impl_->world.camera.pan_max_rad;
-  r.pan_target_rad = std::clamp(pan_rad, -lim, lim);
+  r.ptz.command(c, time_s());
 }
 
 void PhysicsWorld::step() {
   Impl& I = *impl_;
+  const double t0_s = time_s();  // the time commands sent before this step carry
   for (Robot& r : I.robots)
     if (r.in_world) I.update_motors(r);
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation or time accumulator.
@@ -433,7 +457,6 @@ void PhysicsWorld::step() {
   ++I.steps;
   I.update_contacts();
 
-  const double max_step = I.world.camera.pan_speed_max_rad_s * I.dt;
   for (Robot& r : I.robots) {
     if (!r.in_world) continue;
     const double hl = static_cast<double>(r.hinge_left->getHingeAngle());
@@ -443,9 +466,7 @@ void PhysicsWorld::step() {
     r.last_hinge_left_rad = hl;
     r.last_hinge_right_rad = hr;
 
-    const double d = std::clamp(r.pan_target_rad - r.pan_rad, -max_step, max_step);
-    r.pan_rad += d;
-    r.pan_rate_rad_s = d / I.dt;
+    r.ptz.step(t0_s, I.dt);
   }
 }
 
@@ -457,8 +478,13 @@ Pose2 PhysicsWorld::robot_pose_W(int robot) const {
 
 Isometry3 PhysicsWorld::X_W_B(int robot) const { return impl_->X_W_B(impl_->robot(robot)); }
 
-double PhysicsWorld::pan_rad(int robot) const { return impl_->robot(robot).pan_rad; }
-double PhysicsWorld::pan_rate_rad_s(int robot) const { return impl_->robot(robot).pan_rate_rad_s; }
+double PhysicsWorld::pan_rad(int robot) const { return impl_->robot(robot).ptz.pan_rad(); }
+double PhysicsWorld::pan_rate_rad_s(int robot) const {
+  return impl_->robot(robot).ptz.pan_rate_rad_s();
+}
+double PhysicsWorld::pan_encoder_rad(int robot) const {
+  return impl_->robot(robot).ptz.encoder_rad();
+}
 
 WheelOdometry PhysicsWorld::wheel_odometry(int robot) const {
   const Robot& r = impl_->robot(robot);
@@ -478,7 +504,7 @@ Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
 Isometry3 PhysicsWorld::X_W_C(int robot) const {
   const Robot& r = impl_->robot(robot);
   Isometry3 X = impl_->X_W_B(r) * translation(impl_->world.robot.camera_mount_B_m);
-  X.rotate(Eigen::AngleAxisd(r.pan_rad, Vec3::UnitZ()));
+  X.rotate(Eigen::AngleAxisd(r.ptz.pan_rad(), Vec3::UnitZ()));
   return X;
 }
 
@@ -526,6 +552,16 @@ void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
            kSonarRayBackoff_m, d);
     ranges_m[i] = std::clamp(d, std::min(lo, hi), hi);
   }
+}
+
+bool PhysicsWorld::segment_blocked(const Vec3& from_W, const Vec3& to_W,
+                                   const std::vector<int>& ignore_robots) const {
+  const btVector3 from = to_bt(from_W);
+  const btVector3 to = to_bt(to_W);
+  if (from == to) return false;
+  AnyHitIgnoringRobotsCallback cb(ignore_robots);
+  impl_->dyn->rayTest(from, to, cb);
+  return cb.hasHit();
 }
 
 bool PhysicsWorld::state_finite() const {
@@ -642,8 +678,7 @@ void PhysicsWorld::remove_robot(int robot) {
   if (!r.in_world) return;
   r.X_W_B_frozen = I.X_W_B(r);
   r.in_world = false;
-  r.pan_target_rad = r.pan_rad;
-  r.pan_rate_rad_s = 0.0;
+  r.ptz.halt();
   r.tspeed_cmd_m_s = r.rspeed_cmd_rad_s = r.tspeed_ramped_m_s = 0.0;
 
   // Constraints first (they reference the bodies), then the bodies; removing a body also drops
@@ -684,7 +719,7 @@ void PhysicsWorld::make_inert(int robot) {
   // Brake: zero wheel velocity targets from the next step on (no ramp: a dead robot's wheels
   // lock), at the motors' full torque; the PTZ stops where it is.
   r.tspeed_cmd_m_s = r.rspeed_cmd_rad_s = r.tspeed_ramped_m_s = 0.0;
-  r.pan_target_rad = r.pan_rad;
+  r.ptz.halt();
   const btScalar max_impulse = bt(I.world.robot.wheel_max_torque_nm * I.dt);
   r.hinge_left->enableAngularMotor(true, 0, max_impulse);
   r.hinge_right->enableAngularMotor(true, 0, max_impulse);

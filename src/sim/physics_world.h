@@ -8,6 +8,7 @@
 #include "core/math.h"
 #include "core/pose2.h"
 #include "model/world.h"
+#include "sim/ptz_unit.h"
 
 namespace formsim::sim {
 
@@ -40,17 +41,22 @@ class PhysicsWorld {
   // The forward speed sent to the motors follows tspeed at most at this rate (a firmware-style
   // ramp that keeps the chassis from pitching over its axle when braking); rspeed is not ramped.
   double drive_accel_limit_m_s2() const;
-  // Commanded pan angle (rad, relative to B's x axis, CCW positive); the PTZ slews toward it at
-  // most at the camera's max pan speed and within +-pan_max.
+  // Pan commands to the robot's PtzUnit (sim/ptz_unit.h: latency, speed and acceleration limits,
+  // +-pan_max, backlash, encoder quantisation per world.camera), stamped with time_s(); they take
+  // effect from the next step on (plus the command latency). set_pan_target is a position command
+  // (rad, relative to B's x axis, CCW positive). With the PtzSpec defaults the head slews toward
+  // the target at most at the camera's max pan speed.
   void set_pan_target(int robot, double pan_rad);
+  void set_pan_command(int robot, const PanCommand& command);
 
   // Advances the world by one fixed step.
   void step();
 
-  Pose2 robot_pose_W(int robot) const;     // B projected to the floor
-  Isometry3 X_W_B(int robot) const;        // full 3-D pose of B (pitch/roll included)
-  double pan_rad(int robot) const;         // PTZ encoder
-  double pan_rate_rad_s(int robot) const;  // current slew rate of the PTZ
+  Pose2 robot_pose_W(int robot) const;      // B projected to the floor
+  Isometry3 X_W_B(int robot) const;         // full 3-D pose of B (pitch/roll included)
+  double pan_rad(int robot) const;          // true head angle (what the camera sees)
+  double pan_rate_rad_s(int robot) const;   // true head rate over the last step
+  double pan_encoder_rad(int robot) const;  // what the controller reads (motor side, quantised)
   WheelOdometry wheel_odometry(int robot) const;
   Vec2 robot_velocity_W_m_s(int robot) const;
 
@@ -66,6 +72,15 @@ class PhysicsWorld {
   // Sonar ring (world.robot.sonars): one range per transducer along its beam axis (a single ray;
   // the cone is not modelled), clamped to [sonar_range_min_m, sonar_range_max_m]; max on a miss.
   void sonar_scan(int robot, std::vector<double>& ranges_m) const;
+
+  // Line of sight: true if the segment from_W -> to_W passes through any collision object (floor,
+  // obstacles, robot chassis, wheels and casters) other than the parts of the robots listed in
+  // ignore_robots (robot indices; unknown ones are skipped). Only collision geometry counts: the
+  // PTZ head, mast and colour marker are visual only (the chassis box tops out at
+  // chassis_center_B_m.z + chassis_size_m.z / 2, 0.22 m on the Pioneer). A segment that starts
+  // inside a body does not hit that body (Bullet's ray test only sees surfaces entered).
+  bool segment_blocked(const Vec3& from_W, const Vec3& to_W,
+                       const std::vector<int>& ignore_robots) const;
 
   // False once any body's state is not finite (a numerical blow-up).
   bool state_finite() const;
@@ -90,10 +105,11 @@ class PhysicsWorld {
 
   // Drop-outs and late-comers. remove_robot takes the robot's bodies out of the world; its poses
   // stay readable (frozen at removal). make_inert keeps it as an obstacle: motors brake the wheels
-  // and drive/pan commands are ignored from then on. add_robot appends a robot (index =
-  // robot_count() before the call) at a pose; call it only between steps. A removed robot's
-  // velocity reads zero, its scans read max range, and its indices are never reused; both calls
-  // are idempotent. state_finite() looks only at bodies still in the world.
+  // and drive/pan commands are ignored from then on (the PTZ stops where it is, pending commands
+  // dropped). add_robot appends a robot (index = robot_count() before the call) at a pose; call
+  // it only between steps. A removed robot's velocity reads zero, its scans read max range, and
+  // its indices are never reused; both calls are idempotent. state_finite() looks only at bodies
+  // still in the world.
   void remove_robot(int robot);
   void make_inert(int robot);
   int add_robot(const RobotInit& init);

@@ -895,3 +895,120 @@ TEST(PhysicsWorld, IsDeterministic) {
 
 }  // namespace
 }  // namespace formsim::sim
+
+// ---- PTZ options and line of sight ----------------------------------------------------------
+
+namespace formsim::sim {
+namespace {
+
+TEST(PhysicsWorldPtz, CommandsReachThePtzUnit) {
+  model::World w = make_world();
+  w.camera.ptz.command_latency_s = 0.1;  // 24 steps at 240 Hz
+  w.camera.ptz.encoder_resolution_rad = deg_to_rad(0.5);
+  w.camera.ptz.backlash_rad = deg_to_rad(2.0);
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {2, 0, 0}}});
+  run(pw, 0.25);
+  pw.set_pan_command(0, {model::PtzMode::velocity, 0.5});
+  pw.set_pan_target(1, 0.5);
+  for (int i = 0; i < 24; ++i) {
+    pw.step();
+    ASSERT_EQ(pw.pan_rad(0), 0.0);
+    ASSERT_EQ(pw.pan_rad(1), 0.0);
+  }
+  run(pw, 1.0);
+  // Velocity mode: 0.5 rad/s for 1 s, the first degree of motor travel taken up by the play.
+  EXPECT_NEAR(pw.pan_rate_rad_s(0), 0.5, 1e-9);
+  EXPECT_NEAR(pw.pan_rad(0), 0.5 - 0.5 * w.camera.ptz.backlash_rad, 1e-9);
+  const double res = w.camera.ptz.encoder_resolution_rad;
+  const double codes = pw.pan_encoder_rad(0) / res;
+  EXPECT_NEAR(codes, std::round(codes), 1e-9);
+  EXPECT_NEAR(pw.pan_encoder_rad(0), 0.5, 0.5 * res + 1e-9);
+  // Position mode: the encoder settles on the target, the head half the play short of it.
+  EXPECT_NEAR(pw.pan_encoder_rad(1), 0.5, 0.5 * res + 1e-9);
+  EXPECT_NEAR(pw.pan_rad(1), 0.5 - 0.5 * w.camera.ptz.backlash_rad, 1e-9);
+  // The camera sees the head.
+  const Vec3 x_C = pw.X_W_C(1).linear().col(0);
+  EXPECT_NEAR(std::atan2(x_C.y(), x_C.x()), pw.robot_pose_W(1).yaw_rad + pw.pan_rad(1), 1e-6);
+
+  // Inert: velocity commands are ignored too, and the head stops where it is.
+  pw.make_inert(0);
+  const double held = pw.pan_rad(0);
+  pw.set_pan_command(0, {model::PtzMode::velocity, -0.5});
+  run(pw, 1.0);
+  EXPECT_EQ(pw.pan_rad(0), held);
+  EXPECT_EQ(pw.pan_rate_rad_s(0), 0.0);
+}
+
+TEST(PhysicsWorldPtz, DefaultEncoderIsTheHead) {
+  PhysicsWorld pw(make_world(), {{1, {0, 0, 0}}});
+  pw.set_pan_target(0, 0.7);
+  for (int i = 0; i < 300; ++i) {
+    pw.step();
+    ASSERT_EQ(pw.pan_encoder_rad(0), pw.pan_rad(0));
+  }
+  EXPECT_EQ(pw.pan_rad(0), 0.7);
+}
+
+TEST(PhysicsWorldLineOfSight, BoxObstacleBlocks) {
+  model::World w = make_world();
+  w.obstacles.push_back(box(2.0, 0.0, 0.0, {0.2, 1.0, 1.0}));
+  PhysicsWorld pw(w, {});
+  EXPECT_TRUE(pw.segment_blocked({1.0, 0.0, 0.5}, {3.0, 0.0, 0.5}, {}));
+  EXPECT_TRUE(pw.segment_blocked({3.0, 0.2, 0.3}, {1.0, -0.3, 0.6}, {}));   // either way
+  EXPECT_FALSE(pw.segment_blocked({1.0, 0.7, 0.5}, {3.0, 0.7, 0.5}, {}));   // beside it
+  EXPECT_FALSE(pw.segment_blocked({1.0, 0.0, 1.1}, {3.0, 0.0, 1.1}, {}));   // over it
+  EXPECT_FALSE(pw.segment_blocked({1.0, 0.0, 0.5}, {1.85, 0.0, 0.5}, {}));  // ends short of it
+  EXPECT_TRUE(pw.segment_blocked({1.0, 0.0, 0.5}, {1.95, 0.0, 0.5}, {}));   // ends inside it
+  EXPECT_TRUE(pw.segment_blocked({1.0, 0.0, 0.5}, {2.0, 0.0, -0.5}, {}));   // into the floor
+  // A segment that starts inside a body does not hit it (only surfaces entered count).
+  EXPECT_FALSE(pw.segment_blocked({2.0, 0.0, 0.5}, {3.0, 0.0, 0.5}, {}));
+  EXPECT_FALSE(pw.segment_blocked({2.0, 0.0, 0.5}, {2.0, 0.0, 0.1}, {}));
+  // Ignoring robots does not ignore obstacles.
+  EXPECT_TRUE(pw.segment_blocked({1.0, 0.0, 0.5}, {3.0, 0.0, 0.5}, {0, 1, 2}));
+}
+
+TEST(PhysicsWorldLineOfSight, IgnoredRobotsAndAThirdRobot) {
+  model::World w = make_world();
+  // The Pioneer mesh's marker (models/pioneer2dx: a cylinder r = 5 cm, z 0.38 .. 0.50 m).
+  w.robot.marker_center_B_m = {-0.04, 0.0, 0.44};
+  const auto& m = w.robot;
+  // A at the origin looks along +x at B 3 m ahead; C stands 1.5 m ahead, off to the side.
+  PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {3.0, 0, kPi / 2}}, {3, {1.5, 1.5, 0}}});
+  run(pw, 0.5);  // settle on the floor
+  const Vec3 camera_A = pw.X_W_C(0).translation();
+  const Vec3 body_B = pw.X_W_B(1) * m.chassis_center_B_m;  // inside B's chassis box
+  const Vec3 marker_B = pw.X_W_B(1) * m.marker_center_B_m;
+  const Vec3 front_A = pw.X_W_B(0) * Vec3(0.1, 0.0, 0.15);  // inside A's chassis, body height
+
+  // Into B's own body: blocked by B unless B is ignored.
+  EXPECT_TRUE(pw.segment_blocked(camera_A, body_B, {0}));
+  EXPECT_FALSE(pw.segment_blocked(camera_A, body_B, {0, 1}));
+  EXPECT_FALSE(pw.segment_blocked(camera_A, body_B, {1, 0}));
+  EXPECT_FALSE(pw.segment_blocked(front_A, body_B, {0, 1}));
+  EXPECT_FALSE(pw.segment_blocked(front_A, body_B, {1}));  // starts inside A: A does not count
+  // The marker sits above every chassis: nothing in the way.
+  EXPECT_FALSE(pw.segment_blocked(camera_A, marker_B, {0, 1}));
+  // A's own chassis blocks a body-height segment that starts outside it and crosses it ...
+  EXPECT_TRUE(pw.segment_blocked(Vec3(-1.0, 0.0, 0.15), body_B, {1}));
+  EXPECT_FALSE(pw.segment_blocked(Vec3(-1.0, 0.0, 0.15), body_B, {0, 1}));
+
+  // C off the line of sight blocks nothing; a late-comer C' placed on it does.
+  EXPECT_FALSE(pw.segment_blocked(front_A, body_B, {0, 1}));
+  pw.remove_robot(2);
+  const int c = pw.add_robot({4, {1.5, 0.0, kPi / 2}});
+  run(pw, 0.5);
+  ASSERT_LT(std::abs(pw.robot_pose_W(c).y_m), 0.05);
+  EXPECT_TRUE(pw.segment_blocked(front_A, body_B, {0, 1}));      // C's chassis at body height
+  EXPECT_FALSE(pw.segment_blocked(front_A, body_B, {0, 1, c}));  // unless C is ignored too
+  // The marker/mast/PTZ head are not collision geometry, and the line from A's camera (0.36 m)
+  // to B's marker passes over C's chassis (top at 0.22 m): not blocked.
+  EXPECT_FALSE(pw.segment_blocked(camera_A, marker_B, {0, 1}));
+  // An inert robot still blocks; a removed one does not.
+  pw.make_inert(c);
+  EXPECT_TRUE(pw.segment_blocked(front_A, body_B, {0, 1}));
+  pw.remove_robot(c);
+  EXPECT_FALSE(pw.segment_blocked(front_A, body_B, {0, 1}));
+}
+
+}  // namespace
+}  // namespace formsim::sim
