@@ -7,6 +7,7 @@
 #include "render/renderer.h"
 #include "sim/physics_world.h"
 #include "vision/blob_detector.h"
+#include "vision/camera_model.h"
 
 namespace formsim {
 namespace {
@@ -101,6 +102,41 @@ void BM_LaserScan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
+
+// The CPU camera corruption model with a typical noisy camera on one 160 x 120 frame (the
+// Pioneer camera of the demo world). The frame is synthetic (floor-like gradient, a coloured
+// marker) so the case needs no GL.
+void BM_CameraModel(benchmark::State& state) {
+  constexpr int w = 160, h = 120;
+  CameraEffects e;
+  e.read_noise_dn = 8.0;
+  e.shot_noise_dn_per_dn = 0.5;
+  e.defocus_sigma_px = 0.8;
+  e.vignetting = 0.3;
+  e.jpeg_quality = 80;
+  e.distortion.k1 = -0.1;
+  const vision::CameraModel model(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
+  ImageRgba scene;
+  scene.resize(w, h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      std::uint8_t* px = scene.row(v) + 4 * u;
+      const bool marker = (u - 90) * (u - 90) + (v - 50) * (v - 50) < 100;
+      px[0] = static_cast<std::uint8_t>(marker ? 230 : 60 + v);
+      px[1] = static_cast<std::uint8_t>(marker ? 40 : 60 + v);
+      px[2] = static_cast<std::uint8_t>(marker ? 40 : 70 + u / 2);
+      px[3] = 255;
+    }
+  ImageRgba im;
+  std::uint64_t tick = 0;
+  for (auto _ : state) {
+    im = scene;
+    RngStream rng(hash_combine(0x5eed, tick++));  // per tick, as the trial seeds it
+    model.apply(im, 0.0, rng);
+    benchmark::DoNotOptimize(im.pixels.data());
+  }
+}
+BENCHMARK(BM_CameraModel)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace formsim

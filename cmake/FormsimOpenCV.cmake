@@ -1,7 +1,8 @@
 # OpenCV from Debian's narrow packages (libopencv-core-dev, -imgproc-dev, -imgcodecs-dev,
-# -videoio-dev) ships headers and libraries but no OpenCVConfig.cmake (that comes only with the
-# big libopencv-dev). Use the config when present, else make the same imported targets by hand.
-set(_formsim_cv_components core imgproc imgcodecs videoio)
+# -videoio-dev, -calib3d-dev; calib3d only for tests) ships headers and libraries but no
+# OpenCVConfig.cmake (that comes only with the big libopencv-dev). Use the config when present,
+# else make the same imported targets by hand.
+set(_formsim_cv_components core imgproc imgcodecs videoio calib3d)
 find_package(OpenCV QUIET COMPONENTS ${_formsim_cv_components})
 if(OpenCV_FOUND)
   message(STATUS "OpenCV ${OpenCV_VERSION} (config package)")

@@ -25,9 +25,9 @@ inline Vec2 distort_normalised(const LensDistortion& d, const Vec2& xy) {
 
 struct CameraEffects {
   LensDistortion distortion;
-  // Sensor response, in this order: optics (distortion, defocus, motion blur, vignetting), then
-  // exposure and gain with saturation at 255, white balance, shot and read noise, gamma,
-  // salt-and-pepper, JPEG.
+  // Applied in this order: optics (distortion, defocus, motion blur, vignetting), then the
+  // per-pixel sensor response (exposure, gain, white balance, shot and read noise) clipped once to
+  // [0, 255], then gamma, salt-and-pepper, JPEG.
   double exposure_ev = 0.0;           // exposure in stops: signal x 2^ev
   double gain = 1.0;                  // linear gain on the signal
   Vec3 white_balance{1.0, 1.0, 1.0};  // per-channel (r, g, b) gains: colour temperature drift

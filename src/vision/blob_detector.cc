@@ -7,6 +7,8 @@
 
 namespace formsim::vision {
 
+void use_single_threaded_opencv() { cv::setNumThreads(1); }
+
 struct BlobDetector::Impl {
   BlobDetectorParams params;
   cv::Mat rgb, hsv, mask, mask_part;

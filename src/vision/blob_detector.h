@@ -9,6 +9,10 @@
 
 namespace formsim::vision {
 
+// Makes OpenCV run single-threaded in this process (DESIGN.md section 4: trials parallelise by
+// processes; OpenCV's own thread pool would only contend with them).
+void use_single_threaded_opencv();
+
 struct BlobDetectorParams {
   double hue_tolerance_deg = 12.0;  // marker hues are 30 degrees apart at the closest
   int saturation_min = 140;  // of 255: rejects the grey floor, walls, the SICK and highlights

@@ -1,0 +1,452 @@
+#include "vision/camera_model.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/hal/hal.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace formsim::vision {
+namespace {
+
+// Exact standard normals by the ziggurat method (Marsaglia & Tsang 2000, with Doornik's 2005 fix:
+// the layer index and the uniform come from disjoint bits). Each 32-bit half of an RngStream word
+// feeds one draw (7 bits pick the layer, 25 bits give a signed uniform at 2^-24 steps, finer than
+// float noise needs); about 99 % of draws end there with one multiply, which is what makes
+// per-value noise affordable. The rest take extra uniform01() draws from the same stream.
+class Ziggurat {
+ public:
+  static constexpr std::uint32_t kLayers = 128;
+
+  static const Ziggurat& get() {
+    static const Ziggurat z;
+    return z;
+  }
+
+  // Layer edges x_i (decreasing; x_0 is the base strip's width including the tail) and the
+  // ratios x_{i+1} / x_i below which a uniform is inside the layer's rectangle.
+  std::array<float, kLayers> edge_f{}, ratio_f{};
+
+  // The rare draw outside the rectangles: the tail (layer 0) or a wedge. False: rejected.
+  bool slow(RngStream& rng, std::uint32_t i, float u, float& out) const {
+    if (i == 0) {
+      double x = 0.0, y = 0.0;
+      do {  // Marsaglia's tail beyond kR
+        double u1 = rng.uniform01();
+        while (u1 <= 0.0) u1 = rng.uniform01();
+        double u2 = rng.uniform01();
+        while (u2 <= 0.0) u2 = rng.uniform01();
+        x = std::log(u1) / kR;
+        y = std::log(u2);
+      } while (-2.0 * y < x * x);
+      out = static_cast<float>(u < 0.f ? x - kR : kR - x);
+      return true;
+    }
+    // Wedge: a uniform height between the layer's bottom and top density, under f(x) or not.
+    const double x = static_cast<double>(u) * edge_[i];
+    const double y = density_[i + 1] + rng.uniform01() * (density_[i] - density_[i + 1]);
+    if (y >= std::exp(-0.5 * x * x)) return false;
+    out = static_cast<float>(x);
+    return true;
+  }
+
+ private:
+  static constexpr double kR = 3.442619855899;       // start of the tail
+  static constexpr double kV = 9.91256303526217e-3;  // area of each layer
+
+  Ziggurat() {
+    double f = std::exp(-0.5 * kR * kR);
+    edge_[0] = kV / f;
+    edge_[1] = kR;
+    edge_[kLayers] = 0.0;
+    for (std::size_t i = 2; i < kLayers; ++i) {
+      edge_[i] = std::sqrt(-2.0 * std::log(kV / edge_[i - 1] + f));
+      f = std::exp(-0.5 * edge_[i] * edge_[i]);
+    }
+    for (std::size_t i = 0; i <= kLayers; ++i) density_[i] = std::exp(-0.5 * edge_[i] * edge_[i]);
+    for (std::size_t i = 0; i < kLayers; ++i) {
+      edge_f[i] = static_cast<float>(edge_[i]);
+      ratio_f[i] = static_cast<float>(edge_[i + 1] / edge_[i]);
+    }
+  }
+
+  std::array<double, kLayers + 1> edge_{};
+  std::array<double, kLayers + 1> density_{};  // exp(-edge^2 / 2)
+};
+
+// Fills out[0, n) with standard normals from rng, two per 64-bit word (high half first); a
+// rejected half leaves its slot to the next half.
+void fill_normals(RngStream& rng, float* out, std::size_t n) {
+  const Ziggurat& z = Ziggurat::get();
+  std::size_t k = 0;
+  auto one = [&](std::uint32_t bits) {
+    const std::uint32_t i = bits & (Ziggurat::kLayers - 1);
+    const float u =
+        static_cast<float>(static_cast<std::int32_t>(bits >> 7) - (1 << 24)) * 0x1.0p-24f;
+    if (std::fabs(u) < z.ratio_f[i]) {
+      out[k++] = u * z.edge_f[i];
+    } else {
+      float v = 0.f;
+      if (z.slow(rng, i, u, v)) out[k++] = v;
+    }
+  };
+  while (k < n) {
+    const std::uint64_t word = rng.next_u64();
+    one(static_cast<std::uint32_t>(word >> 32));
+    if (k < n) one(static_cast<std::uint32_t>(word));
+  }
+}
+
+// Undistorted normalised point x with distort_normalised(d, x) == xd, by Newton's method from xd
+// (monotone convergence for barrel and pincushion alike). False where the lens maps nothing to
+// xd (beyond the fold of a strong barrel) or the solution is on the folded-back branch.
+bool undistort_normalised(const LensDistortion& d, const Vec2& xd, Vec2& out) {
+  double x = xd.x(), y = xd.y();
+  auto step = [&](double& ex, double& ey, double& j00, double& j01, double& j11) {
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+    const double dradial = d.k1 + r2 * (2.0 * d.k2 + 3.0 * r2 * d.k3);  // d radial / d r2
+    ex = x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x) - xd.x();
+    ey = y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y - xd.y();
+    j00 = radial + 2.0 * x * x * dradial + 2.0 * d.p1 * y + 6.0 * d.p2 * x;
+    j01 = 2.0 * x * y * dradial + 2.0 * d.p1 * x + 2.0 * d.p2 * y;  // symmetric Jacobian
+    j11 = radial + 2.0 * y * y * dradial + 6.0 * d.p1 * y + 2.0 * d.p2 * x;
+  };
+  double ex = 0, ey = 0, j00 = 0, j01 = 0, j11 = 0;
+  for (int it = 0; it < 50; ++it) {
+    step(ex, ey, j00, j01, j11);
+    const double det = j00 * j11 - j01 * j01;
+    if (!(det > 0.0)) return false;
+    const double dx = (j11 * ex - j01 * ey) / det;
+    const double dy = (j00 * ey - j01 * ex) / det;
+    x -= dx;
+    y -= dy;
+    if (!(x * x + y * y < 1e4)) return false;
+    if (dx * dx + dy * dy < 1e-28) break;
+  }
+  step(ex, ey, j00, j01, j11);
+  if (!(std::hypot(ex, ey) < 1e-10) || !(j00 * j11 - j01 * j01 > 0.0)) return false;
+  out = {x, y};
+  return true;
+}
+
+constexpr int kGammaSteps = 64;  // gamma table resolution: 1/64 DN of linear signal
+
+// The signal after the optics, in place over the w x h x 3 floats: gain (vignetting x exposure x
+// gain x white balance, per value), shot + read noise (one Gaussian, as their variances add),
+// clip to [0, 255]. Flat loops the compiler vectorises.
+struct PointArgs {
+  float* signal;
+  std::size_t count;
+  const float* gain;   // per value, or null: unity
+  const float* noise;  // standard normals per value, or null: no noise
+  float* sigma;        // scratch per value for shot noise
+  float read_sigma, read_var, shot_k;
+};
+
+template <bool kGain, bool kNoise, bool kShot>
+void point_stage(const PointArgs& a) {
+  float* __restrict s = a.signal;
+  const float* __restrict g = a.gain;
+  const float* __restrict z = a.noise;
+  float* __restrict sd = a.sigma;
+  const std::size_t n = a.count;
+  if constexpr (kShot) {
+    // Noise sigma^2 = read^2 + k * signal; sqrt through OpenCV's SIMD (exactly rounded) kernel,
+    // as std::sqrt's errno path keeps the compiler from vectorising it.
+    for (std::size_t j = 0; j < n; ++j) {
+      const float v = kGain ? s[j] * g[j] : s[j];
+      s[j] = v;
+      sd[j] = a.read_var + a.shot_k * std::max(v, 0.f);
+    }
+    cv::hal::sqrt32f(sd, sd, static_cast<int>(n));
+    for (std::size_t j = 0; j < n; ++j) s[j] = std::min(std::max(s[j] + sd[j] * z[j], 0.f), 255.f);
+  } else {
+    for (std::size_t j = 0; j < n; ++j) {
+      float v = s[j];
+      if constexpr (kGain) v *= g[j];
+      if constexpr (kNoise) v += a.read_sigma * z[j];
+      s[j] = std::min(std::max(v, 0.f), 255.f);
+    }
+  }
+}
+
+using PointFn = void (*)(const PointArgs&);
+template <int M>
+void point_stage_by_mask(const PointArgs& a) {
+  point_stage<(M & 1) != 0, (M & 2) != 0, (M & 4) != 0>(a);
+}
+template <int... M>
+constexpr std::array<PointFn, sizeof...(M)> point_table(std::integer_sequence<int, M...>) {
+  return {&point_stage_by_mask<M>...};
+}
+constexpr auto kPointStages = point_table(std::make_integer_sequence<int, 8>{});
+
+}  // namespace
+
+struct CameraModel::Impl {
+  CameraEffects fx;
+  Intrinsics k;
+  int w = 0, h = 0;
+  bool identity = true;
+
+  bool remap_on = false;
+  cv::Mat map1, map2;  // fixed-point remap tables (CV_16SC2 + CV_16UC1)
+  bool defocus_on = false;
+  bool gain_on = false;         // vignetting, exposure, gain or white balance
+  std::vector<float> gain_map;  // per value (w x h x 3): vignetting x 2^ev x gain x wb[c]
+  bool noise_on = false, shot_on = false;
+  float read_sigma = 0.f, read_var = 0.f, shot_k = 0.f;
+  bool gamma_on = false;
+  std::vector<std::uint8_t> gamma_lut;  // index: round(clipped linear signal x kGammaSteps)
+  bool salt_pepper_on = false;
+  bool salt_pepper_all = false;             // probability 1
+  std::uint64_t salt_pepper_threshold = 0;  // next_u64() below this hits the pixel
+  int jpeg_quality = 0;
+
+  // Scratch (see the thread-safety note in the header).
+  mutable cv::Mat rgb8, fa, fb, motion_kx, bgr, decoded;
+  mutable std::vector<float> noise, sigma;
+  mutable std::vector<std::uint8_t> jpeg_bytes;
+};
+
+CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int width_px,
+                         int height_px)
+    : impl_(std::make_unique<Impl>()) {
+  if (width_px <= 0 || height_px <= 0)
+    throw std::invalid_argument("vision: camera model needs a positive image size");
+  if (!(k.fx_px > 0.0) || !(k.fy_px > 0.0))
+    throw std::invalid_argument("vision: camera model needs positive focal lengths");
+  Impl& m = *impl_;
+  m.fx = effects;
+  m.k = k;
+  m.w = width_px;
+  m.h = height_px;
+  m.identity = !effects.any_pixel_operator();
+  const std::size_t n = static_cast<std::size_t>(m.w) * static_cast<std::size_t>(m.h);
+
+  if (effects.distortion.any()) {
+    m.remap_on = true;
+    // For each output (distorted) pixel centre, the undistorted source position in the pinhole
+    // picture, in OpenCV's remap coordinates (pixel centres at integers: ours - 0.5).
+    cv::Mat map_x(m.h, m.w, CV_32FC1), map_y(m.h, m.w, CV_32FC1);
+    constexpr float kOutside = -10.f;  // BORDER_CONSTANT: black
+    for (int v = 0; v < m.h; ++v) {
+      float* mx = map_x.ptr<float>(v);
+      float* my = map_y.ptr<float>(v);
+      for (int u = 0; u < m.w; ++u) {
+        const Vec2 xd((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px);
+        Vec2 x;
+        if (!undistort_normalised(effects.distortion, xd, x)) {
+          mx[u] = my[u] = kOutside;
+          continue;
+        }
+        double sx = k.cx_px + k.fx_px * x.x() - 0.5;
+        double sy = k.cy_px + k.fy_px * x.y() - 0.5;
+        // Inside the rendered frame's footprint ([-0.5, w - 0.5] in these coordinates) the edge
+        // pixel is used as is; beyond it the renderer saw nothing, so the pixel is black.
+        if (sx < -0.5 || sx > m.w - 0.5 || sy < -0.5 || sy > m.h - 0.5) {
+          mx[u] = my[u] = kOutside;
+          continue;
+        }
+        sx = std::clamp(sx, 0.0, m.w - 1.0);
+        sy = std::clamp(sy, 0.0, m.h - 1.0);
+        mx[u] = static_cast<float>(sx);
+        my[u] = static_cast<float>(sy);
+      }
+    }
+    cv::convertMaps(map_x, map_y, m.map1, m.map2, CV_16SC2, false);
+  }
+
+  m.defocus_on = effects.defocus_sigma_px > 0.0;
+
+  std::array<double, 3> gain{};
+  for (int c = 0; c < 3; ++c)
+    gain[static_cast<std::size_t>(c)] =
+        std::exp2(effects.exposure_ev) * effects.gain * effects.white_balance[c];
+  m.gain_on = effects.vignetting != 0.0 ||
+              std::any_of(gain.begin(), gain.end(), [](double g) { return g != 1.0; });
+  if (m.gain_on) {
+    m.gain_map.resize(3 * n);
+    double r2_corner = 0.0;  // the farthest image corner from the principal point
+    for (const double cu : {0.0, double(m.w)})
+      for (const double cv : {0.0, double(m.h)})
+        r2_corner =
+            std::max(r2_corner, (cu - k.cx_px) * (cu - k.cx_px) + (cv - k.cy_px) * (cv - k.cy_px));
+    std::size_t j = 0;
+    for (int v = 0; v < m.h; ++v)
+      for (int u = 0; u < m.w; ++u) {
+        const double du = u + 0.5 - k.cx_px, dv = v + 0.5 - k.cy_px;
+        const double vig =
+            std::max(1.0 - effects.vignetting * (du * du + dv * dv) / r2_corner, 0.0);
+        for (const double g : gain) m.gain_map[j++] = static_cast<float>(vig * g);
+      }
+  }
+
+  m.shot_on = effects.shot_noise_dn_per_dn > 0.0;
+  m.noise_on = m.shot_on || effects.read_noise_dn > 0.0;
+  m.read_sigma = static_cast<float>(std::max(effects.read_noise_dn, 0.0));
+  m.read_var = m.read_sigma * m.read_sigma;
+  m.shot_k = static_cast<float>(std::max(effects.shot_noise_dn_per_dn, 0.0));
+
+  if (effects.gamma != 1.0 && effects.gamma > 0.0) {
+    m.gamma_on = true;
+    std::vector<std::uint8_t>& lut = m.gamma_lut;
+    lut.resize(255 * kGammaSteps + 1);
+    for (std::size_t i = 0; i < lut.size(); ++i) {
+      const double s = static_cast<double>(i) / (255.0 * kGammaSteps);
+      lut[i] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(s, 1.0 / effects.gamma)));
+    }
+  }
+
+  if (effects.salt_pepper_prob > 0.0) {
+    m.salt_pepper_on = true;
+    m.salt_pepper_all = effects.salt_pepper_prob >= 1.0;
+    if (!m.salt_pepper_all)
+      m.salt_pepper_threshold = static_cast<std::uint64_t>(effects.salt_pepper_prob * 0x1.0p64);
+  }
+  m.jpeg_quality = std::clamp(effects.jpeg_quality, 0, 100);
+}
+
+CameraModel::~CameraModel() = default;
+CameraModel::CameraModel(CameraModel&&) noexcept = default;
+CameraModel& CameraModel::operator=(CameraModel&&) noexcept = default;
+
+bool CameraModel::is_identity() const { return impl_->identity; }
+int CameraModel::width_px() const { return impl_->w; }
+int CameraModel::height_px() const { return impl_->h; }
+
+void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng) const {
+  const Impl& m = *impl_;
+  if (m.identity) return;
+  if (image.width != m.w || image.height != m.h ||
+      image.pixels.size() != static_cast<std::size_t>(m.w) * static_cast<std::size_t>(m.h) * 4u) {
+    std::string msg = "vision: camera model for ";
+    msg += std::to_string(m.w) + "x" + std::to_string(m.h) + " got a " +
+           std::to_string(image.width) + "x" + std::to_string(image.height) + " image";
+    throw std::invalid_argument(msg);
+  }
+  const std::size_t n = static_cast<std::size_t>(m.w) * static_cast<std::size_t>(m.h);
+  std::uint8_t* bytes = image.pixels.data();
+
+  // Motion blur length; under one pixel the box kernel below is a single tap, so it is skipped.
+  const double blur_px = std::fabs(yaw_rate_rad_s) * m.fx.exposure_time_s * m.k.fx_px;
+  const bool motion_on = m.fx.exposure_time_s > 0.0 && std::isfinite(blur_px) && blur_px > 1.0;
+
+  const bool optics = m.remap_on || m.defocus_on || motion_on;
+  cv::Mat rgba(m.h, m.w, CV_8UC4, bytes);
+  if (optics || m.gain_on || m.noise_on || m.gamma_on) {
+    cv::cvtColor(rgba, m.rgb8, cv::COLOR_RGBA2RGB);
+    m.rgb8.convertTo(m.fa, CV_32F);
+    if (m.remap_on) {
+      cv::remap(m.fa, m.fb, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
+      std::swap(m.fa, m.fb);
+    }
+    if (m.defocus_on) {
+      cv::GaussianBlur(m.fa, m.fb, cv::Size(), m.fx.defocus_sigma_px, m.fx.defocus_sigma_px,
+                       cv::BORDER_REPLICATE);
+      std::swap(m.fa, m.fb);
+    }
+    if (motion_on) {
+      // A centred box of blur_px, each tap weighted by its pixel's overlap with the box, so
+      // fractional lengths give fractional end taps.
+      const double half = blur_px / 2.0;
+      const int taps = static_cast<int>(std::ceil(half + 0.5)) - 1;  // each side
+      m.motion_kx.create(1, 2 * taps + 1, CV_32F);
+      for (int j = -taps; j <= taps; ++j) {
+        const double overlap = std::min(j + 0.5, half) - std::max(j - 0.5, -half);
+        m.motion_kx.at<float>(0, j + taps) = static_cast<float>(std::max(overlap, 0.0) / blur_px);
+      }
+      const cv::Mat ky(1, 1, CV_32F, cv::Scalar(1.0));
+      cv::sepFilter2D(m.fa, m.fb, CV_32F, m.motion_kx, ky, cv::Point(-1, -1), 0.0,
+                      cv::BORDER_REPLICATE);
+      std::swap(m.fa, m.fb);
+    }
+
+    const std::size_t count = 3 * n;
+    if (m.noise_on) {
+      m.noise.resize(count);
+      fill_normals(rng, m.noise.data(), count);
+      if (m.shot_on) m.sigma.resize(count);
+    }
+    const PointArgs args{m.fa.ptr<float>(),
+                         count,
+                         m.gain_on ? m.gain_map.data() : nullptr,
+                         m.noise_on ? m.noise.data() : nullptr,
+                         m.sigma.data(),
+                         m.read_sigma,
+                         m.read_var,
+                         m.shot_k};
+    kPointStages[static_cast<std::size_t>(int(m.gain_on) | int(m.noise_on) << 1 |
+                                          int(m.noise_on && m.shot_on) << 2)](args);
+
+    // Round once (to nearest) into the RGBA bytes; alpha becomes 255.
+    if (m.gamma_on) {
+      const float* f = m.fa.ptr<float>();
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t c = 0; c < 3; ++c)
+          bytes[4 * i + c] =
+              m.gamma_lut[static_cast<std::size_t>(f[3 * i + c] * float(kGammaSteps) + 0.5f)];
+        bytes[4 * i + 3] = 255;
+      }
+    } else {
+      m.fa.convertTo(m.rgb8, CV_8U);
+      cv::cvtColor(m.rgb8, rgba, cv::COLOR_RGB2RGBA);  // writes into image.pixels
+    }
+  }
+
+  if (m.salt_pepper_on) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint8_t* px = bytes + 4 * i;
+      px[3] = 255;
+      const bool hit = rng.next_u64() < m.salt_pepper_threshold || m.salt_pepper_all;
+      if (!hit) continue;
+      const std::uint8_t v = (rng.next_u64() >> 63) ? 255 : 0;  // half salt, half pepper
+      px[0] = px[1] = px[2] = v;
+    }
+  }
+
+  if (m.jpeg_quality > 0) {
+    cv::cvtColor(rgba, m.bgr, cv::COLOR_RGBA2BGR);
+    const std::vector<int> params{cv::IMWRITE_JPEG_QUALITY, m.jpeg_quality};
+    if (!cv::imencode(".jpg", m.bgr, m.jpeg_bytes, params))
+      throw std::runtime_error("vision: JPEG encoding failed");
+    cv::imdecode(m.jpeg_bytes, cv::IMREAD_COLOR, &m.decoded);
+    if (m.decoded.rows != m.h || m.decoded.cols != m.w || m.decoded.type() != CV_8UC3)
+      throw std::runtime_error("vision: JPEG decoding failed");
+    cv::cvtColor(m.decoded, rgba, cv::COLOR_BGR2RGBA);  // writes into image.pixels, alpha 255
+  }
+}
+
+FrameDelayLine::FrameDelayLine(int latency_frames, double drop_prob)
+    : latency_frames_(latency_frames), drop_prob_(drop_prob) {
+  if (latency_frames < 0) throw std::invalid_argument("vision: latency_frames must be >= 0");
+  if (!(drop_prob >= 0.0 && drop_prob <= 1.0))
+    throw std::invalid_argument("vision: frame drop probability must be in [0, 1]");
+  if (latency_frames > 0) {
+    slots_.resize(static_cast<std::size_t>(latency_frames) + 1);
+    arrived_.assign(slots_.size(), false);
+  }
+}
+
+const ImageRgba* FrameDelayLine::push(const ImageRgba& frame, RngStream& rng) {
+  const bool dropped = drop_prob_ > 0.0 && rng.uniform01() < drop_prob_;
+  const long long t = tick_++;
+  if (latency_frames_ == 0) return dropped ? nullptr : &frame;
+  const auto size = static_cast<long long>(slots_.size());
+  const auto in = static_cast<std::size_t>(t % size);
+  if (!dropped) slots_[in] = frame;  // copy-assignment reuses the slot's buffer
+  arrived_[in] = !dropped;
+  if (t < latency_frames_) return nullptr;
+  const auto out = static_cast<std::size_t>((t - latency_frames_) % size);
+  return arrived_[out] ? &slots_[out] : nullptr;
+}
+
+}  // namespace formsim::vision

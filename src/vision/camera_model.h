@@ -1,0 +1,101 @@
+#pragma once
+// The CPU camera corruption model: turns the renderer's ideal pinhole RGBA picture into what a
+// real camera delivers (core/camera_effects.h lists the operators and their order). OpenCV stays
+// inside the .cc.
+//
+// Pixel convention (core/pinhole.h): continuous pixel coordinates have their origin at the
+// top-left corner of the top-left pixel, so pixel (i, j) has its centre at (i + 0.5, j + 0.5).
+// A scene point whose pinhole projection is p = (u, v) has normalised coordinates
+// x = (u - cx) / fx, y = (v - cy) / fy; after the lens it lands at the continuous pixel coordinate
+// (cx + fx x_d, cy + fy y_d) with (x_d, y_d) = distort_normalised(x, y). (OpenCV's projectPoints
+// puts pixel centres at integers: its cx is ours minus 0.5.)
+#include <memory>
+#include <vector>
+
+#include "core/camera_effects.h"
+#include "core/image.h"
+#include "core/pinhole.h"
+#include "core/rng.h"
+
+namespace formsim::vision {
+
+// One camera's pixel operators for one image size. Immutable after construction: the
+// constructor precomputes the distortion remap tables, the vignetting x exposure x gain x white
+// balance gain map and the gamma table.
+//
+// Thread safety: apply() reuses scratch buffers held inside the model, so one CameraModel must
+// not be applied from two threads at once; give each thread (each robot camera) its own model.
+// OpenCV may split remap/blur rows over its own threads (the result does not depend on that);
+// trials call cv::setNumThreads(1) as DESIGN.md §4 asks.
+//
+// Operators run in the order core/camera_effects.h gives, each skipped when off: distortion
+// (bilinear cv::remap through tables that invert distort_normalised; where the lens sees beyond
+// the rendered pinhole frame, e.g. barrel corners, the pixel is black), defocus (Gaussian), motion
+// blur, then per value: vignetting x 2^exposure_ev x gain x white balance, shot + read noise,
+// clip to [0, 255], gamma, one rounding to 8 bits; then salt-and-pepper and JPEG.
+//
+// Determinism: all randomness comes from the RngStream passed in (never cv::randn), drawn in a
+// fixed order: the noise of every value in row-major order (r, g, b per pixel; ziggurat normals,
+// two per 64-bit word), then one salt-and-pepper word per pixel (two when the pixel is hit).
+// Arithmetic is float, rounded to 8 bits once. OpenCV's float remap/blur kernels pick SIMD paths
+// by CPU, which could change the last float bit and so, at an exact rounding tie, one DN; the
+// same machine type gives identical bytes, whatever cv::setNumThreads says.
+class CameraModel {
+ public:
+  // Throws std::invalid_argument for a non-positive size or focal length.
+  CameraModel(const CameraEffects& effects, const Intrinsics& k, int width_px, int height_px);
+  ~CameraModel();
+  CameraModel(CameraModel&&) noexcept;
+  CameraModel& operator=(CameraModel&&) noexcept;
+  CameraModel(const CameraModel&) = delete;
+  CameraModel& operator=(const CameraModel&) = delete;
+
+  // No pixel operator is on: apply() leaves the image untouched. Frame drops and latency are not
+  // pixel operators (see FrameDelayLine).
+  bool is_identity() const;
+
+  // Corrupts `image` (width_px x height_px, else std::invalid_argument) in place; alpha becomes
+  // 255. `yaw_rate_rad_s`: the camera's angular velocity about its vertical axis (body yaw rate +
+  // pan rate), for motion blur; positive = turning left (CCW), which moves the scene to the right
+  // in the image. The blur is a centred horizontal box of |yaw_rate| * exposure_time_s * fx_px
+  // pixels (the picture is the mid-exposure view), so its sign does not matter. `rng`: seeded per
+  // (robot, tick) by the caller.
+  void apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng) const;
+
+  int width_px() const;
+  int height_px() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Frame drops and latency, one per robot camera. push() takes this tick's (already corrupted)
+// frame and returns the frame delivered to the software this tick, or nullptr when none arrives
+// (that frame was dropped, or the latency pipeline is not filled yet): at tick t it delivers the
+// frame pushed at tick t - latency_frames unless that frame was dropped. Each pushed frame is
+// dropped with probability drop_prob, decided at push time by one rng.uniform01() draw (no draw
+// when drop_prob is 0).
+class FrameDelayLine {
+ public:
+  // Throws std::invalid_argument unless latency_frames >= 0 and 0 <= drop_prob <= 1.
+  FrameDelayLine(int latency_frames, double drop_prob);
+
+  // With latency 0 the result is &frame itself (no copy); otherwise it points into the line's own
+  // storage. Either way it stays valid until the next push() (and, for latency 0, while `frame`
+  // lives unchanged).
+  const ImageRgba* push(const ImageRgba& frame, RngStream& rng);
+
+  int latency_frames() const { return latency_frames_; }
+  double drop_prob() const { return drop_prob_; }
+
+ private:
+  int latency_frames_;
+  double drop_prob_;
+  long long tick_ = 0;  // pushes so far
+  // Ring of latency_frames + 1 slots: the frame pushed at tick t lives in slot t % size.
+  std::vector<ImageRgba> slots_;
+  std::vector<bool> arrived_;  // the frame in that slot was not dropped
+};
+
+}  // namespace formsim::vision
