@@ -6,8 +6,12 @@
 // are the shadowed ones; their terms are passed on separately so that the fragment shader can
 // scale them by the shadow-map lookup.
 //
-// The renderer prepends (after this #version line) FORMSIM_LIGHT_COUNT and
-// FORMSIM_SHADOW_COUNT, so loops are unrolled and nothing is computed for absent lights.
+// The renderer prepends (after this #version line) FORMSIM_LIGHT_COUNT, FORMSIM_SHADOW_COUNT
+// and FORMSIM_POINT_COUNT, so loops are unrolled and nothing is computed for absent lights.
+//
+// Point lights are shaded per fragment (scene.frag): their falloff and direction change across
+// a face, and the floor is a few huge triangles, so per-vertex values would be wrong. This
+// shader only passes on what they need, and only when the world has point lights.
 //
 // Every draw is instanced: per-instance data is the body's rigid model matrix and an albedo
 // override (a = 1 replaces the vertex albedo: the robots' id-coloured markers). Static geometry
@@ -39,6 +43,12 @@ uniform mat4 u_shadow_from_W[FORMSIM_SHADOW_COUNT];  // world -> shadow-map [0,1
 out vec3 v_shadowed_color[FORMSIM_SHADOW_COUNT];     // what each shadowed light adds when lit
 out vec3 v_shadow_coord[FORMSIM_SHADOW_COUNT];
 #endif
+#if FORMSIM_POINT_COUNT > 0
+out vec3 v_p_W;       // world position
+out vec3 v_normal_W;  // world normal, already turned toward the viewer on two-sided meshes
+out vec3 v_albedo;
+out vec2 v_specular;  // specular strength, shininess
+#endif
 
 #if FORMSIM_LIGHT_COUNT > 0
 vec3 diffuse_from(int i, vec3 n) { return u_light_radiance[i] * max(dot(n, u_light_to[i]), 0.0); }
@@ -63,6 +73,12 @@ void main() {
   v_checker = vec3(p_W.xy, a_material.z);
   v_color = albedo * u_ambient;
   float shininess = max(a_material.y, 1.0);
+#if FORMSIM_POINT_COUNT > 0
+  v_p_W = p_W.xyz;
+  v_normal_W = n;
+  v_albedo = albedo;
+  v_specular = vec2(a_material.x, shininess);
+#endif
 #if FORMSIM_SHADOW_COUNT > 0
   for (int i = 0; i < FORMSIM_SHADOW_COUNT; ++i) {
     v_shadowed_color[i] = albedo * diffuse_from(i, n) +

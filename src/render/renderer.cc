@@ -9,8 +9,10 @@
 //    first so that early depth tests spare hidden floor fragments. Back faces of closed geometry
 //    are culled; nothing is re-uploaded (llvmpipe's cost is submitted triangles, DESIGN.md 3).
 //  - Lighting is per vertex (shaders/scene.vert): per-fragment Blinn-Phong took ~90 % of a
-//    frame on llvmpipe. The shaders are compiled for the world's number of lights and shadowed
-//    lights, so no dead loop runs.
+//    frame on llvmpipe. Point lights are the exception (per fragment, shaders/scene.frag: their
+//    falloff varies across the floor's few large triangles). The shaders are compiled for the
+//    world's number of directional, shadowed and point lights, so no dead loop runs and a world
+//    without point lights runs exactly the shaders it ran before they existed.
 //  - Images are drawn with NDC y growing with the image row (projection.h), so glReadPixels
 //    returns the top row first and readback needs no flip; triangles seen from outside then
 //    wind clockwise in GL's window coordinates, hence glFrontFace(GL_CW).
@@ -183,6 +185,7 @@ struct Target {
 struct Renderer::Impl {
   RendererOptions options;
   Vec3 camera_mount_B_m;
+  model::MarkerAppearance marker_appearance;
   SceneGeometry geometry;  // index ranges and bounds; the arrays are freed after upload
 
   GLuint scene_program = 0, shadow_program = 0;
@@ -228,11 +231,21 @@ struct Renderer::Impl {
 };
 
 Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
-    : options(opt), camera_mount_B_m(world.robot.camera_mount_B_m) {
+    : options(opt),
+      camera_mount_B_m(world.robot.camera_mount_B_m),
+      marker_appearance(world.appearance.marker) {
   if (world.lights.directional.size() > static_cast<std::size_t>(kMaxDirectionalLights))
     throw Error("render: " + std::to_string(world.lights.directional.size()) +
                 " directional lights; at most " + std::to_string(kMaxDirectionalLights) +
                 " are supported");
+  if (world.lights.point.size() > static_cast<std::size_t>(kMaxPointLights))
+    throw Error("render: " + std::to_string(world.lights.point.size()) + " point lights; at most " +
+                std::to_string(kMaxPointLights) + " are supported");
+  for (const model::PointLight& l : world.lights.point)
+    if (!(l.falloff_m > 0.0) || !std::isfinite(l.falloff_m))
+      throw Error("render: a point light's falloff_m must be positive and finite");
+  if (!(world.appearance.marker.scale > 0.0) || !std::isfinite(world.appearance.marker.scale))
+    throw Error("render: appearance.marker.scale must be positive and finite");
   while (glGetError() != GL_NO_ERROR) {
   }
 
@@ -259,9 +272,15 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
 
   // Programs, specialised for this world's lights so that llvmpipe runs no dead loops; their
   // uniforms other than the view's never change.
-  const std::string defines = "#define FORMSIM_LIGHT_COUNT " + std::to_string(ordered.size()) +
-                              "\n#define FORMSIM_SHADOW_COUNT " + std::to_string(n_shadowed) +
-                              "\n#define FORMSIM_SRGB " + (options.srgb_output ? "1" : "0") + "\n";
+  const std::size_t n_point = world.lights.point.size();
+  std::string defines = "#define FORMSIM_LIGHT_COUNT ";
+  defines += std::to_string(ordered.size());
+  defines += "\n#define FORMSIM_SHADOW_COUNT ";
+  defines += std::to_string(n_shadowed);
+  defines += "\n#define FORMSIM_POINT_COUNT ";
+  defines += std::to_string(n_point);
+  defines += "\n#define FORMSIM_SRGB ";
+  defines += options.srgb_output ? "1\n" : "0\n";
   scene_program = link_program("scene.vert", "scene.frag", defines);
   shadow_program = link_program("shadow.vert", "shadow.frag", defines);
   u_scene_clip = uniform(scene_program, "u_clip_from_W");
@@ -279,6 +298,21 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
     const auto n = static_cast<GLsizei>(ordered.size());
     glUniform3fv(uniform(scene_program, "u_light_to"), n, to.data());
     glUniform3fv(uniform(scene_program, "u_light_radiance"), n, radiance.data());
+  }
+  if (n_point > 0) {
+    std::vector<float> pos, point_radiance, inv_falloff2;
+    for (const model::PointLight& l : world.lights.point) {
+      const Vec3 r = l.color * l.intensity;
+      for (int k = 0; k < 3; ++k) {
+        pos.push_back(static_cast<float>(l.position_W[k]));
+        point_radiance.push_back(static_cast<float>(r[k]));
+      }
+      inv_falloff2.push_back(static_cast<float>(1.0 / (l.falloff_m * l.falloff_m)));
+    }
+    const auto n = static_cast<GLsizei>(n_point);
+    glUniform3fv(uniform(scene_program, "u_point_W"), n, pos.data());
+    glUniform3fv(uniform(scene_program, "u_point_radiance"), n, point_radiance.data());
+    glUniform1fv(uniform(scene_program, "u_point_inv_falloff2"), n, inv_falloff2.data());
   }
   glUniform1i(uniform(scene_program, "u_shadow_maps"), 0);
   glUniform1f(uniform(scene_program, "u_checker_period_m"),
@@ -428,7 +462,7 @@ bool sphere_in_view(const CameraView& v, const Vec3& c, double r) {
 void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* views,
                                    std::size_t n_views) {
   // Per visible robot: its three instance records (body, ptz turned about the camera mount,
-  // marker with the id colour) and its bounding-sphere centre.
+  // marker painted with the world's marker appearance) and its bounding-sphere centre.
   const Isometry3 T_mount{Eigen::Translation3d(camera_mount_B_m)};
   const Isometry3 T_mount_inv{Eigen::Translation3d(-camera_mount_B_m)};
   const Vec3 centre_B(0.0, 0.0, (geometry.robot_z_min_m + geometry.robot_z_max_m) / 2.0);
@@ -446,7 +480,7 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
     record(r.X_W_B, Vec3::Zero(), 0.0f);
     record(r.X_W_B * T_mount * Eigen::AngleAxisd(r.pan_rad, Vec3::UnitZ()) * T_mount_inv,
            Vec3::Zero(), 0.0f);
-    record(r.X_W_B, model::marker_albedo(r.id), 1.0f);
+    record(r.X_W_B, model::marker_albedo(marker_appearance, r.id), 1.0f);
     robot_centre_W.push_back(r.X_W_B * centre_B);
   }
   const int n = static_cast<int>(robot_centre_W.size());
@@ -671,6 +705,18 @@ void Renderer::Impl::render_views(const SceneState& scene, const CameraView* vie
   }
   glBindVertexArray(0);
   check_gl("render_cameras");
+}
+
+CameraView camera_view(const model::CameraSpec& camera, const Isometry3& X_W_C) {
+  CameraView v;
+  v.X_W_C = X_W_C;
+  v.hfov_rad = camera.hfov_rad;
+  v.width_px = camera.width_px;
+  v.height_px = camera.height_px;
+  v.near_m = camera.near_m;
+  v.far_m = camera.far_m;
+  v.intrinsics = camera.intrinsics();
+  return v;
 }
 
 Renderer::Renderer(GlContext& ctx, const model::World& world)

@@ -77,6 +77,10 @@ using formsim::Intrinsics;
 using formsim::project_C;
 Intrinsics intrinsics_of(const CameraView& v);
 
+// A robot camera's view as the world describes it: size, clip distances and intrinsics
+// (camera.intrinsics(): hfov, or the fx/fy/principal-point overrides), seen from X_W_C.
+CameraView camera_view(const model::CameraSpec& camera, const Isometry3& X_W_C);
+
 // How images are made; the defaults are what the simulation uses.
 struct RendererOptions {
   // Output encoding. false (default): the shaded linear radiance, clamped to [0, 1], is written
@@ -98,14 +102,20 @@ struct RendererOptions {
   double shadow_texel_m = 0.01;
 };
 
+// Lighting (linear RGB, Blinn-Phong, white specular): albedo * ambient colour * intensity, plus
+// per directional light colour * intensity * (albedo max(n.l, 0) + highlight), shadowed when
+// RendererOptions::shadows and the light's shadows are on, plus per point light the same with
+// colour * intensity / (1 + (d / falloff_m)^2) at distance d (point lights cast no shadows).
 class Renderer {
  public:
   static constexpr int kMaxDirectionalLights = 8;
   static constexpr int kMaxShadowedLights = 4;
+  static constexpr int kMaxPointLights = static_cast<int>(model::kMaxPointLights);  // 8
 
   // Uploads the floor, obstacles and the robot mesh of `world`. The context must be current.
-  // Throws formsim::Error when a shader fails to build or the world has more than
-  // kMaxDirectionalLights directional lights.
+  // Throws formsim::Error when a shader fails to build, the world has more than
+  // kMaxDirectionalLights directional or kMaxPointLights point lights, a point light's
+  // falloff_m is not positive, or appearance.marker.scale is not positive.
   Renderer(GlContext& ctx, const model::World& world);
   Renderer(GlContext& ctx, const model::World& world, const RendererOptions& options);
   ~Renderer();
@@ -114,9 +124,12 @@ class Renderer {
 
   // Renders every view in one batch and reads each back into out[i] (resized as needed).
   // Robots in `scene` are drawn with world.robot.visual: parts with PartRole::ptz turned by
-  // pan_rad about the vertical through camera_mount_B_m, PartRole::marker parts painted
-  // model::marker_albedo(id); robots with visible = false are skipped. Images are byte-identical
-  // whether a view is rendered alone or in a batch, and from run to run.
+  // pan_rad about the vertical through camera_mount_B_m; PartRole::marker parts painted
+  // model::marker_albedo(world.appearance.marker, id), scaled by appearance.marker.scale about
+  // world.robot.marker_center_B_m, with its specular/shininess when set; robots with
+  // visible = false are skipped. Every view honours CameraView::intrinsics (projection and
+  // culling). Images are byte-identical whether a view is rendered alone or in a batch, and
+  // from run to run.
   void render_cameras(const SceneState& scene, const std::vector<CameraView>& views,
                       std::vector<ImageRgba>& out);
   void render_camera(const SceneState& scene, const CameraView& view, ImageRgba& out);

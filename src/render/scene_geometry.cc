@@ -82,8 +82,10 @@ class Builder {
     polygon({bottom.rbegin(), bottom.rend()});
   }
 
-  // A mesh part transformed by X (normals rotated; computed when missing).
-  void part(const Isometry3& X, const model::MeshPart& p) {
+  // A mesh part transformed by X (normals rotated; computed when missing), after scaling its
+  // positions by `scale` about `centre` (uniform, so the normals stay as they are).
+  void part(const Isometry3& X, const model::MeshPart& p, double scale = 1.0,
+            const Vec3& centre = Vec3::Zero()) {
     const std::uint32_t first = static_cast<std::uint32_t>(g_.vertices.size());
     std::vector<Vec3> normals(p.positions_m.size(), Vec3::Zero());
     if (p.normals.size() == p.positions_m.size()) {
@@ -100,7 +102,9 @@ class Builder {
     for (std::size_t i = 0; i < p.positions_m.size(); ++i) {
       Vec3 n = normals[i];
       n = n.norm() > 0.0 ? Vec3(n.normalized()) : Vec3::UnitZ();
-      vertex(X * p.positions_m[i].cast<double>(), X.linear() * n);
+      Vec3 q = p.positions_m[i].cast<double>();
+      if (scale != 1.0) q = centre + scale * (q - centre);
+      vertex(X * q, X.linear() * n);
     }
     for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3)
       triangle(first + p.indices[t], first + p.indices[t + 1], first + p.indices[t + 2]);
@@ -175,20 +179,27 @@ SceneGeometry build_scene_geometry(const model::World& world, double floor_check
                 {model::PartRole::ptz, &g.robot_ptz},
                 {model::PartRole::marker, &g.robot_marker}};
   const Vec2 mount_xy = world.robot.camera_mount_B_m.head<2>();
+  const model::MarkerAppearance& look = world.appearance.marker;
+  const Vec3& marker_centre = world.robot.marker_center_B_m;
   bool any_robot_vertex = false;
   for (const auto& grp : groups) {
     begin(*grp.range);
     for (const model::MeshPart& p : world.robot.visual.parts) {
       if (p.role != grp.role) continue;
-      b.set_material(p.albedo, p.specular, p.shininess, 0.0);
-      b.part(Isometry3::Identity(), p);
-      for (const Vec3f& q : p.positions_m) {
-        const Vec2 xy = q.head<2>().cast<double>();
+      const bool marker = p.role == model::PartRole::marker;
+      const double scale = marker ? look.scale : 1.0;
+      b.set_material(p.albedo, marker ? look.specular.value_or(p.specular) : p.specular,
+                     marker ? look.shininess.value_or(p.shininess) : p.shininess, 0.0);
+      b.part(Isometry3::Identity(), p, scale, marker_centre);
+      for (const Vec3f& pf : p.positions_m) {
+        Vec3 q = pf.cast<double>();
+        if (scale != 1.0) q = marker_centre + scale * (q - marker_centre);
+        const Vec2 xy = q.head<2>();
         const double r =
             p.role == model::PartRole::ptz ? mount_xy.norm() + (xy - mount_xy).norm() : xy.norm();
         g.robot_radius_m = std::max(g.robot_radius_m, r);
-        g.robot_z_min_m = any_robot_vertex ? std::min(g.robot_z_min_m, double{q.z()}) : q.z();
-        g.robot_z_max_m = any_robot_vertex ? std::max(g.robot_z_max_m, double{q.z()}) : q.z();
+        g.robot_z_min_m = any_robot_vertex ? std::min(g.robot_z_min_m, q.z()) : q.z();
+        g.robot_z_max_m = any_robot_vertex ? std::max(g.robot_z_max_m, q.z()) : q.z();
         any_robot_vertex = true;
       }
     }

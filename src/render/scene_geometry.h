@@ -45,8 +45,10 @@ struct SceneGeometry {
 };
 
 // Obstacle colours: boxes and cylinders take Obstacle::albedo, mesh obstacles their parts'
-// albedo. Robot parts keep their own albedo (marker parts get the id colour when drawn). Parts
-// whose normals are missing get area-weighted vertex normals.
+// albedo. Robot parts keep their own albedo (marker parts get the id colour when drawn). Marker
+// parts are scaled by world.appearance.marker.scale about world.robot.marker_center_B_m and take
+// its specular/shininess when set (the robot bounds include the scaled marker). Parts whose
+// normals are missing get area-weighted vertex normals.
 SceneGeometry build_scene_geometry(const model::World& world, double floor_checker_contrast);
 
 }  // namespace formsim::render

@@ -7,3 +7,8 @@ formsim_add_test(render_test
   SOURCES gl_context_test.cc renderer_test.cc
   LIBS formsim_render
   LABELS gl)
+# Golden images (tests/render/golden/, FORMSIM_UPDATE_GOLDEN=1 rewrites them) and lighting,
+# marker-appearance and intrinsics properties.
+formsim_add_test(golden_test SOURCES golden_test.cc
+  LIBS formsim_render formsim_io formsim_model opencv_imgcodecs opencv_core
+  LABELS gl)
