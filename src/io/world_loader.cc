@@ -56,10 +56,30 @@ struct WorldReader {
   }
 
   void lights(const MapView& top, model::LightsSpec& out) {
-    const MapView lights = top.map("lights", {"ambient", "directional"});
+    const MapView lights = top.map("lights", {"ambient", "directional", "point"});
     const MapView amb = lights.map("ambient", {"color", "intensity"});
     amb.vec3("color", out.ambient.color, Range::closed(0, 1));
     amb.number("intensity", out.ambient.intensity, Range::ge(0));
+
+    out.point.clear();
+    if (const Node* points = lights.list("point")) {
+      if (points->items.size() > model::kMaxPointLights)
+        d.error(lights.loc_of("point"), yaml::quote(lights.path_of("point")) + " has " +
+                                            std::to_string(points->items.size()) +
+                                            " lights; at most " +
+                                            std::to_string(model::kMaxPointLights) + " are drawn");
+      for (std::size_t i = 0; i < points->items.size(); ++i) {
+        const MapView l(points->items[i], idx_path(lights.path_of("point"), i),
+                        {"position", "color", "intensity", "falloff_m"}, d);
+        model::PointLight light;
+        l.require("position");
+        l.vec3("position", light.position_W);
+        l.vec3("color", light.color, Range::closed(0, 1));
+        l.number("intensity", light.intensity, Range::ge(0));
+        l.number("falloff_m", light.falloff_m, Range::gt(0));
+        out.point.push_back(light);
+      }
+    }
 
     out.directional.clear();
     if (!lights.has("directional")) {
@@ -80,6 +100,68 @@ struct WorldReader {
       l.boolean("shadows", light.shadows);
       out.directional.push_back(light);
     }
+  }
+
+  // Intrinsics overrides, the pan unit and the camera corruption model (camera.effects).
+  void camera_optics(const MapView& cam, model::CameraSpec& c) {
+    double fx = 0.0, fy = 0.0;
+    if (cam.number("fx_px", fx, Range::gt(0))) {
+      c.fx_px = fx;
+      if (cam.has("hfov_deg"))
+        d.error(cam.loc_of("fx_px"), "give either 'camera.hfov_deg' or 'camera.fx_px', not both");
+    }
+    if (cam.number("fy_px", fy, Range::gt(0))) c.fy_px = fy;
+    if (c.fx_px) c.hfov_rad = 2.0 * std::atan(0.5 * c.width_px / *c.fx_px);  // kept consistent
+    Vec2 pp;
+    if (cam.vec2("principal_point_px", pp)) {
+      if (pp.x() < 0 || pp.x() > c.width_px || pp.y() < 0 || pp.y() > c.height_px)
+        d.error(cam.loc_of("principal_point_px"),
+                "'camera.principal_point_px' must lie in the image (0..width, 0..height)");
+      c.principal_point_px = pp;
+    }
+
+    const MapView ptz = cam.map("ptz", {"mode", "accel_max_deg_s2", "command_latency_s",
+                                        "encoder_resolution_deg", "backlash_deg", "k_velocity"});
+    std::string mode;
+    if (ptz.string("mode", mode)) {
+      if (mode == "position")
+        c.ptz.mode = model::PtzMode::position;
+      else if (mode == "velocity")
+        c.ptz.mode = model::PtzMode::velocity;
+      else
+        d.error(ptz.loc_of("mode"),
+                "unknown ptz mode " + yaml::quote(mode) + " (expected one of: position, velocity)");
+    }
+    ptz.degrees("accel_max_deg_s2", c.ptz.accel_max_rad_s2, Range::ge(0));
+    ptz.number("command_latency_s", c.ptz.command_latency_s, Range::closed(0, 10));
+    ptz.degrees("encoder_resolution_deg", c.ptz.encoder_resolution_rad, Range::closed(0, 10));
+    ptz.degrees("backlash_deg", c.ptz.backlash_rad, Range::closed(0, 10));
+    ptz.number("k_velocity", c.ptz.k_velocity_rad_s_per_rad, Range::gt(0));
+
+    const MapView fx_map = cam.map(
+        "effects", {"distortion", "exposure_ev", "gain", "white_balance", "vignetting", "gamma",
+                    "read_noise_dn", "shot_noise_dn_per_dn", "salt_pepper_prob", "defocus_sigma_px",
+                    "exposure_time_s", "jpeg_quality", "frame_drop_prob", "latency_frames"});
+    CameraEffects& e = c.effects;
+    const MapView dist = fx_map.map("distortion", {"k1", "k2", "k3", "p1", "p2"});
+    dist.number("k1", e.distortion.k1, Range::closed(-2, 2));
+    dist.number("k2", e.distortion.k2, Range::closed(-2, 2));
+    dist.number("k3", e.distortion.k3, Range::closed(-2, 2));
+    dist.number("p1", e.distortion.p1, Range::closed(-0.5, 0.5));
+    dist.number("p2", e.distortion.p2, Range::closed(-0.5, 0.5));
+    fx_map.number("exposure_ev", e.exposure_ev, Range::closed(-10, 10));
+    fx_map.number("gain", e.gain, Range::ge(0));
+    fx_map.vec3("white_balance", e.white_balance, Range::ge(0));
+    fx_map.number("vignetting", e.vignetting, Range::closed(0, 1));
+    fx_map.number("gamma", e.gamma, Range::gt(0));
+    fx_map.number("read_noise_dn", e.read_noise_dn, Range::closed(0, 255));
+    fx_map.number("shot_noise_dn_per_dn", e.shot_noise_dn_per_dn, Range::closed(0, 255));
+    fx_map.number("salt_pepper_prob", e.salt_pepper_prob, Range::closed(0, 1));
+    fx_map.number("defocus_sigma_px", e.defocus_sigma_px, Range::closed(0, 50));
+    fx_map.number("exposure_time_s", e.exposure_time_s, Range::closed(0, 1));
+    fx_map.integer("jpeg_quality", e.jpeg_quality, Range::closed(0, 100));
+    fx_map.number("frame_drop_prob", e.frame_drop_prob, Range::closed(0, 1));
+    fx_map.integer("latency_frames", e.latency_frames, Range::closed(0, 100));
   }
 
   void obstacles(const MapView& top, std::vector<model::Obstacle>& out) {
@@ -483,7 +565,7 @@ struct WorldReader {
     const MapView top(root, "",
                       {"name", "physics", "duration", "floor", "lights", "obstacles", "robot_model",
                        "robots", "camera", "laser", "controller", "radio", "formation",
-                       "evaluation", "events", "removal", "perception"},
+                       "evaluation", "events", "removal", "perception", "oracle", "appearance"},
                       d);
     if (!top.valid()) return;
 
@@ -511,8 +593,9 @@ struct WorldReader {
     robots(top, w.robots);
     robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
 
-    const MapView cam = top.map("camera", {"width", "height", "hfov_deg", "rate_hz", "pan_max_deg",
-                                           "pan_speed_max_deg_s", "near_m", "far_m"});
+    const MapView cam = top.map(
+        "camera", {"width", "height", "hfov_deg", "fx_px", "fy_px", "principal_point_px", "rate_hz",
+                   "pan_max_deg", "pan_speed_max_deg_s", "near_m", "far_m", "ptz", "effects"});
     cam.integer("width", w.camera.width_px, Range::closed(16, 4096));
     cam.integer("height", w.camera.height_px, Range::closed(16, 4096));
     cam.degrees("hfov_deg", w.camera.hfov_rad, Range::open(0, 170));
@@ -529,6 +612,8 @@ struct WorldReader {
                   yaml::format_number(w.camera.near_m) + ")");
     }
 
+    camera_optics(cam, w.camera);
+
     const MapView laser = top.map("laser", {"fov_deg", "beams", "range_m", "rate_hz"});
     laser.degrees("fov_deg", w.laser.fov_rad, Range::open_closed(0, 360));
     laser.integer("beams", w.laser.beams, Range::ge(2));
@@ -536,12 +621,11 @@ struct WorldReader {
     const bool laser_rate_ok =
         laser.number("rate_hz", w.laser.rate_hz, Range::gt(0)) || !laser.has("rate_hz");
 
-    const MapView ctl =
-        top.map("controller",
-                {"rate_hz", "conductor_speed_m_s", "follower_speed_max_m_s", "rspeed_max_deg_s",
-                 "k_bearing", "k_distance",
-                 "aheadbuffer_high_factor", "lookahead_horizon_s", "k_avoid", "out_of_place_long_s",
-                 "sonar_stop_m", "heading_return_gain", "dead_zone", "dead_zone_m"});
+    const MapView ctl = top.map(
+        "controller",
+        {"rate_hz", "conductor_speed_m_s", "follower_speed_max_m_s", "rspeed_max_deg_s",
+         "k_bearing", "k_distance", "aheadbuffer_high_factor", "lookahead_horizon_s", "k_avoid",
+         "out_of_place_long_s", "sonar_stop_m", "heading_return_gain", "dead_zone", "dead_zone_m"});
     auto& c = w.controller;
     const bool ctl_rate_ok = ctl.number("rate_hz", c.rate_hz, Range::gt(0)) || !ctl.has("rate_hz");
     ctl.number("conductor_speed_m_s", c.conductor_speed_m_s, Range::ge(0));
@@ -593,12 +677,39 @@ struct WorldReader {
     std::string perception;
     if (top.string("perception", perception)) {
       if (perception == "oracle")
-        d.error(top.loc_of("perception"), "perception 'oracle' is not implemented yet");
-      else if (perception != "vision")
+        w.perception = model::Perception::oracle;
+      else if (perception == "vision")
+        w.perception = model::Perception::vision;
+      else
         d.error(top.loc_of("perception"),
-                "unknown perception '" + perception + "' (expected vision)");
+                "unknown perception '" + perception + "' (expected one of: vision, oracle)");
     }
-    w.perception = model::Perception::vision;
+    const MapView oracle =
+        top.map("oracle", {"range_max_m", "min_visible_fraction", "occlusion_samples"});
+    oracle.number("range_max_m", w.oracle.range_max_m, Range::gt(0));
+    oracle.number("min_visible_fraction", w.oracle.min_visible_fraction, Range::closed(0, 1));
+    oracle.integer("occlusion_samples", w.oracle.occlusion_samples, Range::closed(1, 4096));
+
+    const MapView appearance = top.map("appearance", {"marker"});
+    const MapView marker = appearance.map("marker", {"hues_deg", "hue_offset_deg", "saturation",
+                                                     "value", "scale", "specular", "shininess"});
+    auto& ma = w.appearance.marker;
+    if (const Node* hues = marker.get("hues_deg")) {
+      if (auto v =
+              yaml::read_number_list(*hues, marker.path_of("hues_deg"), Range::closed(0, 360), d)) {
+        ma.hues_deg = *v;
+        if (ma.hues_deg.empty())
+          d.error(marker.loc_of("hues_deg"),
+                  yaml::quote(marker.path_of("hues_deg")) + " must not be empty");
+      }
+    }
+    marker.number("hue_offset_deg", ma.hue_offset_deg, Range::closed(-180, 180));
+    marker.number("saturation", ma.saturation, Range::closed(0, 1));
+    marker.number("value", ma.value, Range::closed(0, 1));
+    marker.number("scale", ma.scale, Range::closed(0.1, 4));
+    double specular = 0.0, shininess = 0.0;
+    if (marker.number("specular", specular, Range::closed(0, 1))) ma.specular = specular;
+    if (marker.number("shininess", shininess, Range::gt(0))) ma.shininess = shininess;
 
     // Cross-field checks, each located at the key most likely to be wrong.
     const SourceLocation ctl_rate_at =

@@ -51,6 +51,8 @@ struct PointLight {
   double falloff_m = 3.0;
 };
 
+inline constexpr std::size_t kMaxPointLights = 8;  // what the shaders draw
+
 struct LightsSpec {
   AmbientLight ambient;
   std::vector<DirectionalLight> directional;
@@ -96,8 +98,9 @@ struct RobotStart {
 
 // The pan unit (Player's ptz interface): the controller commands a pan position or a pan
 // velocity; the head slews with limited speed and acceleration after a command latency; the
-// controller reads a quantised encoder, which lags the head's true angle by the backlash when
-// the direction of motion reverses.
+// controller reads a quantised encoder on the motor side. With backlash b the head sits within
+// +-b/2 of the motor and moves only when pushed, so encoder - head swings by b on a reversal
+// (sim/ptz_unit.h).
 enum class PtzMode { position, velocity };
 
 struct PtzSpec {

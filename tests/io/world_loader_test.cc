@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace formsim::io {
 namespace {
@@ -293,7 +295,8 @@ TEST(WorldLoaderErrors, UnknownKey) {
   EXPECT_EQ(errors_of("worlds/bad/unknown_key.yaml"),
             data("worlds/bad/unknown_key.yaml") +
                 ":6:3: error: unknown key 'widht' in 'camera' (expected one of: width, height, "
-                "hfov_deg, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, far_m)\n");
+                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, "
+                "pan_speed_max_deg_s, near_m, far_m, ptz, effects)\n");
 }
 
 TEST(WorldLoaderErrors, WrongType) {
@@ -348,11 +351,13 @@ TEST(WorldLoaderErrors, AllErrorsInOnePassInFileOrder) {
                 f + ":8:10: error: 'camera.width' must be >= 16, got 8\n" +              //
                 f +
                 ":9:3: error: unknown key 'colour' in 'camera' (expected one of: width, height, "
-                "hfov_deg, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, far_m)\n" +
+                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, "
+                "pan_speed_max_deg_s, near_m, far_m, ptz, effects)\n" +
                 f +
                 ":10:22: error: unknown formation 'blob' for 'formation.initial' (expected one "
                 "of: line, column, diamond, wedge, circle)\n" +
-                f + ":11:13: error: perception 'oracle' is not implemented yet\n");
+                f +
+                ":11:13: error: unknown perception 'stage' (expected one of: vision, oracle)\n");
 }
 
 TEST(WorldLoaderErrors, RatesMustMatchThePhysicsStep) {
@@ -548,6 +553,102 @@ TEST(WorldLoaderErrors, ErrorsInTheRobotFileNameThatFile) {
           ":8:3: error: unknown key 'tyre' in 'wheels' (expected one of: radius_m, "
           "width_m, mass_kg, track_m, friction, max_torque_nm)\n" +
           robot + ":10:21: error: 'limits.max_rspeed_deg_s' must be > 0, got 0\n");
+}
+
+TEST(WorldLoader, CameraOpticsPtzEffectsLightsAppearanceAndOracle) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/camera.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  const auto& c = w->camera;
+  const Intrinsics k = c.intrinsics();
+  EXPECT_EQ(k.fx_px, 200.0);
+  EXPECT_EQ(k.fy_px, 190.0);
+  EXPECT_EQ(k.cx_px, 81.5);
+  EXPECT_EQ(k.cy_px, 58.0);
+  EXPECT_NEAR(c.hfov_rad, 2.0 * std::atan(80.0 / 200.0), kTol);  // consistent with fx
+  EXPECT_EQ(c.ptz.mode, model::PtzMode::velocity);
+  EXPECT_NEAR(c.ptz.accel_max_rad_s2, deg_to_rad(200), kTol);
+  EXPECT_EQ(c.ptz.command_latency_s, 0.05);
+  EXPECT_NEAR(c.ptz.encoder_resolution_rad, deg_to_rad(0.1), kTol);
+  EXPECT_NEAR(c.ptz.backlash_rad, deg_to_rad(0.5), kTol);
+  EXPECT_EQ(c.ptz.k_velocity_rad_s_per_rad, 3.0);
+  const auto& e = c.effects;
+  EXPECT_EQ(e.distortion.k1, -0.2);
+  EXPECT_EQ(e.distortion.k2, 0.05);
+  EXPECT_EQ(e.distortion.k3, 0.01);
+  EXPECT_EQ(e.distortion.p1, 0.001);
+  EXPECT_EQ(e.distortion.p2, -0.002);
+  EXPECT_EQ(e.exposure_ev, 0.5);
+  EXPECT_EQ(e.gain, 1.2);
+  EXPECT_EQ(e.white_balance, Vec3(1.1, 1.0, 0.9));
+  EXPECT_EQ(e.vignetting, 0.3);
+  EXPECT_EQ(e.gamma, 2.2);
+  EXPECT_EQ(e.read_noise_dn, 8.0);
+  EXPECT_EQ(e.shot_noise_dn_per_dn, 0.5);
+  EXPECT_EQ(e.salt_pepper_prob, 0.001);
+  EXPECT_EQ(e.defocus_sigma_px, 0.8);
+  EXPECT_EQ(e.exposure_time_s, 0.02);
+  EXPECT_EQ(e.jpeg_quality, 75);
+  EXPECT_EQ(e.frame_drop_prob, 0.1);
+  EXPECT_EQ(e.latency_frames, 2);
+  EXPECT_TRUE(e.any_pixel_operator());
+  ASSERT_EQ(w->lights.point.size(), 2u);
+  EXPECT_EQ(w->lights.point[0].position_W, Vec3(1, 2, 3));
+  EXPECT_EQ(w->lights.point[0].color, Vec3(1, 0.5, 0.25));
+  EXPECT_EQ(w->lights.point[0].intensity, 2.0);
+  EXPECT_EQ(w->lights.point[0].falloff_m, 4.0);
+  EXPECT_EQ(w->lights.point[1].intensity, model::PointLight{}.intensity);
+  const auto& m = w->appearance.marker;
+  EXPECT_EQ(m.hues_deg, (std::vector<double>{60, 180, 300}));
+  EXPECT_EQ(m.hue_offset_deg, -10.0);
+  EXPECT_EQ(m.saturation, 0.6);
+  EXPECT_EQ(m.value, 0.8);
+  EXPECT_EQ(m.scale, 1.5);
+  EXPECT_EQ(m.specular, 0.1);
+  EXPECT_EQ(m.shininess, 8.0);
+  EXPECT_EQ(w->perception, model::Perception::oracle);
+  EXPECT_EQ(w->oracle.range_max_m, 6.0);
+  EXPECT_EQ(w->oracle.min_visible_fraction, 0.1);
+  EXPECT_EQ(w->oracle.occlusion_samples, 12);
+}
+
+TEST(WorldLoader, CameraDefaultsAreTheIdealCamera) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/minimal.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  EXPECT_FALSE(w->camera.effects.any_pixel_operator());
+  EXPECT_EQ(w->camera.effects.frame_drop_prob, 0.0);
+  EXPECT_EQ(w->camera.effects.latency_frames, 0);
+  EXPECT_EQ(w->camera.ptz.mode, model::PtzMode::position);
+  EXPECT_EQ(w->camera.ptz.backlash_rad, 0.0);
+  const Intrinsics k = w->camera.intrinsics();
+  EXPECT_EQ(k.cx_px, 80.0);
+  EXPECT_EQ(k.fx_px, k.fy_px);
+  EXPECT_TRUE(w->lights.point.empty());
+  EXPECT_EQ(w->perception, model::Perception::vision);
+}
+
+TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
+  const std::string f = data("worlds/bad/camera.yaml");
+  EXPECT_EQ(errors_of("worlds/bad/camera.yaml"),
+            f + ":6:10: error: give either 'camera.hfov_deg' or 'camera.fx_px', not both\n" +  //
+                f +
+                ":7:23: error: 'camera.principal_point_px' must lie in the image (0..width, "
+                "0..height)\n" +
+                f +
+                ":8:15: error: unknown ptz mode 'servo' (expected one of: position, "
+                "velocity)\n" +
+                f + ":8:58: error: 'camera.ptz.backlash_deg' must be <= 10, got 20\n" +  //
+                f + ":10:22: error: 'camera.effects.distortion.k1' must be <= 2, got 3\n" + f +
+                ":11:20: error: 'camera.effects.read_noise_dn' must be >= 0, got -1\n" + f +
+                ":12:19: error: 'camera.effects.jpeg_quality' must be <= 100, got 101\n" + f +
+                ":13:5: error: unknown key 'blur' in 'camera.effects' (expected one of: "
+                "distortion, exposure_ev, gain, white_balance, vignetting, gamma, "
+                "read_noise_dn, shot_noise_dn_per_dn, salt_pepper_prob, defocus_sigma_px, "
+                "exposure_time_s, jpeg_quality, frame_drop_prob, latency_frames)\n" +
+                f + ":15:11: error: missing required key 'position' in 'lights.point.0'\n" + f +
+                ":17:24: error: 'appearance.marker.saturation' must be <= 1, got 2\n" + f +
+                ":18:29: error: 'oracle.occlusion_samples' must be >= 1, got 0\n");
 }
 
 }  // namespace

@@ -8,4 +8,4 @@ camera:
   width: 8
   colour: red
 formation: {initial: blob}
-perception: oracle
+perception: stage
