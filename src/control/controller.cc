@@ -207,8 +207,12 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       if (tr.valid && obs.t_s > tr.last_update_s) {
         const double dt = obs.t_s - tr.last_update_s;
         const Vec2 v_raw = (q - tr.p_odom_m) / dt;
+        // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm of
+        // fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
         const double a = std::min(1.0, dt / p.velocity_filter_s);
-        tr.v_odom_m_s = tr.has_velocity ? Vec2(tr.v_odom_m_s + a * (v_raw - tr.v_odom_m_s)) : v_raw;
+        tr.v_odom_m_s += a * (v_raw - tr.v_odom_m_s);
+        if (tr.v_odom_m_s.norm() > p.speed_max_m_s)
+          tr.v_odom_m_s *= p.speed_max_m_s / tr.v_odom_m_s.norm();
         tr.has_velocity = true;
       }
       tr.p_odom_m = q;
@@ -236,10 +240,14 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       s.search_pan_target_rad = k.slot.camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
     if (std::abs(obs.pan_rad - s.search_pan_target_rad) < deg_to_rad(3.0)) {
       s.search_pan_target_rad = -s.search_pan_target_rad;
-      ++s.search_sweeps;
+      // The turn keeps the direction the camera sweeps at the end of the first sweep (so it
+      // does not rock back and forth with every sweep).
+      if (++s.search_sweeps == 1) s.search_turn_sign = s.search_pan_target_rad >= 0 ? 1.0 : -1.0;
     }
     cmd.pan_target_rad = s.search_pan_target_rad;
-    cmd.rspeed_rad_s = s.search_sweeps >= 2 ? 0.5 : 0.0;
+    // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
+    // the sweeping camera has covered the blind sector behind.
+    cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.search_turn_rad_s : 0.0;
     return std::nullopt;
   }
   s.search_sweeps = 0;
@@ -293,9 +301,7 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
   return (!k.been_in_place || out_long || robots_in_front) ? low : high;
 }
 
-}  // namespace
-
-Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs) {
+Command decide(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   Command cmd;
   WhatDoIKnow& k = s.know;
   if (listen(p, s, obs)) s.track = FriendTrack{};
@@ -327,6 +333,18 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
     }
     if (laser_min_in(obs, 0.0, deg_to_rad(20.0)) < p.min_clearance_m) cmd.tspeed_m_s = 0.0;
   }
+  return cmd;
+}
+
+}  // namespace
+
+Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs) {
+  Command cmd = decide(p, s, obs);
+  // A pan unit in velocity mode gets a rate: proportional to the angle error the encoder shows.
+  if (p.pan_velocity_mode)
+    cmd.pan_rate_rad_s =
+        std::clamp(p.k_pan_velocity_rad_s_per_rad * (cmd.pan_target_rad - obs.pan_rad),
+                   -p.pan_speed_max_rad_s, p.pan_speed_max_rad_s);
   return cmd;
 }
 

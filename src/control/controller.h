@@ -25,8 +25,12 @@ struct ControllerParams {
   double k_bearing = 1.5;   // rad/s of rspeed per rad of heading error toward the spot
   double k_distance = 1.0;  // 1/s: m/s of correction per m of position error
   double pan_max_rad = deg_to_rad(100.0);
+  double pan_speed_max_rad_s = deg_to_rad(80.0);
+  bool pan_velocity_mode = false;  // the pan unit takes rates (Player ptz velocity mode)
+  double k_pan_velocity_rad_s_per_rad = 4.0;
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
+  double search_turn_rad_s = 0.8;  // body turn rate while searching after a fruitless pan sweep
   double min_clearance_m = 0.12;   // last resort: no forward drive with anything this close ahead
   BodyGeometry body;
 
@@ -71,6 +75,7 @@ struct ControllerState {
   double announce_switch_until_s = -1e9;
   double search_pan_target_rad = 0.0;
   int search_sweeps = 0;
+  double search_turn_sign = 1.0;  // +1 left, -1 right: the search turn's direction
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)

@@ -65,6 +65,7 @@ struct Command {
   double tspeed_m_s = 0.0;
   double rspeed_rad_s = 0.0;
   double pan_target_rad = 0.0;
+  std::optional<double> pan_rate_rad_s;  // set when the pan unit is in velocity mode
   std::vector<int> watch_ids;  // marker colours to look for in the next frame (the friend)
   Outbox outbox;
 };
