@@ -11,6 +11,7 @@
 
 #include "core/diagnostics.h"
 #include "eval/battery.h"
+#include "eval/sweep.h"
 #include "eval/trial.h"
 #include "io/trial_record.h"
 #include "io/world_loader.h"
@@ -30,6 +31,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string video;
   std::string egl = "auto";
+  std::string perception;  // empty: the world's
   bool quiet = false;
 };
 
@@ -41,7 +43,9 @@ render::EglPlatform parse_platform(const std::string& s) {
 
 int run_command(const RunArgs& a) {
   Diagnostics diags;
-  auto world = io::load_world(a.world, a.sets, diags);
+  std::vector<std::string> sets = a.sets;
+  if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
+  auto world = io::load_world(a.world, sets, diags);
   if (!world) {
     std::cerr << diags.format_all();
     return kExitBadInput;
@@ -94,6 +98,7 @@ struct BatteryArgs {
   std::string out;
   std::vector<std::string> sets;
   std::string paper_tables;
+  std::string perception;
   bool quiet = false;
 };
 
@@ -150,6 +155,7 @@ int battery_command(const BatteryArgs& a) {
   o.jobs = a.jobs;
   o.out = a.out;
   o.sets = a.sets;
+  if (!a.perception.empty()) o.sets.push_back(std::string("perception=").append(a.perception));
   o.quiet = a.quiet;
   try {
     return eval::run_battery(o);
@@ -157,6 +163,36 @@ int battery_command(const BatteryArgs& a) {
     return bad(e.what());
   } catch (const std::exception& e) {
     std::cerr << "formsim battery: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+struct SweepArgs {
+  std::string spec;
+  int jobs = 2;
+  std::string out;
+  bool quiet = false;
+};
+
+int sweep_command(const SweepArgs& a) {
+  Diagnostics diags;
+  auto spec = eval::load_sweep_spec(a.spec, diags, /*check_overrides=*/true);
+  if (!spec) {
+    std::cerr << diags.format_all();
+    return kExitBadInput;
+  }
+  eval::SweepOptions o;
+  o.spec = std::move(*spec);
+  o.jobs = a.jobs;
+  o.out = a.out;
+  o.quiet = a.quiet;
+  try {
+    return eval::run_sweep(o);
+  } catch (const eval::BatteryArgError& e) {
+    std::cerr << "formsim sweep: error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "formsim sweep: error: " << e.what() << '\n';
     return kExitFailure;
   }
 }
@@ -175,7 +211,8 @@ int main(int argc, char** argv) {
   cmd->add_option("world", run.world, "World file (YAML), see docs/world-format.md")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", run.out, "Output directory: trajectory.csv, formation.csv, summary.json")
+  cmd->add_option("--out", run.out,
+                  "Output directory: trajectory.csv, formation.csv, perception.csv, summary.json")
       ->required();
   cmd->add_option("--seed", run.seed, "Master seed (start headings, noise streams)")
       ->default_val(1);
@@ -191,6 +228,10 @@ int main(int argc, char** argv) {
                   "else Mesa surfaceless), surfaceless, device")
       ->default_val("auto")
       ->check(CLI::IsMember({"auto", "surfaceless", "device"}));
+  cmd->add_option("--perception", run.perception,
+                  "What drives the controllers: vision (pixels) or oracle (Stage's geometric "
+                  "blobfinder); both are logged in perception.csv. Default: the world's")
+      ->check(CLI::IsMember({"vision", "oracle"}));
   cmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
 
   BatteryArgs battery;
@@ -221,16 +262,42 @@ int main(int argc, char** argv) {
                   "The paper's tables (default: data/paper-tables.json found beside the worlds "
                   "or the binary)")
       ->check(CLI::ExistingFile);
+  bat->add_option("--perception", battery.perception,
+                  "What drives the controllers in every run: vision or oracle (default: each "
+                  "world's)")
+      ->check(CLI::IsMember({"vision", "oracle"}));
   bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
+
+  SweepArgs sweep;
+  CLI::App* swp = app.add_subcommand(
+      "sweep",
+      "Run a grid of world overrides (the spec's factors) x worlds x seeds as `formsim run` "
+      "workers, then write runs.csv, report.json and report.md (per-level tables with 95 % "
+      "intervals). Every override is checked against its worlds before anything runs; runs "
+      "that already have a summary.json are not run again. See sweeps/README.md.");
+  swp->add_option("spec", sweep.spec, "Sweep spec (YAML), e.g. sweeps/noise.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  swp->add_option("-j,--jobs", sweep.jobs,
+                  "Workers at once (each with its own EGL context; LP_NUM_THREADS=1 is set for "
+                  "them when above 1, unless set already)")
+      ->default_val(2)
+      ->check(CLI::Range(1, 1024));
+  swp->add_option("--out", sweep.out,
+                  "Output directory: runs/<world>/<key=level,...>/seed-<s>/, runs.csv, "
+                  "report.json, report.md")
+      ->required();
+  swp->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors (no progress)");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    // Bad arguments to the battery exit with 2, as bad input does elsewhere.
-    return rc != 0 && bat->parsed() ? kExitBadInput : rc;
+    // Bad arguments exit with 2, as bad input does elsewhere (--help and --version with 0).
+    return rc != 0 ? kExitBadInput : rc;
   }
   if (cmd->parsed()) return run_command(run);
   if (bat->parsed()) return battery_command(battery);
+  if (swp->parsed()) return sweep_command(sweep);
   return 0;
 }

@@ -1,8 +1,10 @@
 add_library(formsim_eval
   battery.cc
+  sweep.cc
   radio.cc
   trial.cc
   definition1.cc
+  perception_metrics.cc
 )
 target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_eval

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <stdexcept>
 
@@ -11,10 +12,13 @@
 #include "core/diagnostics.h"
 #include "core/rng.h"
 #include "eval/definition1.h"
+#include "eval/perception_metrics.h"
 #include "eval/radio.h"
 #include "io/video_writer.h"
 #include "model/marker_color.h"
 #include "vision/blob_detector.h"
+#include "vision/camera_model.h"
+#include "vision/oracle.h"
 #include "vision/overlay.h"
 
 namespace formsim::eval {
@@ -41,6 +45,34 @@ void integrate_odometry(Pose2& odom, const sim::WheelOdometry& prev, const sim::
   odom.yaw_rad = wrap_angle_rad(odom.yaw_rad + gyro_dyaw_rad);
 }
 
+// True when the segment from -> to passes through the vertical cylinder m (its side or caps).
+// The markers are visual only in the physics world, so the oracle tests them here.
+bool segment_hits_marker(const Vec3& from, const Vec3& to, const vision::MarkerCylinder& m) {
+  const Vec3 d = to - from;
+  const double z_lo = m.center_W.z() - 0.5 * m.height_m, z_hi = m.center_W.z() + 0.5 * m.height_m;
+  // Parameter interval where the segment is within the cylinder's height...
+  double t0 = 0.0, t1 = 1.0;
+  if (std::abs(d.z()) < 1e-12) {
+    if (from.z() < z_lo || from.z() > z_hi) return false;
+  } else {
+    double a = (z_lo - from.z()) / d.z(), b = (z_hi - from.z()) / d.z();
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  // ... intersected with where it is inside the circle.
+  const Vec2 o = from.head<2>() - m.center_W.head<2>(), v = d.head<2>();
+  const double A = v.squaredNorm(), B = 2.0 * o.dot(v),
+               C = o.squaredNorm() - m.radius_m * m.radius_m;
+  if (A < 1e-18) return C <= 0.0;
+  const double disc = B * B - 4.0 * A * C;
+  if (disc < 0.0) return false;
+  const double r = std::sqrt(disc);
+  const double c0 = (-B - r) / (2.0 * A), c1 = (-B + r) / (2.0 * A);
+  return std::max(t0, c0) <= std::min(t1, c1);
+}
+
 }  // namespace
 
 control::ControllerParams controller_params_for(const model::World& w) {
@@ -52,6 +84,9 @@ control::ControllerParams controller_params_for(const model::World& w) {
   p.k_bearing = w.controller.k_bearing;
   p.k_distance = w.controller.k_distance;
   p.pan_max_rad = w.camera.pan_max_rad;
+  p.pan_speed_max_rad_s = w.camera.pan_speed_max_rad_s;
+  p.pan_velocity_mode = w.camera.ptz.mode == model::PtzMode::velocity;
+  p.k_pan_velocity_rad_s_per_rad = w.camera.ptz.k_velocity_rad_s_per_rad;
   const auto& r = w.robot;
   p.body.camera_mount_B_m = r.camera_mount_B_m.head<2>();
   p.body.laser_mount_B_m = r.laser_mount_B_m.head<2>();
@@ -91,6 +126,12 @@ struct Trial::Impl {
   std::unique_ptr<sim::PhysicsWorld> physics;
   std::unique_ptr<render::Renderer> renderer;
   vision::BlobDetector detector;
+  std::optional<vision::CameraModel> camera_model;  // absent: the ideal camera
+  std::vector<vision::FrameDelayLine> delay_lines;  // per robot index
+  std::vector<bool> frame_delivered;                // per view, this tick
+  // Per robot index: the friend's ground truth of the last latency_frames + 1 camera ticks.
+  std::vector<std::deque<std::optional<vision::MarkerTruth>>> capture_truths;
+  Intrinsics intrinsics;
   control::ControllerParams params;
   RadioChannel radio;
   std::vector<RobotRuntime> robots;  // index = physics robot index
@@ -142,6 +183,8 @@ struct Trial::Impl {
   void apply_event(int index, const model::WorldEvent& e);
   void remove_robot(int index);
   void sense();
+  void perceive_oracle_and_score();
+  std::vector<vision::MarkerCylinder> markers_in_world() const;
   void control_all();
   void step_physics();
   void record_tick();
@@ -182,9 +225,13 @@ void Trial::Impl::add_runtime(int id, double t_s) {
   rt.last_wheels = physics->wheel_odometry(static_cast<int>(robots.size()));
   rt.last_gyro_yaw_rad = physics->robot_pose_W(static_cast<int>(robots.size())).yaw_rad;
   robots.push_back(std::move(rt));
+  delay_lines.emplace_back(world.camera.effects.latency_frames,
+                           world.camera.effects.frame_drop_prob);
+  capture_truths.emplace_back();
 }
 
 void Trial::Impl::build() {
+  vision::use_single_threaded_opencv();
   params = controller_params_for(world);
   formation = world.formation.initial;
   const int n = static_cast<int>(world.robots.size());
@@ -214,6 +261,10 @@ void Trial::Impl::build() {
   substeps = std::max(1, static_cast<int>(std::lround(ratio)));
 
   renderer = std::make_unique<render::Renderer>(gl, world);
+  intrinsics = world.camera.intrinsics();
+  if (world.camera.effects.any_pixel_operator())
+    camera_model.emplace(world.camera.effects, intrinsics, world.camera.width_px,
+                         world.camera.height_px);
   if (config.video_path) {
     const int tiles = static_cast<int>(robots.size() + (world.events.empty() ? 0 : 2));
     const int rows = 4, cols = std::max(1, (tiles + rows - 1) / rows);
@@ -224,7 +275,7 @@ void Trial::Impl::build() {
   }
   record.summary.world = world.name;
   record.summary.seed = config.seed;
-  record.summary.perception = "vision";
+  record.summary.perception = world.perception == model::Perception::oracle ? "oracle" : "vision";
   record.summary.n_robots = n;
   record.summary.gl_renderer = gl.info().renderer;
   record.summary.gl_platform = gl.info().platform;
@@ -336,6 +387,7 @@ void Trial::Impl::sense() {
     v.height_px = world.camera.height_px;
     v.near_m = world.camera.near_m;
     v.far_m = world.camera.far_m;
+    v.intrinsics = intrinsics;
     views.push_back(v);
     view_robot.push_back(static_cast<int>(i));
   }
@@ -343,6 +395,32 @@ void Trial::Impl::sense() {
   record.summary.stage_times.render_s += seconds_since(t0);
 
   t0 = Clock::now();
+  // The camera model: pixel corruption, then drops and latency. Each robot's camera draws from
+  // its own stream per tick, so a robot's noise does not depend on the others.
+  frame_delivered.assign(views.size(), true);
+  const double dt_tick_s = 1.0 / world.controller.rate_hz;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const int i = view_robot[v];
+    RobotRuntime& r = robots[static_cast<std::size_t>(i)];
+    RngStream rng = RngStream::for_purpose(config.seed, static_cast<std::uint64_t>(tick_index),
+                                           r.id, "camera_effects");
+    if (camera_model) {
+      // The camera's angular velocity: the body's mean yaw rate over the last tick plus the head's.
+      const double body_rate =
+          wrap_angle_rad(physics->robot_pose_W(i).yaw_rad - r.last_gyro_yaw_rad) / dt_tick_s;
+      camera_model->apply(images[v], body_rate + physics->pan_rate_rad_s(i), rng);
+    }
+    auto& line = delay_lines[static_cast<std::size_t>(i)];
+    if (line.latency_frames() > 0 || line.drop_prob() > 0.0) {
+      const ImageRgba* delivered = line.push(images[v], rng);
+      if (!delivered) {
+        frame_delivered[v] = false;
+        ++record.summary.camera_frames_dropped;
+      } else if (delivered != &images[v]) {
+        images[v] = *delivered;
+      }
+    }
+  }
   std::vector<vision::ColorTarget> targets;
   for (std::size_t v = 0; v < views.size(); ++v) {
     RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
@@ -353,9 +431,10 @@ void Trial::Impl::sense() {
     if (r.command.watch_ids.empty() && !slot.conductor && slot.friend_id >= 0)
       targets.push_back(
           {slot.friend_id, model::marker_hue_deg(world.appearance.marker, slot.friend_id)});
-    r.blobs.clear();
-    detector.detect(images[v], targets, r.blobs);
+    r.vision_blobs.clear();
+    if (frame_delivered[v]) detector.detect(images[v], targets, r.vision_blobs);
   }
+  perceive_oracle_and_score();
   record.summary.stage_times.vision_s += seconds_since(t0);
 
   t0 = Clock::now();
@@ -375,6 +454,131 @@ void Trial::Impl::sense() {
   record.summary.stage_times.physics_s += seconds_since(t0);
 }
 
+std::vector<vision::MarkerCylinder> Trial::Impl::markers_in_world() const {
+  std::vector<vision::MarkerCylinder> markers;
+  const auto& rm = world.robot;
+  const double scale = world.appearance.marker.scale;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (!physics->robot_in_world(k)) continue;
+    markers.push_back({robots[i].id, physics->X_W_B(k) * rm.marker_center_B_m,
+                       rm.marker_radius_m * scale, rm.marker_height_m * scale});
+  }
+  return markers;
+}
+
+// The oracle blobfinder and the ground truth, every camera tick beside the pixel pipeline: the
+// oracle's blobs for the same targets, one perception row per follower, and the blobs that drive
+// the controller (the world's perception).
+void Trial::Impl::perceive_oracle_and_score() {
+  const auto markers = markers_in_world();
+  vision::OracleParams op;
+  op.range_max_m = world.oracle.range_max_m;
+  op.min_visible_fraction = world.oracle.min_visible_fraction;
+  op.occlusion_samples = world.oracle.occlusion_samples;
+  const double t = physics->time_s();
+  std::vector<vision::MarkerTruth> truths;
+  std::vector<vision::MarkerCylinder> one(1);
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const int i = view_robot[v];
+    RobotRuntime& r = robots[static_cast<std::size_t>(i)];
+    vision::OracleCamera cam;
+    cam.X_W_C = views[v].X_W_C;
+    cam.k = intrinsics;
+    cam.width_px = world.camera.width_px;
+    cam.height_px = world.camera.height_px;
+    cam.distortion = world.camera.effects.distortion;
+    // The oracle looks for what the pixel pipeline looked for (the detector's target order).
+    std::vector<int> wanted = r.command.watch_ids;
+    const auto& slot = r.controller.know.slot;
+    if (wanted.empty() && !slot.conductor && slot.friend_id >= 0) wanted.push_back(slot.friend_id);
+    r.oracle_blobs.clear();
+    truths.clear();
+    for (int id : wanted) {
+      const auto m = std::find_if(markers.begin(), markers.end(),
+                                  [&](const vision::MarkerCylinder& c) { return c.id == id; });
+      if (m == markers.end()) continue;
+      const int target = index_of(id);
+      const vision::SegmentBlocked blocked = [&](const Vec3& from, const Vec3& to) {
+        for (const auto& other : markers)
+          if (other.id != id && other.id != r.id && segment_hits_marker(from, to, other))
+            return true;
+        return physics->segment_blocked(from, to, {i, target});
+      };
+      one[0] = *m;
+      vision::oracle_detect(cam, one, {id}, blocked, op, r.oracle_blobs, &truths);
+    }
+
+    // Score the follower's view of its friend.
+    if (slot.conductor || slot.friend_id < 0) continue;
+    io::PerceptionRow row{};
+    row.t_s = t;
+    row.id = r.id;
+    row.friend_id = slot.friend_id;
+    row.frame_delivered = frame_delivered[v];
+    const auto truth = std::find_if(truths.begin(), truths.end(),
+                                    [&](const auto& tr) { return tr.id == slot.friend_id; });
+    const auto find_blob = [&](const std::vector<Blob>& blobs) -> const Blob* {
+      for (const Blob& b : blobs)
+        if (b.color_id == slot.friend_id) return &b;
+      return nullptr;
+    };
+    const Blob* vb = find_blob(r.vision_blobs);
+    const Blob* ob = find_blob(r.oracle_blobs);
+    row.seen_vision = vb != nullptr;
+    row.seen_oracle = ob != nullptr;
+    const double pan_true = physics->pan_rad(i), pan_encoder = physics->pan_encoder_rad(i);
+    auto bearing_of = [&](const Blob& b, double pan) {
+      return pan + bearing_of_column_rad(intrinsics, b.cx_px);
+    };
+    // With camera latency the delivered frame was taken latency_frames ticks ago: vision's
+    // detection is judged against the truth of then, its bearing against the truth of now (the
+    // error the controller suffers).
+    auto& history = capture_truths[static_cast<std::size_t>(i)];
+    history.push_back(truth != truths.end() ? std::optional(*truth) : std::nullopt);
+    while (history.size() > static_cast<std::size_t>(world.camera.effects.latency_frames) + 1)
+      history.pop_front();
+    const auto visible = [&](const vision::MarkerTruth& tr) {
+      return tr.in_front && tr.range_m <= op.range_max_m &&
+             tr.visible_fraction >= op.min_visible_fraction && tr.box.area_px > 0.0;
+    };
+    const auto inside_box = [](const Blob& b, const Blob& box) {
+      return b.cx_px >= box.left_px - 2.0 && b.cx_px <= box.right_px + 2.0 &&
+             b.cy_px >= box.top_px - 2.0 && b.cy_px <= box.bottom_px + 2.0;
+    };
+    if (truth != truths.end()) {
+      row.visible_fraction = truth->visible_fraction;
+      row.true_bearing_rad = pan_true + truth->bearing_rad;
+      row.true_range_m = truth->range_m;
+      row.truly_visible = visible(*truth);
+      if (vb)
+        row.bearing_error_rad = wrap_angle_rad(bearing_of(*vb, pan_encoder) - row.true_bearing_rad);
+      if (ob) {
+        row.oracle_bearing_error_rad =
+            wrap_angle_rad(bearing_of(*ob, pan_encoder) - row.true_bearing_rad);
+        row.oracle_correct = row.truly_visible && inside_box(*ob, truth->box);
+      }
+    }
+    if (const auto& captured = history.front(); vb && captured) {
+      // Against the centroid of the marker's visible part (clipped by the image edges and
+      // occluders), which is what pixels can show.
+      const Blob& seen = captured->box;
+      const Vec2 truth_px =
+          seen.area_px > 0.0 ? Vec2(seen.cx_px, seen.cy_px) : captured->centroid_px;
+      row.centroid_error_px = (Vec2(vb->cx_px, vb->cy_px) - truth_px).norm();
+      row.vision_correct = visible(*captured) && inside_box(*vb, captured->box);
+    }
+    record.perception.push_back(row);
+  }
+  // What drives the controllers.
+  const bool oracle = world.perception == model::Perception::oracle;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
+    r.blobs = oracle ? r.oracle_blobs : r.vision_blobs;
+    r.camera_fresh = oracle || frame_delivered[v];
+  }
+}
+
 void Trial::Impl::control_all() {
   const auto t0 = Clock::now();
   const double t = physics->time_s();
@@ -385,21 +589,17 @@ void Trial::Impl::control_all() {
   std::map<int, control::Inbox> inboxes;
   radio.deliver(t, receivers, inboxes);
 
-  render::CameraView intrinsics_view;
-  intrinsics_view.hfov_rad = world.camera.hfov_rad;
-  intrinsics_view.width_px = world.camera.width_px;
-  intrinsics_view.height_px = world.camera.height_px;
-  const auto k = render::intrinsics_of(intrinsics_view);
+  const Intrinsics& k = intrinsics;
   for (std::size_t i = 0; i < robots.size(); ++i) {
     RobotRuntime& r = robots[i];
     if (!r.alive) continue;
     const int idx = static_cast<int>(i);
     control::Observation obs;
     obs.t_s = t;
-    obs.camera_fresh = true;
+    obs.camera_fresh = r.camera_fresh;
     obs.blobs = r.blobs;
     obs.camera = {k.fx_px, k.cx_px, world.camera.width_px};
-    obs.pan_rad = physics->pan_rad(idx);
+    obs.pan_rad = physics->pan_encoder_rad(idx);  // the controller reads the encoder
     obs.laser_ranges_m = r.laser_ranges_m;
     obs.laser_fov_rad = world.laser.fov_rad;
     obs.laser_range_max_m = world.laser.range_m;
@@ -409,7 +609,10 @@ void Trial::Impl::control_all() {
     obs.orders = pending_orders;
     r.command = control::control_step(params, r.controller, obs);
     physics->set_drive(idx, r.command.tspeed_m_s, r.command.rspeed_rad_s);
-    physics->set_pan_target(idx, r.command.pan_target_rad);
+    if (r.command.pan_rate_rad_s)
+      physics->set_pan_command(idx, {model::PtzMode::velocity, *r.command.pan_rate_rad_s});
+    else
+      physics->set_pan_target(idx, r.command.pan_target_rad);
     radio.send(r.id, physics->robot_pose_W(idx).position(), r.command.outbox, t);
   }
   pending_orders = {};
@@ -623,6 +826,8 @@ io::TrialRecord Trial::finish() {
   s.radio_sent = m.radio.stats().sent;
   s.radio_delivered = m.radio.stats().delivered;
   s.radio_lost = m.radio.stats().lost;
+  s.vision_detection = detection_stats(m.record.perception, PerceptionPath::vision);
+  s.oracle_detection = detection_stats(m.record.perception, PerceptionPath::oracle);
   const bool all_phases_formed = std::all_of(m.phase_ft2.begin(), m.phase_ft2.end(),
                                              [](const auto& f) { return f.has_value(); });
   s.success = !m.failed && all_phases_formed;

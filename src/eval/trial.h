@@ -35,7 +35,10 @@ struct RobotRuntime {
   Pose2 odometry;
   sim::WheelOdometry last_wheels;
   double last_gyro_yaw_rad = 0.0;
-  std::vector<Blob> blobs;
+  std::vector<Blob> blobs;         // what drives the controller (vision or oracle, per world)
+  std::vector<Blob> vision_blobs;  // found in this tick's delivered pixels
+  std::vector<Blob> oracle_blobs;  // the geometric oracle's, for the same targets
+  bool camera_fresh = false;       // a frame was delivered this tick
   std::vector<double> laser_ranges_m;
   std::vector<double> sonar_ranges_m;
 };

@@ -17,7 +17,48 @@ void append(std::string& out, const char* fmt, auto... args) {
   out.append(buf, static_cast<std::size_t>(n));
 }
 
+void append_optional(std::string& out, const std::optional<double>& v) {
+  out += ',';
+  if (v) append(out, "%.6f", *v);
+}
+
+nlohmann::ordered_json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json detection_json(const DetectionStats& d) {
+  return {{"frames", d.frames},
+          {"truly_visible", d.truly_visible},
+          {"detections", d.detections},
+          {"true_positives", d.true_positives},
+          {"precision", optional_json(d.precision)},
+          {"recall", optional_json(d.recall)},
+          {"bearing_error_rad_rms", optional_json(d.bearing_error_rad_rms)},
+          {"bearing_error_rad_mean", optional_json(d.bearing_error_rad_mean)},
+          {"bearing_error_rad_p95", optional_json(d.bearing_error_rad_p95)},
+          {"centroid_error_px_rms", optional_json(d.centroid_error_px_rms)}};
+}
+
 }  // namespace
+
+std::string perception_csv(const std::vector<PerceptionRow>& rows) {
+  std::string out =
+      "t,id,friend,seen_vision,seen_oracle,truly_visible,visible_fraction,true_bearing_rad,"
+      "true_range_m,centroid_error_px,bearing_error_rad,oracle_bearing_error_rad,"
+      "vision_correct,oracle_correct,frame_delivered\n";
+  out.reserve(rows.size() * 96);
+  for (const auto& r : rows) {
+    append(out, "%.3f,%d,%d,%d,%d,%d,%.4f,%.6f,%.4f", r.t_s, r.id, r.friend_id,
+           r.seen_vision ? 1 : 0, r.seen_oracle ? 1 : 0, r.truly_visible ? 1 : 0,
+           r.visible_fraction, r.true_bearing_rad, r.true_range_m);
+    append_optional(out, r.centroid_error_px);
+    append_optional(out, r.bearing_error_rad);
+    append_optional(out, r.oracle_bearing_error_rad);
+    append(out, ",%d,%d,%d\n", r.vision_correct ? 1 : 0, r.oracle_correct ? 1 : 0,
+           r.frame_delivered ? 1 : 0);
+  }
+  return out;
+}
 
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
   std::string out = "t,id,x,y,yaw,pan,role,friend,alive\n";
@@ -91,6 +132,11 @@ std::string summary_json(const TrialSummary& s) {
                       {"control", 1e3 * s.stage_times.control_s / ticks},
                       {"record", 1e3 * s.stage_times.record_s / ticks}};
   j["gl"] = {{"platform", s.gl_platform}, {"renderer", s.gl_renderer}};
+  // "detection" is the pixel pipeline's quality against the ground truth, whichever path drove
+  // the controllers; the oracle's own figures are beside it.
+  j["detection"] = detection_json(s.vision_detection);
+  j["oracle_detection"] = detection_json(s.oracle_detection);
+  j["camera_frames_dropped"] = s.camera_frames_dropped;
   return j.dump(2) + "\n";
 }
 
@@ -100,6 +146,7 @@ void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& re
   if (ec) throw Error("cannot create '" + dir.string() + "': " + ec.message());
   write_file_atomic(dir / "trajectory.csv", trajectory_csv(record.trajectory));
   write_file_atomic(dir / "formation.csv", formation_csv(record.formation));
+  write_file_atomic(dir / "perception.csv", perception_csv(record.perception));
   // The summary goes last: its presence says the other files are complete.
   write_file_atomic(dir / "summary.json", summary_json(record.summary));
 }

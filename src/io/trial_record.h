@@ -1,6 +1,6 @@
 #pragma once
 // What one trial produced, and the writers of the output contract (DESIGN.md section 5b):
-// trajectory.csv, formation.csv and summary.json, each written atomically.
+// trajectory.csv, formation.csv, perception.csv and summary.json, each written atomically.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -32,6 +32,45 @@ struct FormationRow {
   double shape_distance_margin_m;
   double shape_angle_margin_rad;
   double orientation_margin_rad;
+};
+
+// One row per camera tick and follower looking for its friend: what the pixel pipeline (vision)
+// and the geometric oracle reported, against the ground truth. Bearings are relative to the
+// robot's body x axis: vision's uses the pan encoder, the truth the head's true angle.
+struct PerceptionRow {
+  double t_s;
+  int id;
+  int friend_id;
+  bool seen_vision;
+  bool seen_oracle;
+  bool truly_visible;       // visible fraction >= oracle.min_visible_fraction, within range
+  double visible_fraction;  // of the friend's marker in this camera (occlusion and image edges)
+  double true_bearing_rad;  // of the friend's marker axis, body frame
+  double true_range_m;      // camera to the friend's marker axis
+  // |vision centroid - true centroid of the marker's visible part| (with camera latency, the truth
+  // when the delivered frame was taken; the bearing errors are against the truth now).
+  std::optional<double> centroid_error_px;
+  std::optional<double> bearing_error_rad;  // vision bearing - true bearing (signed)
+  std::optional<double> oracle_bearing_error_rad;
+  // A detection is correct when the friend is truly visible and the blob's centroid lies inside
+  // its true projected box grown by 2 px.
+  bool vision_correct;
+  bool oracle_correct;
+  bool frame_delivered;  // false: the camera model dropped or has not yet delivered a frame
+};
+
+// Detection quality over the perception rows of one run, for one perception path.
+struct DetectionStats {
+  long frames = 0;                               // rows (camera ticks x followers)
+  long truly_visible = 0;                        // rows where the friend was truly visible
+  long detections = 0;                           // rows where this path reported the friend
+  long true_positives = 0;                       // correct detections of a truly visible friend
+  std::optional<double> precision;               // true_positives / detections
+  std::optional<double> recall;                  // true_positives / truly_visible
+  std::optional<double> bearing_error_rad_rms;   // over true positives
+  std::optional<double> bearing_error_rad_mean;  // signed bias
+  std::optional<double> bearing_error_rad_p95;   // of |error|
+  std::optional<double> centroid_error_px_rms;
 };
 
 struct StageTimes {
@@ -75,19 +114,24 @@ struct TrialSummary {
   long radio_sent = 0, radio_delivered = 0, radio_lost = 0;
   std::string gl_renderer;
   std::string gl_platform;
+  DetectionStats vision_detection;  // the pixel pipeline
+  DetectionStats oracle_detection;  // the geometric oracle (its recall is 1 by construction)
+  long camera_frames_dropped = 0;   // frames the camera model lost or delayed past the end
 };
 
 struct TrialRecord {
   std::vector<TrajectoryRow> trajectory;
   std::vector<FormationRow> formation;
+  std::vector<PerceptionRow> perception;
   TrialSummary summary;
 };
 
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
 std::string formation_csv(const std::vector<FormationRow>& rows);
+std::string perception_csv(const std::vector<PerceptionRow>& rows);
 std::string summary_json(const TrialSummary& s);
 
-// Writes the three files into dir (created if needed). Throws formsim::Error.
+// Writes the four files into dir (created if needed). Throws formsim::Error.
 void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& record);
 
 }  // namespace formsim::io

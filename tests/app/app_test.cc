@@ -25,7 +25,7 @@ const std::string kSrc = FORMSIM_SOURCE_DIR;
 TEST(App, HelpDocumentsEveryFlag) {
   const ShellResult r = sh(kBin + " run --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* flag : {"--out", "--seed", "--set", "--video", "--egl"})
+  for (const char* flag : {"--out", "--seed", "--set", "--video", "--egl", "--perception"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_EQ(sh(kBin + " --help").status, 0);
 }
@@ -80,6 +80,10 @@ TEST(App, RunWritesContractOutputsAndVideo) {
         "\"pct_in_formation_after_ft2\"", "\"success\"", "\"time_to_form_s\"", "\"times_lost\"",
         "\"longest_out_spell_s\"", "\"robot_errors\"", "\"contacts\"", "\"events\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
+  const std::string perception = slurp(d / "out" / "perception.csv");
+  EXPECT_EQ(perception.rfind("t,id,friend,seen_vision,seen_oracle,", 0), 0u);
+  EXPECT_NE(summary.find("\"detection\""), std::string::npos);
+  EXPECT_NE(summary.find("\"perception\": \"vision\""), std::string::npos);
   // 4 s at 10 Hz: 40 control ticks, one trajectory row per robot per tick, one video frame each.
   std::size_t lines = 0;
   for (char c : traj) lines += c == '\n';
@@ -92,6 +96,20 @@ TEST(App, RunWritesContractOutputsAndVideo) {
   EXPECT_EQ(probe.output, "h264,640,480,40\n");
   for (const auto& e : fs::directory_iterator(d))  // no temporary files left behind
     EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST(App, PerceptionFlagPicksTheOracle) {
+  const fs::path d = scratch("oracle");
+  const ShellResult r =
+      sh(kBin + " run " + kSrc + "/worlds/follow-n2.yaml --out " + (d / "out").string() +
+         " --perception oracle -q --set duration.max_sim_s=3");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(slurp(d / "out" / "summary.json").find("\"perception\": \"oracle\""),
+            std::string::npos);
+  EXPECT_EQ(sh(kBin + " run " + kSrc + "/worlds/follow-n2.yaml --out " + (d / "x").string() +
+               " --perception stage")
+                .status,
+            2);
 }
 
 }  // namespace
