@@ -27,6 +27,20 @@
 extern char** environ;
 
 namespace formsim::eval {
+
+std::string duration_text(double s) {
+  if (!(s >= 0)) s = 0;
+  const long t = std::lround(s);
+  char buf[64];
+  if (t < 60)
+    std::snprintf(buf, sizeof buf, "%lds", t);
+  else if (t < 3600)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  return buf;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,19 +60,6 @@ std::string shortest(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-std::string duration_text(double s) {
-  if (!(s >= 0)) s = 0;
-  const long t = std::lround(s);
-  char buf[64];
-  if (t < 60)
-    std::snprintf(buf, sizeof buf, "%lds", t);
-  else if (t < 3600)
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
-  return buf;
 }
 
 std::string csv_cell(const std::string& s) {
@@ -192,23 +193,23 @@ std::string obstacle_short(const std::string& obstacle) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Signals: blocked during the battery and taken with sigtimedwait, so there is no race between
+// Signals: blocked while the pool runs and taken with sigtimedwait, so there is no race between
 // a signal and the wait for a worker.
 
 struct SignalGuard {
-  sigset_t battery_set{};
+  sigset_t pool_set{};
   sigset_t old_mask{};
   SignalGuard() {
-    sigemptyset(&battery_set);
-    sigaddset(&battery_set, SIGCHLD);
-    sigaddset(&battery_set, SIGINT);
-    sigaddset(&battery_set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &battery_set, &old_mask);
+    sigemptyset(&pool_set);
+    sigaddset(&pool_set, SIGCHLD);
+    sigaddset(&pool_set, SIGINT);
+    sigaddset(&pool_set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &pool_set, &old_mask);
   }
   ~SignalGuard() {
-    // Drop what is pending for us (it was meant for the battery), then restore the mask.
+    // Drop what is pending for us (it was meant for the pool), then restore the mask.
     timespec zero{0, 0};
-    while (sigtimedwait(&battery_set, nullptr, &zero) > 0) {
+    while (sigtimedwait(&pool_set, nullptr, &zero) > 0) {
     }
     pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
   }
@@ -216,18 +217,11 @@ struct SignalGuard {
   SignalGuard& operator=(const SignalGuard&) = delete;
 };
 
-struct Job {
-  std::string world;
-  fs::path file;
-  int seed = 0;
-  fs::path dir;
-};
-
 struct Worker {
   pid_t pid = -1;
   std::size_t job = 0;
   std::chrono::steady_clock::time_point start;
-  bool terminated = false;  // by the battery, after a second interrupt
+  bool terminated = false;  // by the pool, after a second interrupt
 };
 
 std::string read_text(const fs::path& p) {
@@ -249,7 +243,7 @@ std::string last_line(const std::string& text) {
 
 // The run of a job from its summary.json; nullopt when there is none or it does not parse (and
 // then `problem` says why).
-std::optional<BatteryRun> read_summary(const Job& job, std::string* problem) {
+std::optional<BatteryRun> read_summary(const PoolJob& job, std::string* problem) {
   const fs::path p = job.dir / "summary.json";
   std::error_code ec;
   if (!fs::exists(p, ec)) {
@@ -267,7 +261,7 @@ std::optional<BatteryRun> read_summary(const Job& job, std::string* problem) {
   }
 }
 
-BatteryRun failed_run(const Job& job, std::string reason) {
+BatteryRun failed_run(const PoolJob& job, std::string reason) {
   BatteryRun r;
   r.world = job.world;
   r.seed = job.seed;
@@ -277,7 +271,7 @@ BatteryRun failed_run(const Job& job, std::string reason) {
 }
 
 // Starts `formsim run` for a job; stdout and stderr go to DIR/worker.log.
-pid_t launch(const BatteryOptions& o, const Job& job, const std::vector<std::string>& env,
+pid_t launch(const PoolOptions& o, const PoolJob& job, const std::vector<std::string>& env,
              const sigset_t& child_mask) {
   std::error_code ec;
   fs::create_directories(job.dir, ec);
@@ -285,7 +279,7 @@ pid_t launch(const BatteryOptions& o, const Job& job, const std::vector<std::str
 
   std::vector<std::string> args = {o.exe.string(),   "run",    job.file.string(),        "--out",
                                    job.dir.string(), "--seed", std::to_string(job.seed), "-q"};
-  for (const auto& s : o.sets) {
+  for (const auto& s : job.sets) {
     args.emplace_back("--set");
     args.push_back(s);
   }
@@ -297,7 +291,8 @@ pid_t launch(const BatteryOptions& o, const Job& job, const std::vector<std::str
   for (auto& e : env_copy) envp.push_back(e.data());
   envp.push_back(nullptr);
   const std::string log = (job.dir / "worker.log").string();
-  std::string exec_error = "formsim battery: cannot execute ";
+  std::string exec_error = "formsim " + o.tool;
+  exec_error += ": cannot execute ";
   exec_error += o.exe.string();
   exec_error += ": ";
   const std::string exe = o.exe.string();
@@ -306,8 +301,8 @@ pid_t launch(const BatteryOptions& o, const Job& job, const std::vector<std::str
   const pid_t pid = ::fork();
   if (pid < 0) throw Error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
-    // The worker: its own process group (a terminal's ^C goes to the battery, which lets the
-    // running workers finish), killed if the battery dies, the signal mask of before.
+    // The worker: its own process group (a terminal's ^C goes to the pool, which lets the
+    // running workers finish), killed if the pool dies, the signal mask of before.
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);
@@ -330,7 +325,7 @@ pid_t launch(const BatteryOptions& o, const Job& job, const std::vector<std::str
   return pid;
 }
 
-std::string exit_reason(int status, const Job& job) {
+std::string exit_reason(int status, const PoolJob& job) {
   std::string reason;
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
@@ -353,10 +348,10 @@ std::string exit_reason(int status, const Job& job) {
 
 class Progress {
  public:
-  Progress(bool quiet, int total, int jobs)
-      : quiet_(quiet), tty_(::isatty(2) == 1), total_(total), jobs_(jobs) {}
+  Progress(bool quiet, int total, int jobs, std::string tool)
+      : quiet_(quiet), tty_(::isatty(2) == 1), total_(total), jobs_(jobs), tool_(std::move(tool)) {}
 
-  void finished(int done, int failed, double wall_s, const BatteryRun* run) {
+  void finished(int done, int failed, double wall_s, const PoolJob& job, const BatteryRun* run) {
     wall_sum_ += wall_s;
     ++timed_;
     last_finish_ = std::chrono::steady_clock::now();
@@ -372,6 +367,10 @@ class Progress {
     if (run) {
       line += "  ";
       line += run->world;
+      if (!job.label.empty()) {
+        line += ' ';
+        line += job.label;
+      }
       line += " seed ";
       line += std::to_string(run->seed);
       line += run->success ? ": success" : ": failed (" + run->failure_reason + ")";
@@ -384,8 +383,8 @@ class Progress {
     failed_ = failed;
     if (quiet_) return;
     if (done > 0)
-      std::fprintf(stderr, "formsim battery: %d of %d runs already done (summary.json present)\n",
-                   done, total_);
+      std::fprintf(stderr, "formsim %s: %d of %d runs already done (summary.json present)\n",
+                   tool_.c_str(), done, total_);
     if (tty_) redraw();
   }
 
@@ -416,6 +415,7 @@ class Progress {
 
   bool quiet_, tty_;
   int total_, jobs_;
+  std::string tool_;
   int done_ = 0, failed_ = 0, timed_ = 0;
   double wall_sum_ = 0, eta_at_finish_ = -1;
   std::chrono::steady_clock::time_point last_finish_;
@@ -466,6 +466,13 @@ BatteryRun parse_summary(std::string_view json_text, const std::string& world, i
     required(j, "wall_seconds");
     r.sim_s = opt_number(j, "sim_seconds");
     r.wall_s = opt_number(j, "wall_seconds");
+    if (const auto d = j.find("detection"); d != j.end() && !d->is_null()) {
+      if (!d->is_object()) throw Error("'detection' is not an object");
+      r.detection_precision = opt_number(*d, "precision");
+      r.detection_recall = opt_number(*d, "recall");
+      r.bearing_error_rad_rms = opt_number(*d, "bearing_error_rad_rms");
+      r.centroid_error_px_rms = opt_number(*d, "centroid_error_px_rms");
+    }
   } catch (const nlohmann::json::exception& e) {
     throw Error(e.what());
   }
@@ -928,18 +935,120 @@ std::string report_md(const std::vector<BatteryRun>& runs, const PaperTables& pa
   return md;
 }
 
+PoolOutcome run_pool(const std::vector<PoolJob>& jobs, const PoolOptions& o) {
+  if (o.jobs < 1) throw BatteryArgError("-j must be at least 1");
+  const std::string tool = "formsim " + o.tool;
+
+  // Which runs are done already.
+  PoolOutcome out;
+  out.runs.resize(jobs.size());
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (auto r = read_summary(jobs[i], nullptr)) {
+      out.runs[i] = std::move(r);
+      ++out.done;
+      ++out.skipped;
+      out.failed += out.runs[i]->success ? 0 : 1;
+    } else {
+      pending.push_back(i);
+    }
+  }
+
+  std::vector<std::string> env;
+  for (char** e = environ; e && *e; ++e) env.emplace_back(*e);
+  if (o.jobs > 1 && std::getenv("LP_NUM_THREADS") == nullptr) env.emplace_back("LP_NUM_THREADS=1");
+
+  Progress progress(o.quiet, static_cast<int>(jobs.size()), o.jobs, o.tool);
+  progress.start(out.done, out.failed);
+
+  int interrupts = 0;
+  {
+    SignalGuard signals;
+    std::vector<Worker> running;
+    std::size_t next = 0;
+    for (;;) {
+      while (interrupts == 0 && next < pending.size() &&
+             static_cast<int>(running.size()) < o.jobs) {
+        Worker w;
+        w.job = pending[next++];
+        w.start = std::chrono::steady_clock::now();
+        w.pid = launch(o, jobs[w.job], env, signals.old_mask);
+        running.push_back(w);
+      }
+      if (running.empty()) break;
+
+      timespec one_second{1, 0};
+      siginfo_t info;
+      const int sig = sigtimedwait(&signals.pool_set, &info, &one_second);
+      if (sig == SIGINT || sig == SIGTERM) {
+        ++interrupts;
+        if (!o.quiet)
+          std::fprintf(stderr,
+                       interrupts == 1 ? "\n%s: interrupted; waiting for %zu running worker(s) "
+                                         "(interrupt again to stop them)\n"
+                                       : "\n%s: stopping %zu running worker(s)\n",
+                       tool.c_str(), running.size());
+        if (interrupts >= 2)
+          for (auto& w : running) {
+            ::kill(-w.pid, interrupts == 2 ? SIGTERM : SIGKILL);
+            w.terminated = true;
+          }
+        continue;
+      }
+      // Reap on SIGCHLD, and on every timeout too, in case a notification was merged.
+      bool reaped = false;
+      for (;;) {
+        int status = 0;
+        const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+        if (pid <= 0) break;
+        const auto it = std::find_if(running.begin(), running.end(),
+                                     [&](const Worker& w) { return w.pid == pid; });
+        if (it == running.end()) continue;  // not one of ours
+        reaped = true;
+        const Worker w = *it;
+        running.erase(it);
+        const PoolJob& job = jobs[w.job];
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count();
+        if (w.terminated) continue;  // stopped by the pool: not done, run again next time
+        std::optional<BatteryRun> r;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+          std::string problem;
+          r = read_summary(job, &problem);
+          if (!r) r = failed_run(job, problem);
+        } else {
+          r = failed_run(job, exit_reason(status, job));
+        }
+        // An empty log says nothing; keep it only when the worker wrote something.
+        std::error_code ec2;
+        if (fs::file_size(job.dir / "worker.log", ec2) == 0 && !ec2)
+          fs::remove(job.dir / "worker.log", ec2);
+        ++out.done;
+        out.failed += r->success ? 0 : 1;
+        out.runs[w.job] = std::move(r);
+        progress.finished(out.done, out.failed, wall, job, &*out.runs[w.job]);
+      }
+      if (!reaped && sig != SIGCHLD) progress.tick();
+    }
+  }
+  progress.end();
+  out.interrupted = interrupts > 0 && out.done < static_cast<int>(jobs.size());
+  return out;
+}
+
 int run_battery(const BatteryOptions& o) {
   const auto battery_start = std::chrono::steady_clock::now();
   if (o.seeds < 1) throw BatteryArgError("--seeds must be at least 1");
   if (o.jobs < 1) throw BatteryArgError("-j must be at least 1");
 
-  std::vector<Job> jobs;
+  std::vector<PoolJob> jobs;
   for (const auto& w : o.worlds)
     for (int seed = 1; seed <= o.seeds; ++seed) {
-      Job j;
+      PoolJob j;
       j.world = world_stem(w);
       j.file = w;
       j.seed = seed;
+      j.sets = o.sets;
       j.dir = o.out / "runs" / j.world / ("seed-" + std::to_string(seed));
       jobs.push_back(std::move(j));
     }
@@ -961,104 +1070,16 @@ int run_battery(const BatteryOptions& o) {
     }
   }
 
-  // Which runs are done already.
-  std::vector<std::optional<BatteryRun>> results(jobs.size());
-  std::vector<std::size_t> pending;
-  int done = 0, failed = 0, skipped = 0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (auto r = read_summary(jobs[i], nullptr)) {
-      results[i] = std::move(r);
-      ++done;
-      ++skipped;
-      failed += results[i]->success ? 0 : 1;
-    } else {
-      pending.push_back(i);
-    }
-  }
-
-  std::vector<std::string> env;
-  for (char** e = environ; e && *e; ++e) env.emplace_back(*e);
-  if (o.jobs > 1 && std::getenv("LP_NUM_THREADS") == nullptr) env.emplace_back("LP_NUM_THREADS=1");
-
-  Progress progress(o.quiet, static_cast<int>(jobs.size()), o.jobs);
-  progress.start(done, failed);
-
-  int interrupts = 0;
-  {
-    SignalGuard signals;
-    std::vector<Worker> running;
-    std::size_t next = 0;
-    for (;;) {
-      while (interrupts == 0 && next < pending.size() &&
-             static_cast<int>(running.size()) < o.jobs) {
-        Worker w;
-        w.job = pending[next++];
-        w.start = std::chrono::steady_clock::now();
-        w.pid = launch(o, jobs[w.job], env, signals.old_mask);
-        running.push_back(w);
-      }
-      if (running.empty()) break;
-
-      timespec one_second{1, 0};
-      siginfo_t info;
-      const int sig = sigtimedwait(&signals.battery_set, &info, &one_second);
-      if (sig == SIGINT || sig == SIGTERM) {
-        ++interrupts;
-        if (!o.quiet)
-          std::fprintf(stderr,
-                       interrupts == 1
-                           ? "\nformsim battery: interrupted; waiting for %zu running worker(s) "
-                             "(interrupt again to stop them)\n"
-                           : "\nformsim battery: stopping %zu running worker(s)\n",
-                       running.size());
-        if (interrupts >= 2)
-          for (auto& w : running) {
-            ::kill(-w.pid, interrupts == 2 ? SIGTERM : SIGKILL);
-            w.terminated = true;
-          }
-        continue;
-      }
-      // Reap on SIGCHLD, and on every timeout too, in case a notification was merged.
-      bool reaped = false;
-      for (;;) {
-        int status = 0;
-        const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-        if (pid <= 0) break;
-        const auto it = std::find_if(running.begin(), running.end(),
-                                     [&](const Worker& w) { return w.pid == pid; });
-        if (it == running.end()) continue;  // not one of ours
-        reaped = true;
-        const Worker w = *it;
-        running.erase(it);
-        const Job& job = jobs[w.job];
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count();
-        if (w.terminated) continue;  // stopped by the battery: not done, run again next time
-        std::optional<BatteryRun> r;
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-          std::string problem;
-          r = read_summary(job, &problem);
-          if (!r) r = failed_run(job, problem);
-        } else {
-          r = failed_run(job, exit_reason(status, job));
-        }
-        // An empty log says nothing; keep it only when the worker wrote something.
-        std::error_code ec2;
-        if (fs::file_size(job.dir / "worker.log", ec2) == 0 && !ec2)
-          fs::remove(job.dir / "worker.log", ec2);
-        ++done;
-        failed += r->success ? 0 : 1;
-        results[w.job] = std::move(r);
-        progress.finished(done, failed, wall, &*results[w.job]);
-      }
-      if (!reaped && sig != SIGCHLD) progress.tick();
-    }
-  }
-  progress.end();
+  PoolOptions po;
+  po.jobs = o.jobs;
+  po.exe = o.exe;
+  po.quiet = o.quiet;
+  po.tool = "battery";
+  PoolOutcome pool = run_pool(jobs, po);
 
   std::vector<BatteryRun> runs;
-  for (auto& r : results)
-    if (r) runs.push_back(*r);
+  for (auto& r : pool.runs)
+    if (r) runs.push_back(std::move(*r));
   std::stable_sort(runs.begin(), runs.end(), [](const BatteryRun& x, const BatteryRun& y) {
     return x.world != y.world ? x.world < y.world : x.seed < y.seed;
   });
@@ -1069,9 +1090,9 @@ int run_battery(const BatteryOptions& o) {
   t.sets = o.sets;
   t.planned = static_cast<int>(jobs.size());
   t.done = static_cast<int>(runs.size());
-  t.failed = failed;
-  t.skipped = skipped;
-  t.interrupted = interrupts > 0 && t.done < t.planned;
+  t.failed = pool.failed;
+  t.skipped = pool.skipped;
+  t.interrupted = pool.interrupted;
   t.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - battery_start).count();
 

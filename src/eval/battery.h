@@ -5,6 +5,9 @@
 //
 // Resumable: a run whose summary.json exists is not run again. Deterministic in which runs exist
 // and in the order of every report (world, then seed).
+//
+// The worker pool under it (run_pool: processes, progress with ETA, resume, failed rows,
+// interrupts) is shared with `formsim sweep` (eval/sweep.h).
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -30,6 +33,9 @@ struct BatteryRun {
   bool success = false;
   std::string failure_reason;  // empty on success
   std::optional<double> sim_s, wall_s;
+  // summary.json's optional "detection" block (absent or null: nullopt).
+  std::optional<double> detection_precision, detection_recall;
+  std::optional<double> bearing_error_rad_rms, centroid_error_px_rms;
 };
 
 // Parses a summary.json (DESIGN.md section 5b). Throws formsim::Error when it is not JSON or lacks
@@ -110,6 +116,47 @@ std::string report_json(const std::vector<BatteryRun>& runs,
                         const PaperTables& paper, const BatteryTotals& totals);
 std::string report_md(const std::vector<BatteryRun>& runs, const PaperTables& paper,
                       const BatteryTotals& totals);
+
+// ---------------------------------------------------------------------------------------------
+// The worker pool shared by the battery and the sweep.
+
+// One `formsim run FILE --out DIR --seed SEED -q [--set S]...` worker.
+struct PoolJob {
+  std::string world;           // the world's name, for rows and progress
+  std::filesystem::path file;  // the world file
+  int seed = 0;
+  std::vector<std::string> sets;  // this run's --set overrides, in order
+  std::filesystem::path dir;      // its output directory and resume key: done when
+                                  // dir/summary.json parses
+  std::string label;              // progress text after the world name ("" for none)
+};
+
+struct PoolOptions {
+  int jobs = 2;
+  std::filesystem::path exe = "/proc/self/exe";
+  bool quiet = false;            // no progress lines
+  std::string tool = "battery";  // messages read "formsim <tool>: ..."
+};
+
+struct PoolOutcome {
+  std::vector<std::optional<BatteryRun>> runs;  // per job; nullopt: not done (interrupted)
+  int done = 0;                                 // jobs with a row (now or before)
+  int failed = 0;                               // of those, unsuccessful
+  int skipped = 0;                              // already had a summary.json
+  bool interrupted = false;  // SIGINT/SIGTERM stopped it before every job was done
+};
+
+// Runs the jobs whose dir/summary.json is missing or garbled, `jobs` at once, each in its own
+// process group with stdout and stderr in dir/worker.log (kept when not empty), LP_NUM_THREADS=1
+// when jobs > 1 unless set. A worker that crashes, exits non-zero or writes no readable
+// summary.json gives a failed row with the reason. Progress goes to stderr: "[done/total] F
+// failed, ETA ..." (one line per finished run, or redrawn on a terminal). The first SIGINT or
+// SIGTERM stops launching and waits for the running workers; the second terminates them (their
+// runs are not done). Throws BatteryArgError for jobs < 1, formsim::Error on I/O errors.
+PoolOutcome run_pool(const std::vector<PoolJob>& jobs, const PoolOptions& options);
+
+// "45s", "3m07s", "2h05m".
+std::string duration_text(double seconds);
 
 struct BatteryOptions {
   std::vector<std::filesystem::path> worlds;  // from expand_world_paths
