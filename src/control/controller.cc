@@ -191,6 +191,52 @@ void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const
       std::clamp(p.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 }
 
+// The search sweep of the camera between the pan limits, starting on the camangle's side.
+double sweep_pan(const ControllerParams& p, ControllerState& s, const Observation& obs,
+                 double camangle_rad) {
+  if (std::abs(s.search_pan_target_rad) < 1e-9)
+    s.search_pan_target_rad = camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
+  if (std::abs(obs.pan_rad - s.search_pan_target_rad) < deg_to_rad(3.0)) {
+    s.search_pan_target_rad = -s.search_pan_target_rad;
+    // The turn keeps the direction the camera sweeps at the end of the first sweep (so it does
+    // not rock back and forth with every sweep).
+    if (++s.search_sweeps == 1) s.search_turn_sign = s.search_pan_target_rad >= 0 ? 1.0 : -1.0;
+  }
+  return s.search_pan_target_rad;
+}
+
+// The heading (rad in B, within the laser's field of view) nearest to want_rad along which the
+// robot's width is free of laser points (other than those of the robot at ignore_B) for reach_m;
+// nullopt when none is. A want_rad
+// outside the field of view is returned as it is (turn toward it first).
+std::optional<double> free_direction_toward(const ControllerParams& p, const Observation& obs,
+                                            double want_rad, double reach_m,
+                                            const std::optional<Vec2>& ignore_B = std::nullopt) {
+  const std::size_t n = obs.laser_ranges_m.size();
+  if (n < 2 || std::abs(want_rad) > obs.laser_fov_rad / 2) return want_rad;
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  std::vector<Vec2> points;  // laser hits in B
+  for (std::size_t i = 0; i < n; ++i) {
+    if (obs.laser_ranges_m[i] >= obs.laser_range_max_m * 0.999) continue;
+    const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
+    const Vec2 q = p.body.laser_mount_B_m + obs.laser_ranges_m[i] * unit(a);
+    if (ignore_B && (q - *ignore_B).norm() < p.body.chassis_half_size_m.norm() + 0.1) continue;
+    points.push_back(q);
+  }
+  const double half_width = p.body.chassis_half_size_m.y() + 0.05;
+  std::optional<double> best;
+  constexpr double kStep = deg_to_rad(5.0);
+  for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9; a += kStep) {
+    const Vec2 u = unit(a);
+    const bool free = std::none_of(points.begin(), points.end(), [&](const Vec2& q) {
+      const double along = q.dot(u);
+      return along > 0.0 && along < reach_m && std::abs(u.x() * q.y() - u.y() * q.x()) < half_width;
+    });
+    if (free && (!best || std::abs(a - want_rad) < std::abs(*best - want_rad))) best = a;
+  }
+  return best;
+}
+
 // Follower's get-in-place. Returns the friend's position in B when it is tracked.
 std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
                                           const Observation& obs, Command& cmd) {
@@ -215,7 +261,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           tr.v_odom_m_s *= p.speed_max_m_s / tr.v_odom_m_s.norm();
         tr.has_velocity = true;
       }
-      tr.p_odom_m = q;
+      tr.p_odom_m = tr.last_seen_odom_m = q;
       tr.valid = true;
       tr.last_seen_s = tr.last_update_s = obs.t_s;
       s.friend_seen = true;
@@ -225,6 +271,9 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   }
   if (tr.valid && !s.friend_seen) {
     if (obs.t_s - tr.last_seen_s > p.lost_timeout_s) {
+      // Where it was last seen: the prediction since then may have drifted anywhere.
+      s.lost_friend_odom_m = tr.last_seen_odom_m;
+      s.lost_at_s = obs.t_s;
       tr = FriendTrack{};
     } else {
       tr.p_odom_m += tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
@@ -234,17 +283,30 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
 
   // 2. No friend: stand still and sweep the camera, starting on the camangle's side; after a
   //    fruitless sweep, turn as well so that a friend behind the pan range comes into view.
+  //    A friend lost after it was followed (typically behind an obstacle it went around) is
+  //    first looked for where it was last seen, driving there around what the laser sees.
   if (!tr.valid) {
     k.in_place = false;
-    if (std::abs(s.search_pan_target_rad) < 1e-9)
-      s.search_pan_target_rad = k.slot.camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
-    if (std::abs(obs.pan_rad - s.search_pan_target_rad) < deg_to_rad(3.0)) {
-      s.search_pan_target_rad = -s.search_pan_target_rad;
-      // The turn keeps the direction the camera sweeps at the end of the first sweep (so it
-      // does not rock back and forth with every sweep).
-      if (++s.search_sweeps == 1) s.search_turn_sign = s.search_pan_target_rad >= 0 ? 1.0 : -1.0;
+    if (s.lost_friend_odom_m && obs.t_s - s.lost_at_s < p.chase_lost_friend_s) {
+      const Vec2 target_B = odom.to_local(*s.lost_friend_odom_m);
+      if (target_B.norm() > 0.5 * p.d_desired_m) {
+        const double want = std::atan2(target_B.y(), target_B.x());
+        const auto dir = free_direction_toward(p, obs, want, p.chase_clearance_m);
+        // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
+        if (dir && laser_min_in(obs, 0.0, deg_to_rad(60.0)) > p.chase_backoff_m) {
+          cmd.tspeed_m_s = std::abs(*dir) < deg_to_rad(30.0) ? p.chase_speed_m_s : 0.0;
+          cmd.rspeed_rad_s =
+              std::clamp(p.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+        } else {
+          cmd.tspeed_m_s = -0.5 * p.chase_speed_m_s;
+          cmd.rspeed_rad_s = std::copysign(0.3, want);
+        }
+        cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
+        return std::nullopt;
+      }
+      s.lost_friend_odom_m.reset();  // got there and it is not in view: search in place
     }
-    cmd.pan_target_rad = s.search_pan_target_rad;
+    cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
     // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
     // the sweeping camera has covered the blind sector behind.
     cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.search_turn_rad_s : 0.0;
@@ -271,6 +333,17 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
     heading_err = wrap_angle_rad(heading_err - kPi);  // a little behind: back up, don't turn
   } else {
     tspeed = std::max(tspeed, 0.0);
+  }
+  // Around obstacles to the spot: when the way there is blocked (a wall the friend went round),
+  // head for the nearest free direction instead of pressing on into it.
+  // Only while out of place: holding a spot beside neighbours is the look-ahead's business.
+  if (tspeed > 0.0 && spot_B.norm() > p.detour_min_spot_distance_m) {
+    const double reach = std::min(p.chase_clearance_m, spot_B.norm());
+    if (const auto dir = free_direction_toward(p, obs, heading_err, reach, friend_B);
+        dir && std::abs(*dir - heading_err) > 1e-9) {
+      tspeed *= std::max(0.0, std::cos(*dir - heading_err));
+      heading_err = *dir;
+    }
   }
   cmd.tspeed_m_s = std::clamp(tspeed, -p.reverse_speed_max_m_s, p.speed_max_m_s);
   cmd.rspeed_rad_s = std::clamp(p.k_bearing * heading_err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
@@ -304,7 +377,10 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
 Command decide(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   Command cmd;
   WhatDoIKnow& k = s.know;
-  if (listen(p, s, obs)) s.track = FriendTrack{};
+  if (listen(p, s, obs)) {
+    s.track = FriendTrack{};
+    s.lost_friend_odom_m.reset();
+  }
   talk(p, s, obs, cmd);
   if (obs.t_s < k.listening_until_s) return cmd;  // not yet heard who is out there
 

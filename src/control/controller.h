@@ -31,7 +31,16 @@ struct ControllerParams {
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
   double search_turn_rad_s = 0.8;  // body turn rate while searching after a fruitless pan sweep
-  double min_clearance_m = 0.12;   // last resort: no forward drive with anything this close ahead
+  // A friend lost after it was followed is looked for where it was last seen, for this long,
+  // driving at chase_speed along directions the laser shows free for chase_clearance.
+  double chase_lost_friend_s = 20.0;
+  double chase_speed_m_s = 0.3;
+  double chase_clearance_m = 1.0;
+  double chase_backoff_m = 0.3;
+  double detour_min_spot_distance_m =
+      0.3;  // detours around obstacles only this far from the spot   // laser range ahead (+-60
+            // deg) below which it backs off first
+  double min_clearance_m = 0.12;  // last resort: no forward drive with anything this close ahead
   BodyGeometry body;
 
   // Radio.
@@ -58,8 +67,9 @@ struct ControllerParams {
 // A friend estimate in the odometry frame.
 struct FriendTrack {
   bool valid = false;
-  Vec2 p_odom_m = Vec2::Zero();    // friend's B origin
-  Vec2 v_odom_m_s = Vec2::Zero();  // its velocity (low-pass filtered)
+  Vec2 p_odom_m = Vec2::Zero();          // friend's B origin
+  Vec2 v_odom_m_s = Vec2::Zero();        // its velocity (low-pass filtered)
+  Vec2 last_seen_odom_m = Vec2::Zero();  // where it was at the last fix
   double last_seen_s = -1e9;
   double last_update_s = -1e9;
   bool has_velocity = false;
@@ -75,7 +85,9 @@ struct ControllerState {
   double announce_switch_until_s = -1e9;
   double search_pan_target_rad = 0.0;
   int search_sweeps = 0;
-  double search_turn_sign = 1.0;  // +1 left, -1 right: the search turn's direction
+  double search_turn_sign = 1.0;           // +1 left, -1 right: the search turn's direction
+  std::optional<Vec2> lost_friend_odom_m;  // where a followed friend was last seen, once lost
+  double lost_at_s = -1e9;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)
