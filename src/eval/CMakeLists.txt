@@ -5,6 +5,7 @@ add_library(formsim_eval
   trial.cc
   definition1.cc
   perception_metrics.cc
+  report_text.cc
 )
 target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_eval

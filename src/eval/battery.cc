@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "core/diagnostics.h"
+#include "eval/report_text.h"
 #include "io/atomic_file.h"
 
 extern char** environ;
@@ -45,35 +46,16 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
+using report::csv_cell;
+using report::csv_num;
+using report::fixed;
+using report::md_escape;
+using report::read_text;
+using report::shortest;
+using report::world_stem;
 
 // ---------------------------------------------------------------------------------------------
 // Formatting
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-// Shortest text that reads back as the same double.
-std::string shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  q += '"';
-  return q;
-}
-
-std::string csv_num(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
 
 Json json_num(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
 
@@ -106,21 +88,6 @@ std::string paper_text(const std::optional<double>& mean, const std::optional<do
   }
   return t;
 }
-
-std::string md_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    if (c == '|') r += '\\';
-    if (c == '\n' || c == '\r') {
-      r += ' ';
-      continue;
-    }
-    r += c;
-  }
-  return r;
-}
-
-std::string world_stem(const fs::path& p) { return p.stem().string(); }
 
 // ---------------------------------------------------------------------------------------------
 // JSON helpers
@@ -223,13 +190,6 @@ struct Worker {
   std::chrono::steady_clock::time_point start;
   bool terminated = false;  // by the pool, after a second interrupt
 };
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::string last_line(const std::string& text) {
   std::size_t end = text.find_last_not_of(" \t\r\n");

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "core/rng.h"
+#include "eval/report_text.h"
 #include "io/atomic_file.h"
 #include "io/world_loader.h"
 #include "io/yaml_schema.h"
@@ -25,6 +26,13 @@ namespace {
 namespace fs = std::filesystem;
 namespace yaml = io::yaml;
 using Json = nlohmann::ordered_json;
+using report::csv_cell;
+using report::csv_num;
+using report::fixed;
+using report::md_escape;
+using report::read_text;
+using report::shortest;
+using report::world_stem;
 using yaml::MapView;
 using yaml::Node;
 using yaml::Range;
@@ -84,45 +92,7 @@ double t_upper_tail(double t, double df) {
 // ---------------------------------------------------------------------------------------------
 // Formatting
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  q += '"';
-  return q;
-}
-
-std::string csv_num(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
-
 Json json_num(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
-
-std::string md_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    if (c == '|') r += '\\';
-    if (c == '\n' || c == '\r') {
-      r += ' ';
-      continue;
-    }
-    r += c;
-  }
-  return r;
-}
 
 // "2.31 [1.90, 2.72]"; "2.31" for one value; "—" for none. The interval is clipped to [lo, hi]
 // of the metric (a t interval knows nothing of a percentage's bounds).
@@ -159,8 +129,6 @@ Json mean_json(const MeanInterval& m) {
   j["hi"] = json_num(m.hi);
   return j;
 }
-
-std::string world_stem(const fs::path& p) { return p.stem().string(); }
 
 // ---------------------------------------------------------------------------------------------
 // Spec parsing
@@ -462,13 +430,6 @@ Times times_of(const std::vector<SweepRun>& runs) {
 bool any_detection(const std::vector<SweepRun>& runs) {
   return std::any_of(runs.begin(), runs.end(),
                      [](const SweepRun& r) { return r.run.detection_recall.has_value(); });
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 }  // namespace
