@@ -374,6 +374,21 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
   return (!k.been_in_place || out_long || robots_in_front) ? low : high;
 }
 
+// The conductor's look-ahead covers the formation behind it: its box is widened by the lateral
+// extent of the desired spots that trail it (robots abreast of it look ahead for themselves, and
+// would otherwise sit in its box).
+LookAheadWidening formation_widening(const ControllerParams& p, const WhatDoIKnow& k) {
+  LookAheadWidening w;
+  const auto chain = known_chain(k, p.formations);
+  const auto spots = desired_spots(chain, p.d_desired_m);
+  for (const Spot& spot : spots) {
+    if (spot.x_m > -0.5 * p.d_desired_m) continue;
+    w.left_m = std::max(w.left_m, spot.y_m);
+    w.right_m = std::max(w.right_m, -spot.y_m);
+  }
+  return w;
+}
+
 Command decide(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   Command cmd;
   WhatDoIKnow& k = s.know;
@@ -395,8 +410,9 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   s.aheadbuffer_m = aheadbuffer(p, s, obs.t_s);
   const LookAheadResult la =
       look_ahead(p.body, p.look_ahead, obs, cmd.tspeed_m_s, cmd.rspeed_rad_s, s.aheadbuffer_m,
-                 friend_B, p.body.chassis_half_size_m.norm() + 0.1);
-  s.obstacle_ahead = la.obstacle;
+                 friend_B, p.body.chassis_half_size_m.norm() + 0.1,
+                 k.slot.conductor ? formation_widening(p, k) : LookAheadWidening{});
+  s.obstacle_ahead = la.obstacle_in_path;
   cmd.tspeed_m_s = la.tspeed_m_s;
   cmd.rspeed_rad_s = std::clamp(la.rspeed_rad_s, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 

@@ -8,7 +8,7 @@ namespace formsim::control {
 LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
                            const Observation& obs, double tspeed, double rspeed,
                            double aheadbuffer_m, const std::optional<Vec2>& ignore_center_B,
-                           double ignore_radius_m) {
+                           double ignore_radius_m, const LookAheadWidening& widen) {
   LookAheadResult r{tspeed, rspeed};
   const std::size_t n = obs.laser_ranges_m.size();
   if (n < 2 || tspeed <= 0.0) return r;  // the look-ahead guards forward motion only
@@ -28,7 +28,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
   }
   const double half_w = body.chassis_half_size_m.y() + p.side_margin_m;
   const double box_x0 = front_m, box_x1 = front_m + x_max + aheadbuffer_m;
-  const double box_y0 = y_min - half_w, box_y1 = y_max + half_w;
+  const double box_y0 = y_min - half_w - widen.right_m, box_y1 = y_max + half_w + widen.left_m;
 
   const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   double best_prox = -1.0, best_y = 0.0;
@@ -41,6 +41,9 @@ LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
     const Vec2 pt = body.laser_mount_B_m + range * Vec2(std::cos(a), std::sin(a));
     if (pt.x() < box_x0 || pt.x() > box_x1 || pt.y() < box_y0 || pt.y() > box_y1) continue;
     if (ignore_center_B && (pt - *ignore_center_B).norm() < ignore_radius_m) continue;
+    const bool in_band = pt.y() >= y_min - half_w && pt.y() <= y_max + half_w;
+    if (!in_band && pt.x() < box_x0 + widen.from_m) continue;
+    if (in_band) r.obstacle_in_path = true;
     const double prox = std::clamp(1.0 - (pt.x() - box_x0) / (box_x1 - box_x0), 0.0, 1.0);
     if (prox > best_prox) {
       best_prox = prox;

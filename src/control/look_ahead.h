@@ -17,10 +17,21 @@ struct LookAheadParams {
   double side_margin_m = 0.05;
 };
 
+// How far beyond the robot's own sides the box reaches: a conductor widens it by the
+// formation's extent to its left and right, so that it steers the whole formation clear.
+struct LookAheadWidening {
+  double left_m = 0.0;
+  double right_m = 0.0;
+  // Only beyond this far ahead of the front: robots of the formation forming up beside the
+  // conductor are not obstacles to steer the formation around.
+  double from_m = 0.6;
+};
+
 struct LookAheadResult {
   double tspeed_m_s;
   double rspeed_rad_s;
-  bool obstacle = false;  // something was in the box
+  bool obstacle = false;          // something was in the box
+  bool obstacle_in_path = false;  // ... in the robot's own band (the box without widening)
   double proximity =
       0.0;  // of the nearest point in the box: 1 at the robot's front, 0 at the far end
 };
@@ -30,6 +41,6 @@ struct LookAheadResult {
 LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
                            const Observation& obs, double tspeed_m_s, double rspeed_rad_s,
                            double aheadbuffer_m, const std::optional<Vec2>& ignore_center_B,
-                           double ignore_radius_m);
+                           double ignore_radius_m, const LookAheadWidening& widen = {});
 
 }  // namespace formsim::control

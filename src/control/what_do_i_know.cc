@@ -10,13 +10,29 @@ std::optional<FormationDef> FormationLibrary::lookup(const std::string& name, in
   return builtin_formation(name, n);
 }
 
-void update_chain(WhatDoIKnow& k, const FormationLibrary& lib) {
+namespace {
+
+std::vector<int> known_ids(const WhatDoIKnow& k) {
   std::vector<int> ids;
   ids.reserve(k.last_heard_s.size() + 1);
   for (const auto& [id, t] : k.last_heard_s) ids.push_back(id);
   ids.push_back(k.my_id);
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+}  // namespace
+
+std::vector<ChainSlot> known_chain(const WhatDoIKnow& k, const FormationLibrary& lib) {
+  const std::vector<int> ids = known_ids(k);
+  const auto def = lib.lookup(k.formation, static_cast<int>(ids.size()));
+  if (!def) return {};
+  return assign_chain(*def, ids);
+}
+
+void update_chain(WhatDoIKnow& k, const FormationLibrary& lib) {
+  const std::vector<int> ids = known_ids(k);
   k.n = static_cast<int>(ids.size());
   k.less_than_me =
       static_cast<int>(std::lower_bound(ids.begin(), ids.end(), k.my_id) - ids.begin());

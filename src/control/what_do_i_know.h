@@ -40,6 +40,10 @@ struct WhatDoIKnow {
 // Recomputes n, less_than_me and slot from the live-id table and the formation.
 void update_chain(WhatDoIKnow& k, const FormationLibrary& lib);
 
+// The whole chain as this robot knows it (live ids, current formation); empty for an unknown
+// formation.
+std::vector<ChainSlot> known_chain(const WhatDoIKnow& k, const FormationLibrary& lib);
+
 // channelNListener: records heartbeats, forgets robots unheard for timeout_s, updates the chain.
 // Returns true if my role or friend changed.
 bool channel_n_listener(WhatDoIKnow& k, const Inbox& inbox, double t_s, double timeout_s,

@@ -919,8 +919,11 @@ std::string sweep_report_md(const SweepSpec& spec, const std::vector<SweepRun>& 
       "interval. ft2 (conductor travel in m until the first formation is established) and % in "
       "formation after ft2: mean over the successful runs, Student-t interval (n − 1 degrees of "
       "freedom), clipped to the metric's range";
-  md +=
-      detection ? "; detection recall: mean over the runs that report it, Student-t interval" : "";
+  md += detection
+            ? "; detection recall and precision (the pixel pipeline's, against the ground "
+              "truth) and the RMS bearing error of its detections in mrad: mean over the runs "
+              "that report them, Student-t interval"
+            : "";
   md += ". — where there is no value; a single value has no interval.\n";
 
   const bool many_worlds = spec.worlds.size() > 1;
@@ -949,8 +952,8 @@ std::string sweep_report_md(const SweepSpec& spec, const std::vector<SweepRun>& 
     md += " runs | success rate | ft2, m | % in formation after ft2 |";
     rule += "---|---|---|---|";
     if (detection) {
-      md += " detection recall |";
-      rule += "---|";
+      md += " detection recall | detection precision | bearing error RMS, mrad |";
+      rule += "---|---|---|";
     }
     md += "\n" + rule + "\n";
     for (const auto& c : table.cells) {
@@ -969,9 +972,16 @@ std::string sweep_report_md(const SweepSpec& spec, const std::vector<SweepRun>& 
         md += " |";
       }
       if (detection) {
-        md += ' ';
-        md += mean_text(c.detection_recall, 3, 0.0, 1.0);
-        md += " |";
+        MeanInterval mrad = c.bearing_error_rad_rms;
+        for (auto* v : {&mrad.mean, &mrad.lo, &mrad.hi})
+          if (*v) **v *= 1e3;
+        for (const std::string& cell :
+             {mean_text(c.detection_recall, 3, 0.0, 1.0),
+              mean_text(c.detection_precision, 3, 0.0, 1.0), mean_text(mrad, 1, 0.0, kInf)}) {
+          md += ' ';
+          md += cell;
+          md += " |";
+        }
       }
       md += "\n";
     }

@@ -386,12 +386,25 @@ TEST(SweepReport, MarkdownJsonAndCsv) {
       << md;
   EXPECT_NE(md.find("## `camera.effects.read_noise_dn` (over the other factors)\n\n"
                     "| camera.effects.read_noise_dn | runs | success rate | ft2, m | % in "
-                    "formation after ft2 | detection recall |\n|---|---|---|---|---|---|\n"
+                    "formation after ft2 | detection recall | detection precision | bearing "
+                    "error RMS, mrad |\n|---|---|---|---|---|---|---|---|\n"
                     "| 0 | 5 | 5/5: 1.00 [0.57, 1.00] | 2.00 [1.02, 2.98] | 84.0 [72.1, 95.9] | "
-                    "0.800 [0.552, 1.000] |\n"
-                    "| 20 | 3 | 1/3: 0.33 [0.06, 0.79] | 4.00 | 60.0 | 0.550 [0.000, 1.000] |\n"),
+                    "0.800 [0.552, 1.000] | — | — |\n"
+                    "| 20 | 3 | 1/3: 0.33 [0.06, 0.79] | 4.00 | 60.0 | 0.550 [0.000, 1.000] | — | "
+                    "— |\n"),
             std::string::npos)
       << md;
+  // Precision and the bearing error (shown in mrad) when the runs report them.
+  auto with_bearing = runs;
+  for (auto& r : with_bearing) {
+    r.run.detection_precision = 0.98;
+    r.run.bearing_error_rad_rms = 0.0125;
+  }
+  EXPECT_NE(sweep_report_md(spec, with_bearing, t)
+                .find("| 0 | 5 | 5/5: 1.00 [0.57, 1.00] | 2.00 [1.02, 2.98] | 84.0 [72.1, 95.9] "
+                      "| 0.800 [0.552, 1.000] | 0.980 [0.980, 0.980] | 12.5 [12.5, 12.5] |"),
+            std::string::npos)
+      << sweep_report_md(spec, with_bearing, t);
   EXPECT_NE(md.find("## All combinations\n\n| camera.effects.read_noise_dn | perception | runs |"),
             std::string::npos)
       << md;
