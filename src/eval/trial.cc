@@ -174,7 +174,7 @@ struct Trial::Impl {
   std::map<int, ErrorSums> error_sums;  // by robot id
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
-      : world(w), config(c), gl(g), radio(w.radio, c.seed) {}
+      : world(w), config(c), gl(g), detector(w.detector), radio(w.radio, c.seed) {}
 
   void build();
   void add_runtime(int id, double t_s);

@@ -562,11 +562,12 @@ struct WorldReader {
   }
 
   void read(const Node& root, model::World& w) {
-    const MapView top(root, "",
-                      {"name", "physics", "duration", "floor", "lights", "obstacles", "robot_model",
-                       "robots", "camera", "laser", "controller", "radio", "formation",
-                       "evaluation", "events", "removal", "perception", "oracle", "appearance"},
-                      d);
+    const MapView top(
+        root, "",
+        {"name",   "physics", "duration",   "floor",      "lights",     "obstacles", "robot_model",
+         "robots", "camera",  "laser",      "controller", "radio",      "formation", "evaluation",
+         "events", "removal", "perception", "oracle",     "appearance", "detector"},
+        d);
     if (!top.valid()) return;
 
     if (top.require("name") && top.string("name", w.name) && w.name.empty())
@@ -689,6 +690,20 @@ struct WorldReader {
     oracle.number("range_max_m", w.oracle.range_max_m, Range::gt(0));
     oracle.number("min_visible_fraction", w.oracle.min_visible_fraction, Range::closed(0, 1));
     oracle.integer("occlusion_samples", w.oracle.occlusion_samples, Range::closed(1, 4096));
+
+    const MapView det = top.map("detector", {"hue_tolerance_deg", "saturation_min", "value_min",
+                                             "area_min_px", "median_px", "open_px"});
+    det.number("hue_tolerance_deg", w.detector.hue_tolerance_deg, Range::open_closed(0, 90));
+    det.integer("saturation_min", w.detector.saturation_min, Range::closed(0, 255));
+    det.integer("value_min", w.detector.value_min, Range::closed(0, 255));
+    det.number("area_min_px", w.detector.area_min_px, Range::ge(0));
+    if (det.integer("median_px", w.detector.median_px, Range::closed(0, 15)) &&
+        w.detector.median_px != 0 && (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
+      std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";
+      m += std::to_string(w.detector.median_px);
+      d.error(det.loc_of("median_px"), m);
+    }
+    det.integer("open_px", w.detector.open_px, Range::closed(0, 15));
 
     const MapView appearance = top.map("appearance", {"marker"});
     const MapView marker = appearance.map("marker", {"hues_deg", "hue_offset_deg", "saturation",

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/blob_detector_params.h"
 #include "core/camera_effects.h"
 #include "core/formation_def.h"
 #include "core/math.h"
@@ -243,6 +244,7 @@ struct World {
   Perception perception = Perception::vision;
   OracleSpec oracle;
   AppearanceSpec appearance;
+  BlobDetectorParams detector;  // the pixel pipeline's colour-blob detector
 };
 
 }  // namespace formsim::model

@@ -11,12 +11,15 @@ void use_single_threaded_opencv() { cv::setNumThreads(1); }
 
 struct BlobDetector::Impl {
   BlobDetectorParams params;
-  cv::Mat rgb, hsv, mask, mask_part;
+  cv::Mat rgb, hsv, mask, mask_part, open_kernel;
   std::vector<std::vector<cv::Point>> contours;
 };
 
 BlobDetector::BlobDetector(BlobDetectorParams params) : impl_(std::make_unique<Impl>()) {
   impl_->params = params;
+  if (params.open_px >= 2)
+    impl_->open_kernel =
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(params.open_px, params.open_px));
 }
 BlobDetector::~BlobDetector() = default;
 
@@ -27,6 +30,7 @@ void BlobDetector::detect(const ImageRgba& image, const std::vector<ColorTarget>
   const cv::Mat rgba(image.height, image.width, CV_8UC4,
                      const_cast<std::uint8_t*>(image.pixels.data()));
   cv::cvtColor(rgba, m.rgb, cv::COLOR_RGBA2RGB);
+  if (m.params.median_px >= 3) cv::medianBlur(m.rgb, m.rgb, m.params.median_px | 1);
   cv::cvtColor(m.rgb, m.hsv, cv::COLOR_RGB2HSV);  // H in [0, 180)
 
   for (const ColorTarget& t : targets) {
@@ -48,6 +52,8 @@ void BlobDetector::detect(const ImageRgba& image, const std::vector<ColorTarget>
     } else {
       in_range(lo, hi, m.mask);
     }
+
+    if (!m.open_kernel.empty()) cv::morphologyEx(m.mask, m.mask, cv::MORPH_OPEN, m.open_kernel);
 
     // findContours edits its input; the mask is still needed for pixel moments, so copy.
     m.mask.copyTo(m.mask_part);

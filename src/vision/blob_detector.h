@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/blob.h"
+#include "core/blob_detector_params.h"
 #include "core/image.h"
 
 namespace formsim::vision {
@@ -13,12 +14,7 @@ namespace formsim::vision {
 // processes; OpenCV's own thread pool would only contend with them).
 void use_single_threaded_opencv();
 
-struct BlobDetectorParams {
-  double hue_tolerance_deg = 12.0;  // marker hues are 30 degrees apart at the closest
-  int saturation_min = 140;  // of 255: rejects the grey floor, walls, the SICK and highlights
-  int value_min = 50;        // of 255: a marker lit by ambient light alone stays above
-  double area_min_px = 3.0;  // smaller blobs are noise
-};
+using formsim::BlobDetectorParams;
 
 struct ColorTarget {
   int id = 0;

@@ -196,7 +196,7 @@ TEST(SweepSpec, DirectoryNamesAreSafeAndDistinct) {
 
 TEST(SweepSpec, ShippedSpecsAreValid) {
   for (const auto& [file, runs] : std::vector<std::pair<std::string, std::size_t>>{
-           {"noise.yaml", 50}, {"lighting.yaml", 180}}) {
+           {"noise.yaml", 50}, {"lighting.yaml", 180}, {"noise-filter.yaml", 90}}) {
     Diagnostics d;
     const auto spec = load_sweep_spec(kSrc / "sweeps" / file, d, /*check_overrides=*/true);
     ASSERT_TRUE(spec) << file << "\n" << d.format_all();

@@ -81,7 +81,7 @@ TEST(Overrides, UnknownKey) {
             "--set cmaera.width=3: error: unknown key 'cmaera' at top level (expected one of: "
             "name, physics, duration, floor, lights, obstacles, robot_model, robots, camera, "
             "laser, controller, radio, formation, evaluation, events, removal, perception, oracle, "
-            "appearance)\n");
+            "appearance, detector)\n");
 }
 
 TEST(Overrides, NotAScalarOfTheSchema) {

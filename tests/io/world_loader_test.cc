@@ -610,6 +610,12 @@ TEST(WorldLoader, CameraOpticsPtzEffectsLightsAppearanceAndOracle) {
   EXPECT_EQ(w->oracle.range_max_m, 6.0);
   EXPECT_EQ(w->oracle.min_visible_fraction, 0.1);
   EXPECT_EQ(w->oracle.occlusion_samples, 12);
+  EXPECT_EQ(w->detector.hue_tolerance_deg, 10.0);
+  EXPECT_EQ(w->detector.saturation_min, 120);
+  EXPECT_EQ(w->detector.value_min, 40);
+  EXPECT_EQ(w->detector.area_min_px, 5.0);
+  EXPECT_EQ(w->detector.median_px, 3);
+  EXPECT_EQ(w->detector.open_px, 2);
 }
 
 TEST(WorldLoader, CameraDefaultsAreTheIdealCamera) {
@@ -626,6 +632,8 @@ TEST(WorldLoader, CameraDefaultsAreTheIdealCamera) {
   EXPECT_EQ(k.fx_px, k.fy_px);
   EXPECT_TRUE(w->lights.point.empty());
   EXPECT_EQ(w->perception, model::Perception::vision);
+  EXPECT_EQ(w->detector.open_px, 0);
+  EXPECT_EQ(w->detector.median_px, 0);
 }
 
 TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
@@ -648,7 +656,9 @@ TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
                 "exposure_time_s, jpeg_quality, frame_drop_prob, latency_frames)\n" +
                 f + ":15:11: error: missing required key 'position' in 'lights.point.0'\n" + f +
                 ":17:24: error: 'appearance.marker.saturation' must be <= 1, got 2\n" + f +
-                ":18:29: error: 'oracle.occlusion_samples' must be >= 1, got 0\n");
+                ":18:29: error: 'oracle.occlusion_samples' must be >= 1, got 0\n" + f +
+                ":19:23: error: 'detector.median_px' must be 0 (off) or odd and >= 3, got 4\n" + f +
+                ":19:35: error: 'detector.open_px' must be <= 15, got 16\n");
 }
 
 }  // namespace

@@ -89,5 +89,50 @@ TEST(MarkerColor, HuesDistinctAndNeighboursFarApart) {
   }
 }
 
+// Isolated pixels of the marker's colour next to the marker (what heavy sensor noise produces)
+// inside the blob's box pull its centroid; the opening removes them, the marker survives it.
+TEST(BlobDetector, OpeningRemovesIsolatedNoisePixels) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  const Vec3 c = model::marker_albedo(2);
+  rect(im, 60, 40, 12, 20, c, 0.9);  // the marker: centroid (66, 50)
+  // Specks to its right, touching its box's right edge row by row: part of the same contour.
+  for (int y = 40; y < 60; y += 2) rect(im, 72, y, 1, 1, c, 0.9);
+  for (int y = 41; y < 60; y += 4) rect(im, 73, y, 1, 1, c, 0.9);
+  std::vector<Blob> plain, opened;
+  BlobDetector{}.detect(im, {{2, model::marker_hue_deg(2)}}, plain);
+  BlobDetectorParams p;
+  p.open_px = 3;
+  BlobDetector{p}.detect(im, {{2, model::marker_hue_deg(2)}}, opened);
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(opened.size(), 1u);
+  EXPECT_GT(plain[0].cx_px - 66.0, 0.1);  // pulled right by the specks
+  EXPECT_NEAR(opened[0].cx_px, 66.0, 0.05);
+  EXPECT_NEAR(opened[0].cy_px, 50.0, 0.05);
+  EXPECT_DOUBLE_EQ(opened[0].area_px, 12.0 * 20.0);
+}
+
+// A median blur removes salt noise of the marker's colour: here a diagonal chain of single
+// pixels (one 8-connected blob larger than a small, distant marker) that the plain detector takes.
+TEST(BlobDetector, MedianRemovesSaltOfTheMarkerColour) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  const Vec3 c = model::marker_albedo(2);
+  rect(im, 100, 80, 5, 5, c, 0.9);  // the marker: centroid (102.5, 82.5)
+  for (int i = 0; i < 40; ++i) rect(im, 10 + i, 10 + i, 1, 1, c, 0.9);  // the chain
+  std::vector<Blob> plain, median;
+  BlobDetector{}.detect(im, {{2, model::marker_hue_deg(2)}}, plain);
+  BlobDetectorParams p;
+  p.median_px = 3;
+  BlobDetector{p}.detect(im, {{2, model::marker_hue_deg(2)}}, median);
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_LT(plain[0].cx_px, 60.0);  // the chain won
+  ASSERT_EQ(median.size(), 1u);
+  EXPECT_NEAR(median[0].cx_px, 102.5, 0.05);
+  EXPECT_NEAR(median[0].cy_px, 82.5, 0.05);
+}
+
 }  // namespace
 }  // namespace formsim::vision

@@ -34,3 +34,5 @@ appearance:
            scale: 1.5, specular: 0.1, shininess: 8}
 perception: oracle
 oracle: {range_max_m: 6, min_visible_fraction: 0.1, occlusion_samples: 12}
+detector: {hue_tolerance_deg: 10, saturation_min: 120, value_min: 40, area_min_px: 5,
+           median_px: 3, open_px: 2}

@@ -16,3 +16,4 @@ lights:
 appearance:
   marker: {saturation: 2}
 oracle: {occlusion_samples: 0}
+detector: {median_px: 4, open_px: 16}
