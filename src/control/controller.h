@@ -29,7 +29,10 @@ struct ControllerParams {
   bool pan_velocity_mode = false;  // the pan unit takes rates (Player ptz velocity mode)
   double k_pan_velocity_rad_s_per_rad = 4.0;
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
-  double velocity_filter_s = 0.8;  // time constant of the friend velocity estimate
+  // Time constant of the friend velocity estimate, whose direction is the formation's heading at
+  // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
+  // swings the robots on the inside of the turn round behind the obstacle.
+  double velocity_filter_s = 1.6;
   double search_turn_rad_s = 0.8;  // body turn rate while searching after a fruitless pan sweep
   // A friend lost after it was followed is looked for where it was last seen, for this long,
   // driving at chase_speed along directions the laser shows free for chase_clearance.

@@ -12,7 +12,7 @@ namespace {
 
 // The summary's quality metrics agree with the per-tick record they are computed from.
 TEST(Metrics, SummaryAgreesWithTheFormationRecord) {
-  const model::World world = testing::load_project_world("worlds/paper/t1-line-n4.yaml");
+  const model::World world = testing::load_project_world("worlds/paper/t2-line-n6.yaml");
   TrialConfig cfg;
   cfg.seed = 2;
   Trial trial(world, cfg, testing::gl_context());
@@ -40,8 +40,8 @@ TEST(Metrics, SummaryAgreesWithTheFormationRecord) {
   EXPECT_EQ(s.times_lost, lost);
   EXPECT_DOUBLE_EQ(s.longest_out_spell_s, longest);
   EXPECT_NEAR(*s.pct_in_formation_after_ft2, 100.0 * in_after / ticks_after, 1e-9);
-  EXPECT_GT(lost, 0);  // the +-90 deg line without the dead zone does drop out now and then
-  ASSERT_EQ(s.robot_errors.size(), 3u);
+  EXPECT_GT(lost, 0);  // the 6-robot +-90 deg line without the dead zone drops out now and then
+  ASSERT_EQ(s.robot_errors.size(), 5u);
   for (const auto& e : s.robot_errors) {
     EXPECT_GT(e.ticks, 100);
     EXPECT_LT(e.rms_distance_error_m, 0.1);
