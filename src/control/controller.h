@@ -32,7 +32,7 @@ struct ControllerParams {
   // Time constant of the friend velocity estimate, whose direction is the formation's heading at
   // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
   // swings the robots on the inside of the turn round behind the obstacle.
-  double velocity_filter_s = 1.6;
+  double velocity_filter_s = 1.2;
   double search_turn_rad_s = 0.8;  // body turn rate while searching after a fruitless pan sweep
   // A friend lost after it was followed is looked for where it was last seen, for this long,
   // driving at chase_speed along directions the laser shows free for chase_clearance.
