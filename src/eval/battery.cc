@@ -996,6 +996,23 @@ PoolOutcome run_pool(const std::vector<PoolJob>& jobs, const PoolOptions& o) {
   return out;
 }
 
+void prepare_out_dir(const fs::path& out, const std::string& tool, const char* section,
+                     const char* key, const std::vector<std::string>& sets, bool quiet) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error("cannot create '" + out.string() + "': " + ec.message());
+  if (quiet || !fs::exists(out / "report.json", ec)) return;
+  try {
+    const Json previous = Json::parse(read_text(out / "report.json"));
+    if (previous.at(section).at(key).get<std::vector<std::string>>() != sets)
+      std::fprintf(stderr,
+                   "formsim %s: warning: %s was made with other fixed overrides; its finished "
+                   "runs are kept as they are\n",
+                   tool.c_str(), out.string().c_str());
+  } catch (const std::exception&) {
+  }
+}
+
 int run_battery(const BatteryOptions& o) {
   const auto battery_start = std::chrono::steady_clock::now();
   if (o.seeds < 1) throw BatteryArgError("--seeds must be at least 1");
@@ -1012,23 +1029,7 @@ int run_battery(const BatteryOptions& o) {
       j.dir = o.out / "runs" / j.world / ("seed-" + std::to_string(seed));
       jobs.push_back(std::move(j));
     }
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw Error("cannot create '" + o.out.string() + "': " + ec.message());
-
-  // A battery resumed with other overrides mixes runs of both: say so.
-  if (!o.quiet && fs::exists(o.out / "report.json", ec)) {
-    try {
-      const Json previous = Json::parse(read_text(o.out / "report.json"));
-      const auto sets = previous.at("battery").at("sets").get<std::vector<std::string>>();
-      if (sets != o.sets)
-        std::fprintf(stderr,
-                     "formsim battery: warning: %s was made with other --set overrides; its "
-                     "finished runs are kept as they are\n",
-                     o.out.string().c_str());
-    } catch (const std::exception&) {
-    }
-  }
+  prepare_out_dir(o.out, "battery", "battery", "sets", o.sets, o.quiet);
 
   PoolOptions po;
   po.jobs = o.jobs;

@@ -155,6 +155,12 @@ struct PoolOutcome {
 // runs are not done). Throws BatteryArgError for jobs < 1, formsim::Error on I/O errors.
 PoolOutcome run_pool(const std::vector<PoolJob>& jobs, const PoolOptions& options);
 
+// Creates `out` (throws formsim::Error) and, unless quiet, warns when out/report.json was made
+// with other fixed overrides (report[section][key]): the runs already there are kept as they are,
+// so a resumed battery or sweep would mix both.
+void prepare_out_dir(const std::filesystem::path& out, const std::string& tool, const char* section,
+                     const char* key, const std::vector<std::string>& sets, bool quiet);
+
 // "45s", "3m07s", "2h05m".
 std::string duration_text(double seconds);
 

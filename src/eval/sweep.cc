@@ -1022,24 +1022,9 @@ int run_sweep(const SweepOptions& o) {
     jobs.push_back(std::move(j));
     level_texts.push_back(std::move(levels));
   }
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw Error("cannot create '" + o.out.string() + "': " + ec.message());
-
   // Resumed with other fixed overrides, the finished runs (whose directories name only the
-  // factors) would mix both: say so.
-  if (!o.quiet && fs::exists(o.out / "report.json", ec)) {
-    try {
-      const Json previous = Json::parse(read_text(o.out / "report.json"));
-      const auto sets = previous.at("sweep").at("set").get<std::vector<std::string>>();
-      if (sets != spec.sets)
-        std::fprintf(stderr,
-                     "formsim sweep: warning: %s was made with other fixed overrides ('set'); its "
-                     "finished runs are kept as they are\n",
-                     o.out.string().c_str());
-    } catch (const std::exception&) {
-    }
-  }
+  // factors) would mix both: prepare_out_dir says so.
+  prepare_out_dir(o.out, "sweep", "sweep", "set", spec.sets, o.quiet);
 
   PoolOptions po;
   po.jobs = o.jobs;
