@@ -1,5 +1,5 @@
 #pragma once
-// What one trial produced, and the writers of the output contract (DESIGN.md section 5b):
+// What one trial produced, and the writers of the output contract (docs/architecture.md):
 // trajectory.csv, formation.csv, perception.csv and summary.json, each written atomically.
 #include <cstdint>
 #include <filesystem>

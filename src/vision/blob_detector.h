@@ -10,8 +10,8 @@
 
 namespace formsim::vision {
 
-// Makes OpenCV run single-threaded in this process (DESIGN.md section 4: trials parallelise by
-// processes; OpenCV's own thread pool would only contend with them).
+// Makes OpenCV run single-threaded in this process: trials parallelise by processes (one per
+// battery worker), so OpenCV's own thread pool would only contend with them.
 void use_single_threaded_opencv();
 
 using formsim::BlobDetectorParams;

@@ -26,7 +26,7 @@ namespace formsim::vision {
 // Thread safety: apply() reuses scratch buffers held inside the model, so one CameraModel must
 // not be applied from two threads at once; give each thread (each robot camera) its own model.
 // OpenCV may split remap/blur rows over its own threads (the result does not depend on that);
-// trials call cv::setNumThreads(1) as DESIGN.md §4 asks.
+// trials call cv::setNumThreads(1), since they parallelise by processes.
 //
 // Operators run in the order core/camera_effects.h gives, each skipped when off: distortion
 // (bilinear cv::remap through tables that invert distort_normalised; where the lens sees beyond
