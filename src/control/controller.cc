@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include "formation/shape.h"
+
 namespace formsim::control {
 namespace {
 
@@ -380,8 +382,8 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
 LookAheadWidening formation_widening(const ControllerParams& p, const WhatDoIKnow& k) {
   LookAheadWidening w;
   const auto chain = known_chain(k, p.formations);
-  const auto spots = desired_spots(chain, p.d_desired_m);
-  for (const Spot& spot : spots) {
+  const auto spots = formation::desired_spots(chain, p.d_desired_m);
+  for (const formation::Spot& spot : spots) {
     if (spot.x_m > -0.5 * p.d_desired_m) continue;
     w.left_m = std::max(w.left_m, spot.y_m);
     w.right_m = std::max(w.right_m, -spot.y_m);

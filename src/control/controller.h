@@ -50,7 +50,7 @@ struct ControllerParams {
   double heartbeat_period_s = 0.2;
   double conductor_msg_period_s = 0.5;
   double radio_timeout_s = 1.0;
-  FormationLibrary formations;
+  formation::FormationLibrary formations;
 
   // Look-ahead and placement.
   LookAheadParams look_ahead;

@@ -4,11 +4,9 @@
 
 namespace formsim::control {
 
-std::optional<FormationDef> FormationLibrary::lookup(const std::string& name, int n) const {
-  for (const auto& f : custom)
-    if (f.name == name) return f;
-  return builtin_formation(name, n);
-}
+using formation::assign_chain;
+using formation::ChainSlot;
+using formation::FormationLibrary;
 
 namespace {
 

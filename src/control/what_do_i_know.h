@@ -6,18 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "control/formation.h"
 #include "control/observation.h"
-#include "core/formation_def.h"
+#include "formation/chain.h"
+#include "formation/library.h"
 
 namespace formsim::control {
-
-// Formation names -> definitions for n robots (user formations first, then the built-ins).
-struct FormationLibrary {
-  std::vector<FormationDef> custom;
-  // nullopt for an unknown name.
-  std::optional<FormationDef> lookup(const std::string& name, int n) const;
-};
 
 struct WhatDoIKnow {
   int my_id = 0;
@@ -25,7 +18,7 @@ struct WhatDoIKnow {
   int n = 1;                           // live robots, me included
   int less_than_me = 0;                // live ids lower than mine
   std::string formation;               // current formation's name
-  ChainSlot slot;                      // my place: conductor?, friend, camangle
+  formation::ChainSlot slot;           // my place: conductor?, friend, camangle
   double conductor_speed_m_s = 0.0;    // the default speed when I lead
   // Conductor: the heading (odometry frame) to return to after an obstacle.
   bool heading_stored = false;
@@ -38,20 +31,21 @@ struct WhatDoIKnow {
 };
 
 // Recomputes n, less_than_me and slot from the live-id table and the formation.
-void update_chain(WhatDoIKnow& k, const FormationLibrary& lib);
+void update_chain(WhatDoIKnow& k, const formation::FormationLibrary& lib);
 
 // The whole chain as this robot knows it (live ids, current formation); empty for an unknown
 // formation.
-std::vector<ChainSlot> known_chain(const WhatDoIKnow& k, const FormationLibrary& lib);
+std::vector<formation::ChainSlot> known_chain(const WhatDoIKnow& k,
+                                              const formation::FormationLibrary& lib);
 
 // channelNListener: records heartbeats, forgets robots unheard for timeout_s, updates the chain.
 // Returns true if my role or friend changed.
 bool channel_n_listener(WhatDoIKnow& k, const Inbox& inbox, double t_s, double timeout_s,
-                        const FormationLibrary& lib);
+                        const formation::FormationLibrary& lib);
 
 // channelCListener: adopts the formation announced by the conductor (the message of the robot
 // that is the conductor by my own table wins; any conductor message otherwise). Returns true if
 // the formation changed.
-bool channel_c_listener(WhatDoIKnow& k, const Inbox& inbox, const FormationLibrary& lib);
+bool channel_c_listener(WhatDoIKnow& k, const Inbox& inbox, const formation::FormationLibrary& lib);
 
 }  // namespace formsim::control

@@ -1,6 +1,5 @@
 add_library(formsim_core
   diagnostics.cc
-  formation_def.cc
   rng.cc
 )
 target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,6 +10,8 @@
 #include <numeric>
 #include <set>
 
+#include "formation/shape.h"
+
 namespace formsim::eval {
 namespace {
 
@@ -27,7 +29,7 @@ __attribute__((format(printf, 1, 2))) std::string printf_string(const char* fmt,
   return buf;
 }
 
-Vec2 to_vec(const control::Spot& s) { return {s.x_m, s.y_m}; }
+Vec2 to_vec(const formation::Spot& s) { return {s.x_m, s.y_m}; }
 double angle_of(const Vec2& v) { return std::atan2(v.y(), v.x()); }
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -152,13 +154,13 @@ std::string join(const std::vector<std::string>& parts) {
   return out;
 }
 
-DispersionCheck check_dispersion(const std::vector<control::ChainSlot>& slots,
+DispersionCheck check_dispersion(const std::vector<formation::ChainSlot>& slots,
                                  const std::map<int, Vec2>& p_W, double d_desired_m,
                                  double eps_d1_m) {
   DispersionCheck c;
   c.min_distance_m = std::numeric_limits<double>::infinity();
   c.max_distance_m = -std::numeric_limits<double>::infinity();
-  for (const auto& [a, b] : control::shape_neighbours(slots, d_desired_m)) {
+  for (const auto& [a, b] : formation::shape_neighbours(slots, d_desired_m)) {
     const double dist = (p_W.at(a) - p_W.at(b)).norm();
     if (dist < c.min_distance_m) {
       c.min_distance_m = dist;
@@ -203,7 +205,7 @@ struct ShapeOutcome {
   std::vector<std::string> shape_failures;
 };
 
-void check_runs(const std::vector<control::ChainSlot>& slots, const std::map<int, Vec2>& p_W,
+void check_runs(const std::vector<formation::ChainSlot>& slots, const std::map<int, Vec2>& p_W,
                 double d_desired_m, double heading_W_rad, const Definition1Tolerances& tol,
                 ShapeOutcome& out) {
   ShapeCheck& s = out.check;
@@ -269,8 +271,8 @@ void check_runs(const std::vector<control::ChainSlot>& slots, const std::map<int
   }
 }
 
-void check_circle(const std::vector<control::ChainSlot>& slots,
-                  const std::vector<control::Spot>& spots, const std::map<int, Vec2>& p_W,
+void check_circle(const std::vector<formation::ChainSlot>& slots,
+                  const std::vector<formation::Spot>& spots, const std::map<int, Vec2>& p_W,
                   double heading_W_rad, const Definition1Tolerances& tol, ShapeOutcome& out) {
   ShapeCheck& s = out.check;
   const std::size_t n = slots.size();
@@ -355,11 +357,11 @@ Definition1Tolerances paper_tolerances(double d_desired_m) {
   return {0.1 * d_desired_m, 0.1 * d_desired_m, deg_to_rad(3.6)};
 }
 
-std::vector<ShapeRun> shape_runs(const std::vector<control::ChainSlot>& slots, double d_m) {
-  const auto spots = control::desired_spots(slots, d_m);
+std::vector<ShapeRun> shape_runs(const std::vector<formation::ChainSlot>& slots, double d_m) {
+  const auto spots = formation::desired_spots(slots, d_m);
   std::map<int, Vec2> spot;
   for (std::size_t i = 0; i < slots.size(); ++i) spot[slots[i].id] = to_vec(spots[i]);
-  const auto edges = control::shape_neighbours(slots, d_m);
+  const auto edges = formation::shape_neighbours(slots, d_m);
   std::vector<Vec2> dir;  // unit, undirected
   for (const auto& [a, b] : edges) dir.push_back((spot.at(b) - spot.at(a)).normalized());
   // Two edges that share a robot and are parallel lie on one straight segment of the shape.
@@ -392,7 +394,7 @@ std::vector<ShapeRun> shape_runs(const std::vector<control::ChainSlot>& slots, d
 }
 
 Definition1Result evaluate_definition1(const std::vector<RobotPosition>& robots_W,
-                                       const FormationDef& formation,
+                                       const formation::FormationDef& formation,
                                        const std::vector<int>& live_ids, double d_desired_m,
                                        double heading_W_rad,
                                        const Definition1Tolerances& tolerances) {
@@ -425,11 +427,11 @@ Definition1Result evaluate_definition1(const std::vector<RobotPosition>& robots_
   for (int id : ids)
     if (!p_W.count(id)) return reject("live robot " + std::to_string(id) + " has no position");
   if (auto problem =
-          control::formation_problem(formation, static_cast<int>(ids.size()), d_desired_m))
+          formation::formation_problem(formation, static_cast<int>(ids.size()), d_desired_m))
     return reject(*problem);
 
-  const auto slots = control::assign_chain(formation, ids);
-  const auto spots = control::desired_spots(slots, d_desired_m);
+  const auto slots = formation::assign_chain(formation, ids);
+  const auto spots = formation::desired_spots(slots, d_desired_m);
   std::vector<std::string> failures;
 
   r.dispersion = check_dispersion(slots, p_W, d_desired_m, tolerances.eps_d1_m);

@@ -3,9 +3,9 @@
 // are in a formation at spacing d_desired and heading h, judged by (1) uniform dispersion,
 // (2) shape and (3) orientation. Pure geometry on ground-truth positions; no simulation.
 //
-// The shape G is what control::desired_spots gives for the live robots (so incomplete formations
+// The shape G is what formation::desired_spots gives for the live robots (so incomplete formations
 // are judged against their own spots). Its line segments are the "runs": maximal collinear
-// chains of immediate-neighbour edges (control::shape_neighbours). The stretching f(G) is a
+// chains of immediate-neighbour edges (formation::shape_neighbours). The stretching f(G) is a
 // total-least-squares line per run; its angles are the angles between runs that share a robot.
 // The circle has no line segments; it is judged against a fitted circle instead.
 #include <optional>
@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "control/formation.h"
-#include "core/formation_def.h"
 #include "core/math.h"
+#include "formation/chain.h"
+#include "formation/formation_def.h"
 
 namespace formsim::eval {
 
@@ -51,7 +51,7 @@ struct ShapeRun {
 // neighbour edges that share a robot and point the same way (a line of N robots is one run, a
 // wedge two meeting at the conductor, the 4-diamond four two-robot runs forming a square).
 // Sorted by their first id, then last.
-std::vector<ShapeRun> shape_runs(const std::vector<control::ChainSlot>& slots, double d_m);
+std::vector<ShapeRun> shape_runs(const std::vector<formation::ChainSlot>& slots, double d_m);
 
 struct DispersionCheck {
   bool passed = false;
@@ -116,7 +116,7 @@ struct Definition1Result {
 // yaw). `robots_W` may be in any order and may hold robots that are not live; each live id must
 // appear exactly once.
 Definition1Result evaluate_definition1(const std::vector<RobotPosition>& robots_W,
-                                       const FormationDef& formation,
+                                       const formation::FormationDef& formation,
                                        const std::vector<int>& live_ids, double d_desired_m,
                                        double heading_W_rad,
                                        const Definition1Tolerances& tolerances = {});

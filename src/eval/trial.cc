@@ -113,8 +113,8 @@ control::ControllerParams controller_params_for(const model::World& w) {
   return p;
 }
 
-FormationDef formation_for(const model::World& w, const std::string& name, int n) {
-  control::FormationLibrary lib{w.formation.custom};
+formation::FormationDef formation_for(const model::World& w, const std::string& name, int n) {
+  formation::FormationLibrary lib{w.formation.custom};
   if (auto f = lib.lookup(name, n)) return *f;
   throw Error("unknown formation '" + name + "'");
 }

@@ -79,6 +79,6 @@ class Trial {
 control::ControllerParams controller_params_for(const model::World& world);
 
 // The formation `name` for n robots (the world's custom formations first, then the built-ins).
-FormationDef formation_for(const model::World& world, const std::string& name, int n);
+formation::FormationDef formation_for(const model::World& world, const std::string& name, int n);
 
 }  // namespace formsim::eval

@@ -6,6 +6,7 @@
 #include <map>
 #include <system_error>
 
+#include "formation/builtin.h"
 #include "io/mesh_loader.h"
 #include "io/yaml_schema.h"
 
@@ -15,9 +16,6 @@ namespace {
 using yaml::MapView;
 using yaml::Node;
 using yaml::Range;
-
-const std::vector<std::string> kBuiltinFormations = {"line", "column", "diamond", "wedge",
-                                                     "circle"};
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -354,7 +352,7 @@ struct WorldReader {
   void formation(const MapView& top, model::FormationSpec& out) {
     const MapView f = top.map("formation", {"initial", "d_desired_m", "custom"});
     f.number("d_desired_m", out.d_desired_m, Range::gt(0));
-    std::vector<std::string> names = kBuiltinFormations;
+    std::vector<std::string> names = formation::builtin_formation_names();
     if (const Node* list = f.list("custom")) {
       std::map<std::string, SourceLocation> seen;
       for (std::size_t i = 0; i < list->items.size(); ++i) {
@@ -407,7 +405,7 @@ struct WorldReader {
                   yaml::quote(right_path) + " must list at least one camangle");
         // The shared rule (the chain must fold forward), once the entry is otherwise sound.
         if (d.items().size() == errors_before) {
-          if (const auto problem = formation_def_problem(def))
+          if (const auto problem = formation::formation_def_problem(def))
             d.error(c.loc(), "custom formation '" + def.name + "': " + *problem);
         }
         out.custom.push_back(std::move(def));

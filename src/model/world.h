@@ -8,10 +8,10 @@
 
 #include "core/blob_detector_params.h"
 #include "core/camera_effects.h"
-#include "core/formation_def.h"
 #include "core/math.h"
 #include "core/pinhole.h"
 #include "core/pose2.h"
+#include "formation/formation_def.h"
 #include "model/mesh.h"
 #include "model/robot_model.h"
 
@@ -198,7 +198,7 @@ struct WorldEvent {
 // What becomes of a removed robot: taken out of the physics world, or left as an inert obstacle.
 enum class RemovalMode { remove, inert };
 
-using FormationDef = formsim::FormationDef;
+using FormationDef = formation::FormationDef;
 
 struct FormationSpec {
   std::string initial = "diamond";

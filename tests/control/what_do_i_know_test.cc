@@ -18,7 +18,7 @@ WhatDoIKnow robot(int id, const std::string& formation) {
   return k;
 }
 
-const FormationLibrary kLib{};
+const formation::FormationLibrary kLib{};
 
 TEST(ChannelNListener, CountsLiveIdsAndLessThanMe) {
   WhatDoIKnow k = robot(5, "line");
@@ -110,14 +110,6 @@ TEST(ChannelCListener, UnknownFormationIsIgnored) {
   in.conductor.push_back({2, "blob"});
   EXPECT_FALSE(channel_c_listener(k, in, kLib));
   EXPECT_EQ(k.formation, "line");
-}
-
-TEST(FormationLibrary, CustomFirst) {
-  FormationLibrary lib;
-  lib.custom.push_back({"line", false, {}, {0.1}});
-  EXPECT_FALSE(lib.lookup("line", 3)->centred);
-  EXPECT_TRUE(lib.lookup("wedge", 3)->centred);
-  EXPECT_FALSE(lib.lookup("nope", 3).has_value());
 }
 
 }  // namespace

@@ -9,8 +9,9 @@
 #include <random>
 #include <string>
 
-#include "control/formation.h"
 #include "core/math.h"
+#include "formation/builtin.h"
+#include "formation/shape.h"
 
 namespace formsim::eval {
 namespace {
@@ -21,8 +22,8 @@ const char* const kShapes[] = {"line", "column", "diamond", "wedge", "circle"};
 constexpr double kHeading = 0.7;  // rad, an arbitrary conductor yaw
 const Vec2 kOrigin(3.0, -2.0);    // where the conductor stands, world frame
 
-FormationDef formation(const std::string& name, int n) {
-  auto f = control::builtin_formation(name, n);
+formation::FormationDef formation(const std::string& name, int n) {
+  auto f = formation::builtin_formation(name, n);
   EXPECT_TRUE(f.has_value()) << name;
   return *f;
 }
@@ -44,8 +45,8 @@ std::vector<RobotPosition> exact(const std::string& name, const std::vector<int>
                                  double heading = kHeading, double scale = 1.0) {
   std::vector<int> sorted = ids;
   std::sort(sorted.begin(), sorted.end());
-  const auto slots = control::assign_chain(formation(name, static_cast<int>(ids.size())), sorted);
-  const auto spots = control::desired_spots(slots, scale * kD);
+  const auto slots = formation::assign_chain(formation(name, static_cast<int>(ids.size())), sorted);
+  const auto spots = formation::desired_spots(slots, scale * kD);
   std::vector<RobotPosition> out;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     const Vec2 p = kOrigin + rotate({spots[i].x_m, spots[i].y_m}, heading);
@@ -101,7 +102,7 @@ std::string where(const std::string& name, int n) { return name + " N=" + std::t
 TEST(ShapeRuns, LineAndColumnAreOneRun) {
   for (int n = 2; n <= 8; ++n) {
     for (const char* name : {"line", "column"}) {
-      const auto runs = shape_runs(control::assign_chain(formation(name, n), ids_1_to(n)), kD);
+      const auto runs = shape_runs(formation::assign_chain(formation(name, n), ids_1_to(n)), kD);
       ASSERT_EQ(runs.size(), 1u) << where(name, n);
       EXPECT_EQ(runs[0].ids, ids_1_to(n)) << where(name, n);
     }
@@ -110,7 +111,7 @@ TEST(ShapeRuns, LineAndColumnAreOneRun) {
 
 TEST(ShapeRuns, WedgeIsTwoRunsMeetingAtTheConductor) {
   for (int n = 3; n <= 8; ++n) {
-    const auto slots = control::assign_chain(formation("wedge", n), ids_1_to(n));
+    const auto slots = formation::assign_chain(formation("wedge", n), ids_1_to(n));
     const int conductor = n / 2 + 1;
     const auto runs = shape_runs(slots, kD);
     ASSERT_EQ(runs.size(), 2u) << n;
@@ -128,7 +129,7 @@ TEST(ShapeRuns, WedgeIsTwoRunsMeetingAtTheConductor) {
 
 TEST(ShapeRuns, DiamondsAreTheEdgesOfTheirOutline) {
   // N = 4: four two-robot runs forming a square.
-  const auto four = shape_runs(control::assign_chain(formation("diamond", 4), ids_1_to(4)), kD);
+  const auto four = shape_runs(formation::assign_chain(formation("diamond", 4), ids_1_to(4)), kD);
   ASSERT_EQ(four.size(), 4u);
   for (const auto& r : four) EXPECT_EQ(r.ids.size(), 2u);
   for (std::size_t a = 0; a < 4; ++a) {
@@ -141,11 +142,11 @@ TEST(ShapeRuns, DiamondsAreTheEdgesOfTheirOutline) {
     EXPECT_EQ(perpendicular, 2) << "each side of the square meets two perpendicular sides";
   }
   // N = 8: the outline of the 3 x 3 lattice square, four three-robot runs.
-  const auto eight = shape_runs(control::assign_chain(formation("diamond", 8), ids_1_to(8)), kD);
+  const auto eight = shape_runs(formation::assign_chain(formation("diamond", 8), ids_1_to(8)), kD);
   ASSERT_EQ(eight.size(), 4u);
   for (const auto& r : eight) EXPECT_EQ(r.ids.size(), 3u);
   // N = 6 (incomplete): the 3 x 2 rectangle, two three-robot runs and three two-robot rungs.
-  const auto six = shape_runs(control::assign_chain(formation("diamond", 6), ids_1_to(6)), kD);
+  const auto six = shape_runs(formation::assign_chain(formation("diamond", 6), ids_1_to(6)), kD);
   ASSERT_EQ(six.size(), 5u);
   int long_runs = 0;
   for (const auto& r : six) long_runs += r.ids.size() == 3u;
@@ -267,8 +268,8 @@ TEST(Definition1, TwentyFiveCentimetresNamesTheCriterion) {
   {
     const auto ids = ids_1_to(4);
     auto robots = exact("diamond", ids);
-    const auto slots = control::assign_chain(formation("diamond", 4), ids);
-    const auto spots = control::desired_spots(slots, kD);
+    const auto slots = formation::assign_chain(formation("diamond", 4), ids);
+    const auto spots = formation::desired_spots(slots, kD);
     int rear = 0;
     double rear_x = 0.0;
     for (std::size_t i = 0; i < slots.size(); ++i)
@@ -317,7 +318,7 @@ TEST(Definition1, IncompleteDiamondPasses) {
   // The rear rectangle's long sides are runs: bending one of them is a shape failure even
   // though no friend relation is violated more than locally.
   auto robots = exact("diamond", ids);
-  const auto runs = shape_runs(control::assign_chain(formation("diamond", 6), ids), kD);
+  const auto runs = shape_runs(formation::assign_chain(formation("diamond", 6), ids), kD);
   const auto long_run =
       std::find_if(runs.begin(), runs.end(), [](const ShapeRun& s) { return s.ids.size() == 3u; });
   ASSERT_NE(long_run, runs.end());

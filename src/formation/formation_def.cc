@@ -1,10 +1,10 @@
-#include "core/formation_def.h"
+#include "formation/formation_def.h"
 
 #include <cmath>
 
 #include "core/math.h"
 
-namespace formsim {
+namespace formsim::formation {
 
 std::optional<std::string> formation_def_problem(const FormationDef& def) {
   if (def.right_camangle_rad.empty()) return "the right cadre has no camangles";
@@ -28,4 +28,4 @@ std::optional<std::string> formation_def_problem(const FormationDef& def) {
   return check(def.right_camangle_rad, "right");
 }
 
-}  // namespace formsim
+}  // namespace formsim::formation

@@ -1,4 +1,4 @@
-#include "control/formation.h"
+#include "formation/shape.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,9 @@
 #include <set>
 
 #include "core/math.h"
+#include "formation/builtin.h"
 
-namespace formsim::control {
+namespace formsim::formation {
 namespace {
 
 constexpr double kD = 0.7;  // the paper's inter-robot distance
@@ -466,4 +467,4 @@ TEST(ShapeNeighbours, ToleranceIsOnePercent) {
 }
 
 }  // namespace
-}  // namespace formsim::control
+}  // namespace formsim::formation

@@ -1,5 +1,6 @@
 #pragma once
-// A formation's chain of friendships as data (shared by the world model and the controller): per
+// A formation's chain of friendships as data (held by the world model, read by the controller and
+// the evaluation): per
 // chain position j (1 = next to the conductor) the camangle at which a robot sees its friend.
 // Centred formations have the conductor at the middle id, with a left cadre (lower ids) and a
 // right cadre (higher ids); non-centred ones (the column) have it at the lowest id and only a
@@ -8,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace formsim {
+namespace formsim::formation {
 
 struct FormationDef {
   std::string name;
@@ -22,4 +23,4 @@ struct FormationDef {
 // have no left cadre; every cadre that can be populated has at least one camangle.
 std::optional<std::string> formation_def_problem(const FormationDef& def);
 
-}  // namespace formsim
+}  // namespace formsim::formation
