@@ -40,6 +40,9 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
   return best;
 }
 
+double heartbeat_period_s(const ControllerParams& p) { return 1.0 / p.radio.heartbeat_hz; }
+double conductor_msg_period_s(const ControllerParams& p) { return 1.0 / p.radio.conductor_msg_hz; }
+
 }  // namespace
 
 std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observation& obs,
@@ -62,7 +65,7 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   const Vec2 u = unit(bearing);
   const Vec2 box_offset = p.body.chassis_center_B_m - p.body.marker_B_m;
   const Vec2 h = p.body.chassis_half_size_m;
-  const double window = half_width_rad + deg_to_rad(4.0);
+  const double window = half_width_rad + p.def.friend_laser_window_margin_rad;
   const auto n = obs.laser_ranges_m.size();
   std::vector<std::pair<double, double>> beams;  // (angle, range) of hits near the ray
   if (n >= 2) {
@@ -98,7 +101,7 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
     for (const auto& [a, r] : beams) {
       const double pred = box_range(c, a);
       if (!std::isfinite(pred)) continue;  // this beam misses the box: it saw something else
-      const double e = std::min(std::abs(r - pred), 0.3);
+      const double e = std::min(std::abs(r - pred), p.def.friend_laser_residual_cap_m);
       sum += e * e;
       ++used;
     }
@@ -109,12 +112,14 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   if (!beams.empty()) {
     // Coarse scan over the laser's reach, then refine around the best.
     double best_t = -1.0, best_c = std::numeric_limits<double>::infinity();
-    for (double t = 0.2; t <= obs.laser_range_max_m; t += 0.05) {
+    for (double t = p.def.friend_scan_min_m; t <= obs.laser_range_max_m;
+         t += p.def.friend_scan_step_m) {
       const double c = cost(t);
       if (c < best_c) best_c = c, best_t = t;
     }
     if (best_t > 0.0) {
-      for (double t = best_t - 0.05; t <= best_t + 0.05; t += 0.002) {
+      for (double t = best_t - p.def.friend_scan_step_m; t <= best_t + p.def.friend_scan_step_m;
+           t += p.def.friend_refine_step_m) {
         const double c = cost(t);
         if (c < best_c) best_c = c, best_t = t;
       }
@@ -136,8 +141,8 @@ ControllerState initial_controller_state(const ControllerParams& p, int my_id,
   ControllerState s;
   s.know.my_id = my_id;
   s.know.formation = formation;
-  s.know.conductor_speed_m_s = p.conductor_speed_m_s;
-  s.know.listening_until_s = t_s + 1.5 * p.heartbeat_period_s;
+  s.know.conductor_speed_m_s = p.def.conductor_speed_m_s;
+  s.know.listening_until_s = t_s + p.def.listen_heartbeat_periods * heartbeat_period_s(p);
   update_chain(s.know, p.formations);
   return s;
 }
@@ -148,14 +153,15 @@ namespace {
 bool listen(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   WhatDoIKnow& k = s.know;
   const int friend_before = k.slot.friend_id;
-  channel_n_listener(k, obs.inbox, obs.t_s, p.radio_timeout_s, p.formations);
+  channel_n_listener(k, obs.inbox, obs.t_s, p.radio.timeout_s, p.formations);
   if (obs.orders.conductor_speed_m_s) k.conductor_speed_m_s = *obs.orders.conductor_speed_m_s;
   if (k.slot.conductor && obs.orders.switch_to && *obs.orders.switch_to != k.formation &&
       p.formations.lookup(*obs.orders.switch_to, k.n)) {
     k.formation = *obs.orders.switch_to;
     update_chain(k, p.formations);
     s.last_conductor_msg_s = -1e9;  // announce the switch at once
-    s.announce_switch_until_s = obs.t_s + 3.0 * p.conductor_msg_period_s;
+    s.announce_switch_until_s =
+        obs.t_s + p.def.announce_switch_msg_periods * conductor_msg_period_s(p);
   }
   channel_c_listener(k, obs.inbox, p.formations);
   return k.slot.friend_id != friend_before;
@@ -163,12 +169,12 @@ bool listen(const ControllerParams& p, ControllerState& s, const Observation& ob
 
 void talk(const ControllerParams& p, ControllerState& s, const Observation& obs, Command& cmd) {
   constexpr double kEps = 1e-9;
-  if (obs.t_s - s.last_heartbeat_s >= p.heartbeat_period_s - kEps) {
+  if (obs.t_s - s.last_heartbeat_s >= heartbeat_period_s(p) - kEps) {
     cmd.outbox.heartbeat = true;
     s.last_heartbeat_s = obs.t_s;
   }
   const bool announcing = s.know.slot.conductor || obs.t_s < s.announce_switch_until_s;
-  if (announcing && obs.t_s - s.last_conductor_msg_s >= p.conductor_msg_period_s - kEps) {
+  if (announcing && obs.t_s - s.last_conductor_msg_s >= conductor_msg_period_s(p) - kEps) {
     cmd.outbox.conductor = ConductorMessage{s.know.my_id, s.know.formation};
     s.last_conductor_msg_s = obs.t_s;
   }
@@ -190,7 +196,7 @@ void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const
   }
   const double err = wrap_angle_rad(k.stored_heading_rad - obs.odometry.yaw_rad);
   cmd.rspeed_rad_s =
-      std::clamp(p.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+      std::clamp(p.def.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 }
 
 // The search sweep of the camera between the pan limits, starting on the camangle's side.
@@ -198,7 +204,7 @@ double sweep_pan(const ControllerParams& p, ControllerState& s, const Observatio
                  double camangle_rad) {
   if (std::abs(s.search_pan_target_rad) < 1e-9)
     s.search_pan_target_rad = camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
-  if (std::abs(obs.pan_rad - s.search_pan_target_rad) < deg_to_rad(3.0)) {
+  if (std::abs(obs.pan_rad - s.search_pan_target_rad) < p.def.search_pan_reached_rad) {
     s.search_pan_target_rad = -s.search_pan_target_rad;
     // The turn keeps the direction the camera sweeps at the end of the first sweep (so it does
     // not rock back and forth with every sweep).
@@ -222,13 +228,15 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
     if (obs.laser_ranges_m[i] >= obs.laser_range_max_m * 0.999) continue;
     const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
     const Vec2 q = p.body.laser_mount_B_m + obs.laser_ranges_m[i] * unit(a);
-    if (ignore_B && (q - *ignore_B).norm() < p.body.chassis_half_size_m.norm() + 0.1) continue;
+    if (ignore_B &&
+        (q - *ignore_B).norm() < p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m)
+      continue;
     points.push_back(q);
   }
-  const double half_width = p.body.chassis_half_size_m.y() + 0.05;
+  const double half_width = p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m;
   std::optional<double> best;
-  constexpr double kStep = deg_to_rad(5.0);
-  for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9; a += kStep) {
+  for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9;
+       a += p.def.free_direction_step_rad) {
     const Vec2 u = unit(a);
     const bool free = std::none_of(points.begin(), points.end(), [&](const Vec2& q) {
       const double along = q.dot(u);
@@ -257,7 +265,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
         const Vec2 v_raw = (q - tr.p_odom_m) / dt;
         // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm of
         // fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
-        const double a = std::min(1.0, dt / p.velocity_filter_s);
+        const double a = std::min(1.0, dt / p.def.velocity_filter_s);
         tr.v_odom_m_s += a * (v_raw - tr.v_odom_m_s);
         if (tr.v_odom_m_s.norm() > p.speed_max_m_s)
           tr.v_odom_m_s *= p.speed_max_m_s / tr.v_odom_m_s.norm();
@@ -272,7 +280,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
     }
   }
   if (tr.valid && !s.friend_seen) {
-    if (obs.t_s - tr.last_seen_s > p.lost_timeout_s) {
+    if (obs.t_s - tr.last_seen_s > p.def.lost_timeout_s) {
       // Where it was last seen: the prediction since then may have drifted anywhere.
       s.lost_friend_odom_m = tr.last_seen_odom_m;
       s.lost_at_s = obs.t_s;
@@ -289,19 +297,21 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   //    first looked for where it was last seen, driving there around what the laser sees.
   if (!tr.valid) {
     k.in_place = false;
-    if (s.lost_friend_odom_m && obs.t_s - s.lost_at_s < p.chase_lost_friend_s) {
+    if (s.lost_friend_odom_m && obs.t_s - s.lost_at_s < p.def.chase_lost_friend_s) {
       const Vec2 target_B = odom.to_local(*s.lost_friend_odom_m);
-      if (target_B.norm() > 0.5 * p.d_desired_m) {
+      if (target_B.norm() > p.def.chase_arrival_frac * p.d_desired_m) {
         const double want = std::atan2(target_B.y(), target_B.x());
-        const auto dir = free_direction_toward(p, obs, want, p.chase_clearance_m);
+        const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m);
         // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
-        if (dir && laser_min_in(obs, 0.0, deg_to_rad(60.0)) > p.chase_backoff_m) {
-          cmd.tspeed_m_s = std::abs(*dir) < deg_to_rad(30.0) ? p.chase_speed_m_s : 0.0;
+        if (dir &&
+            laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {
+          cmd.tspeed_m_s =
+              std::abs(*dir) < p.def.chase_drive_half_angle_rad ? p.def.chase_speed_m_s : 0.0;
           cmd.rspeed_rad_s =
-              std::clamp(p.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+              std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
         } else {
-          cmd.tspeed_m_s = -0.5 * p.chase_speed_m_s;
-          cmd.rspeed_rad_s = std::copysign(0.3, want);
+          cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
+          cmd.rspeed_rad_s = std::copysign(p.def.chase_reverse_turn_rad_s, want);
         }
         cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
         return std::nullopt;
@@ -311,7 +321,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
     cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
     // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
     // the sweeping camera has covered the blind sector behind.
-    cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.search_turn_rad_s : 0.0;
+    cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.def.search_turn_rad_s : 0.0;
     return std::nullopt;
   }
   s.search_sweeps = 0;
@@ -322,16 +332,17 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   //    proportional to the position error, whose components are the distance and centring errors.
   const Vec2 friend_B = odom.to_local(tr.p_odom_m);
   const Vec2 v_friend_B = rotate(tr.v_odom_m_s, -odom.yaw_rad);
-  const bool friend_moving = tr.has_velocity && v_friend_B.norm() > 0.05;
+  const bool friend_moving = tr.has_velocity && v_friend_B.norm() > p.def.friend_moving_min_m_s;
   const double friend_heading_B = friend_moving ? std::atan2(v_friend_B.y(), v_friend_B.x()) : 0.0;
   const Vec2 spot_B = friend_B - p.d_desired_m * unit(friend_heading_B + k.slot.camangle_rad);
-  const bool in_dead_zone = p.dead_zone && spot_B.norm() < p.dead_zone_m;
+  const bool in_dead_zone = p.def.dead_zone && spot_B.norm() < p.def.dead_zone_m;
   const Vec2 u = (friend_moving ? v_friend_B : Vec2::Zero()) +
-                 (in_dead_zone ? Vec2::Zero() : Vec2(p.k_distance * spot_B));
+                 (in_dead_zone ? Vec2::Zero() : Vec2(p.def.k_distance * spot_B));
 
-  double heading_err = u.norm() > 0.02 ? std::atan2(u.y(), u.x()) : friend_heading_B;
+  double heading_err =
+      u.norm() > p.def.steer_min_command_m_s ? std::atan2(u.y(), u.x()) : friend_heading_B;
   double tspeed = u.norm() * std::cos(heading_err);
-  if (tspeed < 0.0 && spot_B.norm() < 0.6) {
+  if (tspeed < 0.0 && spot_B.norm() < p.def.backup_max_spot_distance_m) {
     heading_err = wrap_angle_rad(heading_err - kPi);  // a little behind: back up, don't turn
   } else {
     tspeed = std::max(tspeed, 0.0);
@@ -339,19 +350,20 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   // Around obstacles to the spot: when the way there is blocked (a wall the friend went round),
   // head for the nearest free direction instead of pressing on into it.
   // Only while out of place: holding a spot beside neighbours is the look-ahead's business.
-  if (tspeed > 0.0 && spot_B.norm() > p.detour_min_spot_distance_m) {
-    const double reach = std::min(p.chase_clearance_m, spot_B.norm());
+  if (tspeed > 0.0 && spot_B.norm() > p.def.detour_min_spot_distance_m) {
+    const double reach = std::min(p.def.chase_clearance_m, spot_B.norm());
     if (const auto dir = free_direction_toward(p, obs, heading_err, reach, friend_B);
         dir && std::abs(*dir - heading_err) > 1e-9) {
       tspeed *= std::max(0.0, std::cos(*dir - heading_err));
       heading_err = *dir;
     }
   }
-  cmd.tspeed_m_s = std::clamp(tspeed, -p.reverse_speed_max_m_s, p.speed_max_m_s);
-  cmd.rspeed_rad_s = std::clamp(p.k_bearing * heading_err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+  cmd.tspeed_m_s = std::clamp(tspeed, -p.def.reverse_speed_max_m_s, p.speed_max_m_s);
+  cmd.rspeed_rad_s =
+      std::clamp(p.def.k_bearing * heading_err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 
   // Placement history for the aheadbuffer.
-  k.in_place = spot_B.norm() < p.in_place_tolerance_frac * p.d_desired_m;
+  k.in_place = spot_B.norm() < p.def.in_place_tolerance_frac * p.d_desired_m;
   if (k.in_place) {
     k.been_in_place = true;
     k.out_of_place_since_s = obs.t_s;
@@ -368,11 +380,11 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
 double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t_s) {
   const WhatDoIKnow& k = s.know;
   const double size = p.body.robot_size_m;
-  const double high = p.aheadbuffer_high_factor * size * k.n;
+  const double high = p.def.aheadbuffer_high_factor * size * k.n;
   if (k.slot.conductor) return high;
-  const double low = p.aheadbuffer_low_factor * size;
-  const bool out_long = !k.in_place && t_s - k.out_of_place_since_s > p.out_of_place_long_s;
-  const bool robots_in_front = std::abs(k.slot.camangle_rad) < kPi / 2 - deg_to_rad(1.0);
+  const double low = p.def.aheadbuffer_low_factor * size;
+  const bool out_long = !k.in_place && t_s - k.out_of_place_since_s > p.def.out_of_place_long_s;
+  const bool robots_in_front = std::abs(k.slot.camangle_rad) < kPi / 2 - p.def.in_front_margin_rad;
   return (!k.been_in_place || out_long || robots_in_front) ? low : high;
 }
 
@@ -381,10 +393,11 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
 // would otherwise sit in its box).
 LookAheadWidening formation_widening(const ControllerParams& p, const WhatDoIKnow& k) {
   LookAheadWidening w;
+  w.from_m = p.def.lookahead_widening_from_m;
   const auto chain = known_chain(k, p.formations);
   const auto spots = formation::desired_spots(chain, p.d_desired_m);
   for (const formation::Spot& spot : spots) {
-    if (spot.x_m > -0.5 * p.d_desired_m) continue;
+    if (spot.x_m > -p.def.widening_behind_frac * p.d_desired_m) continue;
     w.left_m = std::max(w.left_m, spot.y_m);
     w.right_m = std::max(w.right_m, -spot.y_m);
   }
@@ -411,8 +424,8 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
 
   s.aheadbuffer_m = aheadbuffer(p, s, obs.t_s);
   const LookAheadResult la =
-      look_ahead(p.body, p.look_ahead, obs, cmd.tspeed_m_s, cmd.rspeed_rad_s, s.aheadbuffer_m,
-                 friend_B, p.body.chassis_half_size_m.norm() + 0.1,
+      look_ahead(p.body, p.def, obs, cmd.tspeed_m_s, cmd.rspeed_rad_s, s.aheadbuffer_m, friend_B,
+                 p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m,
                  k.slot.conductor ? formation_widening(p, k) : LookAheadWidening{});
   s.obstacle_ahead = la.obstacle_in_path;
   cmd.tspeed_m_s = la.tspeed_m_s;
@@ -421,11 +434,12 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   // Last resort: no forward motion with something right in front (sonar, then laser).
   if (cmd.tspeed_m_s > 0.0) {
     for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
-      if (std::abs(p.body.sonar_yaw_rad[i]) <= p.sonar_stop_half_angle_rad &&
-          obs.sonar_ranges_m[i] < p.sonar_stop_m)
+      if (std::abs(p.body.sonar_yaw_rad[i]) <= p.def.sonar_stop_half_angle_rad &&
+          obs.sonar_ranges_m[i] < p.def.sonar_stop_m)
         cmd.tspeed_m_s = 0.0;
     }
-    if (laser_min_in(obs, 0.0, deg_to_rad(20.0)) < p.min_clearance_m) cmd.tspeed_m_s = 0.0;
+    if (laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad) < p.def.min_clearance_m)
+      cmd.tspeed_m_s = 0.0;
   }
   return cmd;
 }

@@ -7,64 +7,34 @@
 // in ControllerState, owned by the runner. The robot never learns its world pose.
 #include <optional>
 
-#include "control/body_geometry.h"
 #include "control/formation.h"
 #include "control/look_ahead.h"
 #include "control/observation.h"
 #include "control/what_do_i_know.h"
+#include "core/body_geometry.h"
+#include "core/controller_def.h"
 #include "core/math.h"
+#include "core/radio_params.h"
 
 namespace formsim::control {
 
+// Everything one controller runs on: its own settings as the world gives them (`def`), and what
+// the robot knows of the rest of the world. eval::controller_params_for derives it from the world
+// in one place; the members below `def` are copies of other sections or values derived from them.
 struct ControllerParams {
-  double d_desired_m = 0.7;
-  double conductor_speed_m_s = 0.3;
-  double speed_max_m_s = 0.6;
-  double reverse_speed_max_m_s = 0.3;
-  double rspeed_max_rad_s = 1.5;
-  double k_bearing = 1.5;   // rad/s of rspeed per rad of heading error toward the spot
-  double k_distance = 1.0;  // 1/s: m/s of correction per m of position error
+  ControllerDef def;         // the world's `controller` section
+  double d_desired_m = 0.7;  // formation.d_desired_m
+  // The controller's speed limits capped by the robot's (derived).
+  double speed_max_m_s = ControllerDef{}.follower_speed_max_m_s;
+  double rspeed_max_rad_s = ControllerDef{}.rspeed_max_rad_s;
+  // The pan unit (camera.pan_max_deg, camera.pan_speed_max_deg_s, camera.ptz).
   double pan_max_rad = deg_to_rad(100.0);
   double pan_speed_max_rad_s = deg_to_rad(80.0);
   bool pan_velocity_mode = false;  // the pan unit takes rates (Player ptz velocity mode)
   double k_pan_velocity_rad_s_per_rad = 4.0;
-  double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
-  // Time constant of the friend velocity estimate, whose direction is the formation's heading at
-  // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
-  // swings the robots on the inside of the turn round behind the obstacle.
-  double velocity_filter_s = 1.2;
-  double search_turn_rad_s = 0.8;  // body turn rate while searching after a fruitless pan sweep
-  // A friend lost after it was followed is looked for where it was last seen, for this long,
-  // driving at chase_speed along directions the laser shows free for chase_clearance.
-  double chase_lost_friend_s = 20.0;
-  double chase_speed_m_s = 0.3;
-  double chase_clearance_m = 1.0;
-  double chase_backoff_m = 0.3;
-  double detour_min_spot_distance_m =
-      0.3;  // detours around obstacles only this far from the spot   // laser range ahead (+-60
-            // deg) below which it backs off first
-  double min_clearance_m = 0.12;  // last resort: no forward drive with anything this close ahead
-  BodyGeometry body;
-
-  // Radio.
-  double heartbeat_period_s = 0.2;
-  double conductor_msg_period_s = 0.5;
-  double radio_timeout_s = 1.0;
-  formation::FormationLibrary formations;
-
-  // Look-ahead and placement.
-  LookAheadParams look_ahead;
-  double aheadbuffer_high_factor = 0.6;  // high aheadbuffer = factor * robot-size * N
-  // Low aheadbuffer. The paper sets it to robot-size (its robots were 25 cm at 0.7 m spacing);
-  // a 44 cm Pioneer at the same spacing would then see its neighbours as obstacles, so half.
-  double aheadbuffer_low_factor = 0.5;
-  double out_of_place_long_s = 5.0;
-  double in_place_tolerance_frac = 0.1;  // "in place": within this fraction of d of the spot
-  double sonar_stop_m = 0.15;
-  double sonar_stop_half_angle_rad = deg_to_rad(35.0);  // which transducers count as ahead
-  double heading_return_gain = 0.5;
-  bool dead_zone = false;
-  double dead_zone_m = 0.05;
+  BodyGeometry body;                       // derived from the robot model (model::body_geometry)
+  RadioParams radio;                       // the world's `radio` section
+  formation::FormationLibrary formations;  // the world's custom formations, then the built-ins
 };
 
 // A friend estimate in the odometry frame.

@@ -5,10 +5,10 @@
 
 namespace formsim::control {
 
-LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
-                           const Observation& obs, double tspeed, double rspeed,
-                           double aheadbuffer_m, const std::optional<Vec2>& ignore_center_B,
-                           double ignore_radius_m, const LookAheadWidening& widen) {
+LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,
+                           double tspeed, double rspeed, double aheadbuffer_m,
+                           const std::optional<Vec2>& ignore_center_B, double ignore_radius_m,
+                           const LookAheadWidening& widen) {
   LookAheadResult r{tspeed, rspeed};
   const std::size_t n = obs.laser_ranges_m.size();
   if (n < 2 || tspeed <= 0.0) return r;  // the look-ahead guards forward motion only
@@ -18,7 +18,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
   double x_max = 0.0, y_min = 0.0, y_max = 0.0;
   constexpr int kSteps = 10;
   for (int i = 1; i <= kSteps; ++i) {
-    const double t = p.horizon_s * i / kSteps;
+    const double t = p.lookahead_horizon_s * i / kSteps;
     const double th = rspeed * t;
     const double x = std::abs(rspeed) > 1e-6 ? tspeed / rspeed * std::sin(th) : tspeed * t;
     const double y = std::abs(rspeed) > 1e-6 ? tspeed / rspeed * (1.0 - std::cos(th)) : 0.0;
@@ -26,7 +26,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
     y_min = std::min(y_min, y);
     y_max = std::max(y_max, y);
   }
-  const double half_w = body.chassis_half_size_m.y() + p.side_margin_m;
+  const double half_w = body.chassis_half_size_m.y() + p.lookahead_side_margin_m;
   const double box_x0 = front_m, box_x1 = front_m + x_max + aheadbuffer_m;
   const double box_y0 = y_min - half_w - widen.right_m, box_y1 = y_max + half_w + widen.left_m;
 
@@ -57,7 +57,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
   double away =
       best_y > 0.05 ? -1.0 : (best_y < -0.05 ? 1.0 : (free_left >= free_right ? 1.0 : -1.0));
   r.rspeed_rad_s = rspeed + away * p.k_avoid * best_prox;
-  r.tspeed_m_s = tspeed * (1.0 - 0.8 * best_prox);
+  r.tspeed_m_s = tspeed * (1.0 - p.lookahead_slowdown * best_prox);
   return r;
 }
 

@@ -5,17 +5,12 @@
 // their proximity.
 #include <optional>
 
-#include "control/body_geometry.h"
 #include "control/observation.h"
+#include "core/body_geometry.h"
+#include "core/controller_def.h"
 #include "core/math.h"
 
 namespace formsim::control {
-
-struct LookAheadParams {
-  double horizon_s = 0.5;
-  double k_avoid = 1.2;  // rad/s of rspeed at proximity 1
-  double side_margin_m = 0.05;
-};
 
 // How far beyond the robot's own sides the box reaches: a conductor widens it by the
 // formation's extent to its left and right, so that it steers the whole formation clear.
@@ -23,8 +18,9 @@ struct LookAheadWidening {
   double left_m = 0.0;
   double right_m = 0.0;
   // Only beyond this far ahead of the front: robots of the formation forming up beside the
-  // conductor are not obstacles to steer the formation around.
-  double from_m = 0.6;
+  // conductor are not obstacles to steer the formation around (controller's
+  // lookahead_widening_from_m; without widening it does not matter).
+  double from_m = 0.0;
 };
 
 struct LookAheadResult {
@@ -38,9 +34,9 @@ struct LookAheadResult {
 
 // `ignore_center_B` (with ignore_radius_m): laser points there are not obstacles (the friend,
 // which the robot is tracking and must be allowed to approach).
-LookAheadResult look_ahead(const BodyGeometry& body, const LookAheadParams& p,
-                           const Observation& obs, double tspeed_m_s, double rspeed_rad_s,
-                           double aheadbuffer_m, const std::optional<Vec2>& ignore_center_B,
-                           double ignore_radius_m, const LookAheadWidening& widen = {});
+LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,
+                           double tspeed_m_s, double rspeed_rad_s, double aheadbuffer_m,
+                           const std::optional<Vec2>& ignore_center_B, double ignore_radius_m,
+                           const LookAheadWidening& widen = {});
 
 }  // namespace formsim::control

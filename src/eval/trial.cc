@@ -77,39 +77,17 @@ bool segment_hits_marker(const Vec3& from, const Vec3& to, const vision::MarkerC
 
 control::ControllerParams controller_params_for(const model::World& w) {
   control::ControllerParams p;
+  p.def = w.controller;
   p.d_desired_m = w.formation.d_desired_m;
-  p.conductor_speed_m_s = w.controller.conductor_speed_m_s;
   p.speed_max_m_s = std::min(w.controller.follower_speed_max_m_s, w.robot.max_speed_m_s);
   p.rspeed_max_rad_s = std::min(w.controller.rspeed_max_rad_s, w.robot.max_rspeed_rad_s);
-  p.k_bearing = w.controller.k_bearing;
-  p.k_distance = w.controller.k_distance;
   p.pan_max_rad = w.camera.pan_max_rad;
   p.pan_speed_max_rad_s = w.camera.pan_speed_max_rad_s;
   p.pan_velocity_mode = w.camera.ptz.mode == model::PtzMode::velocity;
   p.k_pan_velocity_rad_s_per_rad = w.camera.ptz.k_velocity_rad_s_per_rad;
-  const auto& r = w.robot;
-  p.body.camera_mount_B_m = r.camera_mount_B_m.head<2>();
-  p.body.laser_mount_B_m = r.laser_mount_B_m.head<2>();
-  p.body.marker_B_m = r.marker_center_B_m.head<2>();
-  p.body.chassis_center_B_m = r.chassis_center_B_m.head<2>();
-  p.body.chassis_half_size_m = 0.5 * r.chassis_size_m.head<2>();
-  p.body.marker_radius_m = r.marker_radius_m;
-  p.body.robot_size_m = std::max(r.chassis_size_m.x(), r.chassis_size_m.y());
-  p.body.sonar_yaw_rad.clear();
-  for (const auto& s : r.sonars) p.body.sonar_yaw_rad.push_back(s.yaw_rad);
-  const auto& c = w.controller;
-  p.heartbeat_period_s = 1.0 / w.radio.heartbeat_hz;
-  p.conductor_msg_period_s = 1.0 / w.radio.conductor_msg_hz;
-  p.radio_timeout_s = w.radio.timeout_s;
+  p.body = model::body_geometry(w.robot);
+  p.radio = w.radio;
   p.formations.custom = w.formation.custom;
-  p.look_ahead.horizon_s = c.lookahead_horizon_s;
-  p.look_ahead.k_avoid = c.k_avoid;
-  p.aheadbuffer_high_factor = c.aheadbuffer_high_factor;
-  p.out_of_place_long_s = c.out_of_place_long_s;
-  p.sonar_stop_m = c.sonar_stop_m;
-  p.heading_return_gain = c.heading_return_gain;
-  p.dead_zone = c.dead_zone;
-  p.dead_zone_m = c.dead_zone_m;
   return p;
 }
 
@@ -472,10 +450,7 @@ std::vector<vision::MarkerCylinder> Trial::Impl::markers_in_world() const {
 // the controller (the world's perception).
 void Trial::Impl::perceive_oracle_and_score() {
   const auto markers = markers_in_world();
-  vision::OracleParams op;
-  op.range_max_m = world.oracle.range_max_m;
-  op.min_visible_fraction = world.oracle.min_visible_fraction;
-  op.occlusion_samples = world.oracle.occlusion_samples;
+  const vision::OracleParams& op = world.oracle;
   const double t = physics->time_s();
   std::vector<vision::MarkerTruth> truths;
   std::vector<vision::MarkerCylinder> one(1);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/body_geometry.h"
 #include "core/math.h"
 #include "model/mesh.h"
 
@@ -55,5 +56,9 @@ struct RobotModel {
 
   Mesh visual;  // low-poly visual mesh in B
 };
+
+// What a controller may know of the robot type: its sensor mounts, chassis outline (laser
+// height), marker and sonar directions, projected into the floor plane.
+BodyGeometry body_geometry(const RobotModel& robot);
 
 }  // namespace formsim::model

@@ -2,15 +2,20 @@
 // The immutable compiled world (MuJoCo's mjModel in spirit): everything a trial needs that does not
 // change while it runs. Built and validated by io::load_world; the runner never edits it.
 // Angles are radians and lengths metres unless a name says otherwise; frames are named in suffixes.
+// The settings of the modules that read the world directly (controller, radio, oracle, detector,
+// camera effects) are their own plain structs from core/, held here as they are.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/blob_detector_params.h"
 #include "core/camera_effects.h"
+#include "core/controller_def.h"
 #include "core/math.h"
+#include "core/oracle_params.h"
 #include "core/pinhole.h"
 #include "core/pose2.h"
+#include "core/radio_params.h"
 #include "formation/formation_def.h"
 #include "model/mesh.h"
 #include "model/robot_model.h"
@@ -146,37 +151,8 @@ struct LaserSpec {
   double rate_hz = 10.0;
 };
 
-struct ControllerSpec {
-  double rate_hz = 10.0;
-  double conductor_speed_m_s = 0.3;
-  double follower_speed_max_m_s = 0.6;
-  // Below the PTZ's 80 deg/s, so that the camera can counter-rotate and keep the friend in view.
-  double rspeed_max_rad_s = deg_to_rad(45.0);
-  // Proportional gains of the follower.
-  double k_bearing = 1.5;   // rad/s of rspeed per rad of bearing error
-  double k_distance = 1.0;  // m/s of tspeed per m of distance error
-  // Look-ahead (the paper's aheadbuffer): the box of the coming motion is widened by robot-size
-  // on each side and by aheadbuffer in front. Low aheadbuffer = robot-size; high = this factor
-  // * robot-size * N (a larger formation looks further ahead).
-  double aheadbuffer_high_factor = 0.6;
-  double lookahead_horizon_s = 0.5;  // the motion box covers this much of the commanded motion
-  double k_avoid = 1.2;              // rad/s of rspeed per unit of proximity in the box
-  double out_of_place_long_s = 5.0;  // "out of place for long" after this many seconds
-  double sonar_stop_m = 0.15;        // last resort: no forward motion with a sonar echo closer
-  double heading_return_gain = 0.5;  // conductor: rad/s per rad back to its stored heading
-  bool dead_zone = false;            // hold still laterally near the correct spot (paper's remedy)
-  double dead_zone_m = 0.05;         // radius of the dead zone around the spot
-};
-
-// Radio: broadcast heartbeats (id) and conductor messages (formation), per robot.
-struct RadioSpec {
-  double heartbeat_hz = 5.0;
-  double conductor_msg_hz = 2.0;  // the conductor repeats the current formation this often
-  double loss = 0.0;              // drop probability per message and receiver
-  double latency_s = 0.0;         // delivery delay (rounded up to control ticks)
-  double range_m = 0.0;           // 0: unlimited
-  double timeout_s = 1.0;         // a robot unheard for this long is dead
-};
+// The radio's section keeps the name eval/radio uses.
+using RadioSpec = RadioParams;
 
 // Scheduled events; exactly one trigger and one action per event.
 struct RemoveTarget {
@@ -216,13 +192,6 @@ struct EvaluationSpec {
 // geometric oracle. Both are computed every camera tick and logged either way.
 enum class Perception { vision, oracle };
 
-// The oracle blobfinder (Stage's blobfinder: true bearings and extents within fov and range).
-struct OracleSpec {
-  double range_max_m = 8.0;            // markers farther away are not reported
-  double min_visible_fraction = 0.05;  // markers occluded beyond this are not reported
-  int occlusion_samples = 24;          // rays per marker for the visible fraction
-};
-
 struct World {
   std::string name;
   std::string source_path;
@@ -235,14 +204,14 @@ struct World {
   std::vector<RobotStart> robots;  // sorted by id, ids unique
   CameraSpec camera;
   LaserSpec laser;
-  ControllerSpec controller;
+  ControllerDef controller;
   FormationSpec formation;
   EvaluationSpec evaluation;
-  RadioSpec radio;
+  RadioParams radio;
   std::vector<WorldEvent> events;  // in file order
   RemovalMode removal = RemovalMode::inert;
   Perception perception = Perception::vision;
-  OracleSpec oracle;
+  OracleParams oracle;
   AppearanceSpec appearance;
   BlobDetectorParams detector;  // the pixel pipeline's colour-blob detector
 };

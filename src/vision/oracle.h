@@ -22,6 +22,7 @@
 #include "core/blob.h"
 #include "core/camera_effects.h"
 #include "core/math.h"
+#include "core/oracle_params.h"
 #include "core/pinhole.h"
 
 namespace formsim::vision {
@@ -69,11 +70,8 @@ struct MarkerTruth {
 MarkerTruth marker_truth(const OracleCamera& cam, const MarkerCylinder& m,
                          const SegmentBlocked& blocked, int samples);
 
-struct OracleParams {
-  double range_max_m = 8.0;
-  double min_visible_fraction = 0.05;
-  int occlusion_samples = 24;
-};
+// The oracle's settings are the world's `oracle` section (core/oracle_params.h).
+using formsim::OracleParams;
 
 // Stage-style blobfinder: appends a blob for each requested id whose marker is in front, within
 // range_max_m and at least min_visible_fraction visible (and some of it visible at all), in

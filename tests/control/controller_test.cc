@@ -36,7 +36,7 @@ TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
   o.t_s = 1.0;
   const Command c = control_step(p, s, o);
   EXPECT_TRUE(s.know.slot.conductor);
-  EXPECT_DOUBLE_EQ(c.tspeed_m_s, p.conductor_speed_m_s);
+  EXPECT_DOUBLE_EQ(c.tspeed_m_s, p.def.conductor_speed_m_s);
   EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
   EXPECT_DOUBLE_EQ(c.pan_target_rad, 0.0);
 }

@@ -78,7 +78,7 @@ TEST(PaperWorlds, OneFilePerRowOfTables1To5) {
 }
 
 TEST(PaperWorlds, EveryFileLoadsAndSetsUpItsRow) {
-  const model::RadioSpec default_radio;
+  const RadioParams default_radio;
   for (const auto& file : paper_files()) {
     const std::string stem = file.stem().string();
     SCOPED_TRACE(stem);

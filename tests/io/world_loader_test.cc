@@ -168,7 +168,7 @@ TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
   EXPECT_EQ(w->controller.k_bearing, def.controller.k_bearing);
   EXPECT_EQ(w->formation.initial, def.formation.initial);
   EXPECT_EQ(w->evaluation.eps_a_rad, def.evaluation.eps_a_rad);
-  const model::ControllerSpec& c = w->controller;
+  const ControllerDef& c = w->controller;
   EXPECT_EQ(c.aheadbuffer_high_factor, def.controller.aheadbuffer_high_factor);
   EXPECT_EQ(c.lookahead_horizon_s, def.controller.lookahead_horizon_s);
   EXPECT_EQ(c.k_avoid, def.controller.k_avoid);

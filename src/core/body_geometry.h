@@ -1,11 +1,12 @@
 #pragma once
 // The few figures of the robot type a controller may know (all robots are the same model): where
 // its sensors sit and the shape the laser sees on a friend. Positions in the body frame B.
+// Derived from the robot model by model::body_geometry(); the defaults are the Pioneer 2-DX's.
 #include <vector>
 
 #include "core/math.h"
 
-namespace formsim::control {
+namespace formsim {
 
 struct BodyGeometry {
   Vec2 camera_mount_B_m{0.13, 0.0};
@@ -18,4 +19,4 @@ struct BodyGeometry {
   std::vector<double> sonar_yaw_rad;
 };
 
-}  // namespace formsim::control
+}  // namespace formsim

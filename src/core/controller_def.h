@@ -1,0 +1,102 @@
+#pragma once
+// The formation controller's settings: the world's `controller` section (one key per member; the
+// names carry the units, and a `_rad` member is a `_deg` key in the file). Plain data in the
+// style of Box2D's b2*Def: the defaults live in the member initialisers and nowhere else.
+// control::ControllerParams holds one as `def`, beside what the controller knows of the rest of
+// the world.
+#include "core/math.h"
+
+namespace formsim {
+
+struct ControllerDef {
+  double rate_hz = 10.0;  // control ticks per second
+
+  // Speeds.
+  double conductor_speed_m_s = 0.3;     // the conductor's default speed
+  double follower_speed_max_m_s = 0.6;  // capped by the robot's max_speed_m_s
+  double reverse_speed_max_m_s = 0.3;   // a follower a little ahead of its spot backs up
+  // Below the PTZ's 80 deg/s, so that the camera can counter-rotate and keep the friend in view;
+  // capped by the robot's max_rspeed_rad_s.
+  double rspeed_max_rad_s = deg_to_rad(45.0);
+
+  // Proportional gains of the follower.
+  double k_bearing = 1.5;            // rad/s of rspeed per rad of heading error toward the spot
+  double k_distance = 1.0;           // 1/s: m/s of correction per m of position error
+  double heading_return_gain = 0.5;  // conductor: rad/s per rad back to its stored heading
+
+  // Radio timing in units of the radio's own periods.
+  double listen_heartbeat_periods = 1.5;     // a robot listens this long before it moves
+  double announce_switch_msg_periods = 3.0;  // a switching conductor keeps announcing this long
+
+  // Friend fix: the camera's bearing, the range from the laser beams near it.
+  double friend_laser_window_margin_rad = deg_to_rad(4.0);  // beams within the blob's width + this
+  double friend_laser_residual_cap_m = 0.3;  // one beam's error counts at most this much
+  double friend_scan_min_m = 0.2;            // the range scan starts here ...
+  double friend_scan_step_m = 0.05;          // ... in these steps up to the laser's reach
+  double friend_refine_step_m = 0.002;       // then refines within one step of the best
+  // Friend track.
+  double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
+  // Time constant of the friend velocity estimate, whose direction is the formation's heading at
+  // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
+  // swings the robots on the inside of the turn round behind the obstacle.
+  double velocity_filter_s = 1.2;
+  double friend_moving_min_m_s = 0.05;  // slower: the friend stands, take our own heading
+  // Laser points within the friend's chassis half-diagonal + this of its position are the friend.
+  double friend_ignore_margin_m = 0.1;
+
+  // Search for a friend not in view.
+  double search_pan_reached_rad = deg_to_rad(3.0);  // the sweep turns back this near its limit
+  double search_turn_rad_s = 0.8;                   // body turn rate after a fruitless pan sweep
+  // A friend lost after it was followed is looked for where it was last seen, for this long,
+  // driving at chase_speed along directions the laser shows free for chase_clearance.
+  double chase_lost_friend_s = 20.0;
+  double chase_speed_m_s = 0.3;
+  double chase_clearance_m = 1.0;
+  double chase_arrival_frac = 0.5;                       // of d_desired: got there
+  double chase_drive_half_angle_rad = deg_to_rad(30.0);  // drive only once facing this well
+  // Hemmed in (laser within chase_backoff_m over +-chase_backoff_half_angle): back off.
+  double chase_backoff_m = 0.3;
+  double chase_backoff_half_angle_rad = deg_to_rad(60.0);
+  double chase_reverse_frac = 0.5;        // backing off at this fraction of chase_speed
+  double chase_reverse_turn_rad_s = 0.3;  // ... turning toward the target at this rate
+
+  // Steering to the spot.
+  double steer_min_command_m_s = 0.02;      // below: hold the friend's heading
+  double backup_max_spot_distance_m = 0.6;  // a spot behind but this close: back up, don't turn
+  double detour_min_spot_distance_m = 0.3;  // detours around obstacles only this far from the spot
+  double free_path_side_margin_m = 0.05;    // a free direction is half the width + this wide
+  double free_direction_step_rad = deg_to_rad(5.0);  // directions tried across the laser's view
+  double in_place_tolerance_frac = 0.1;  // "in place": within this fraction of d of the spot
+  bool dead_zone = false;     // hold still laterally near the correct spot (paper's remedy)
+  double dead_zone_m = 0.05;  // radius of the dead zone around the spot
+
+  // Look-ahead (the paper's aheadbuffer): the box of the coming motion is widened by robot-size
+  // on each side and by aheadbuffer in front. High aheadbuffer = this factor * robot-size * N
+  // (a larger formation looks further ahead).
+  double aheadbuffer_high_factor = 0.6;
+  // Low aheadbuffer. The paper sets it to robot-size (its robots were 25 cm at 0.7 m spacing);
+  // a 44 cm Pioneer at the same spacing would then see its neighbours as obstacles, so half.
+  double aheadbuffer_low_factor = 0.5;
+  double out_of_place_long_s = 5.0;  // "out of place for long" after this many seconds
+  // A friend within this of straight ahead +-90 deg has robots in front of it: low aheadbuffer.
+  double in_front_margin_rad = deg_to_rad(1.0);
+  double lookahead_horizon_s = 0.5;       // the motion box covers this much of the commanded motion
+  double lookahead_side_margin_m = 0.05;  // beyond half the robot's width on each side
+  double k_avoid = 1.2;                   // rad/s of rspeed per unit of proximity in the box
+  double lookahead_slowdown = 0.8;        // tspeed x (1 - this x proximity)
+  // The conductor's box widens by the formation's lateral extent only this far ahead of its
+  // front (robots forming up beside it are not obstacles), over the spots that trail it by more
+  // than widening_behind_frac * d.
+  double lookahead_widening_from_m = 0.6;
+  double widening_behind_frac = 0.5;
+
+  // Last resorts: no forward motion with a sonar echo closer than sonar_stop_m among the
+  // transducers within +-sonar_stop_half_angle, or a laser range below min_clearance_m within
+  // +-min_clearance_half_angle.
+  double sonar_stop_m = 0.15;
+  double sonar_stop_half_angle_rad = deg_to_rad(35.0);
+  double min_clearance_m = 0.12;
+  double min_clearance_half_angle_rad = deg_to_rad(20.0);
+};
+
+}  // namespace formsim

@@ -1,0 +1,21 @@
+#include "model/robot_model.h"
+
+#include <algorithm>
+
+namespace formsim::model {
+
+BodyGeometry body_geometry(const RobotModel& r) {
+  BodyGeometry b;
+  b.camera_mount_B_m = r.camera_mount_B_m.head<2>();
+  b.laser_mount_B_m = r.laser_mount_B_m.head<2>();
+  b.marker_B_m = r.marker_center_B_m.head<2>();
+  b.chassis_center_B_m = r.chassis_center_B_m.head<2>();
+  b.chassis_half_size_m = 0.5 * r.chassis_size_m.head<2>();
+  b.marker_radius_m = r.marker_radius_m;
+  b.robot_size_m = std::max(r.chassis_size_m.x(), r.chassis_size_m.y());
+  b.sonar_yaw_rad.clear();
+  for (const auto& s : r.sonars) b.sonar_yaw_rad.push_back(s.yaw_rad);
+  return b;
+}
+
+}  // namespace formsim::model
