@@ -5,6 +5,7 @@ add_library(formsim_io STATIC
   trial_record.cc
   video_writer.cc
   world_loader.cc
+  world_schema.cc
   yaml_schema.cc
 )
 target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -8,11 +8,14 @@
 
 #include "formation/builtin.h"
 #include "io/mesh_loader.h"
+#include "io/world_schema.h"
 #include "io/yaml_schema.h"
 
 namespace formsim::io {
 namespace {
 
+using schema::keys_at;
+using schema::read_fields;
 using yaml::MapView;
 using yaml::Node;
 using yaml::Range;
@@ -34,8 +37,9 @@ SourceLocation loc_in(const MapView& v, std::string_view key, const SourceLocati
   return fallback;
 }
 
-void read_pose(const MapView& parent, Pose2& out) {
-  const MapView p = parent.map("pose", {"x", "y", "yaw_deg"});
+// pose_parent: the schema path of `parent` ("obstacles[].box").
+void read_pose(const MapView& parent, const std::string& pose_parent, Pose2& out) {
+  const MapView p = parent.map("pose", keys_at(yaml::join_path(pose_parent, "pose")));
   p.number("x", out.x_m);
   p.number("y", out.y_m);
   if (p.degrees("yaw_deg", out.yaw_rad)) out.yaw_rad = wrap_angle_rad(out.yaw_rad);
@@ -54,10 +58,9 @@ struct WorldReader {
   }
 
   void lights(const MapView& top, model::LightsSpec& out) {
-    const MapView lights = top.map("lights", {"ambient", "directional", "point"});
-    const MapView amb = lights.map("ambient", {"color", "intensity"});
-    amb.vec3("color", out.ambient.color, Range::closed(0, 1));
-    amb.number("intensity", out.ambient.intensity, Range::ge(0));
+    const MapView lights = top.map("lights", keys_at("lights"));
+    read_fields(lights.map("ambient", keys_at("lights.ambient")), schema::ambient_fields(),
+                out.ambient);
 
     out.point.clear();
     if (const Node* points = lights.list("point")) {
@@ -68,13 +71,10 @@ struct WorldReader {
                                             std::to_string(model::kMaxPointLights) + " are drawn");
       for (std::size_t i = 0; i < points->items.size(); ++i) {
         const MapView l(points->items[i], idx_path(lights.path_of("point"), i),
-                        {"position", "color", "intensity", "falloff_m"}, d);
+                        keys_at("lights.point[]"), d);
         model::PointLight light;
         l.require("position");
-        l.vec3("position", light.position_W);
-        l.vec3("color", light.color, Range::closed(0, 1));
-        l.number("intensity", light.intensity, Range::ge(0));
-        l.number("falloff_m", light.falloff_m, Range::gt(0));
+        read_fields(l, schema::point_light_fields(), light);
         out.point.push_back(light);
       }
     }
@@ -88,14 +88,12 @@ struct WorldReader {
     if (!list) return;
     for (std::size_t i = 0; i < list->items.size(); ++i) {
       const MapView l(list->items[i], idx_path(lights.path_of("directional"), i),
-                      {"direction", "color", "intensity", "shadows"}, d);
+                      keys_at("lights.directional[]"), d);
       model::DirectionalLight light;
-      if (l.vec3("direction", light.direction_W) && light.direction_W.isZero(0.0))
+      const auto read = read_fields(l, schema::directional_light_fields(), light);
+      if (l.has("direction") && read.ok("direction") && light.direction_W.isZero(0.0))
         d.error(l.loc_of("direction"),
                 yaml::quote(l.path_of("direction")) + " must not be all zero");
-      l.vec3("color", light.color, Range::closed(0, 1));
-      l.number("intensity", light.intensity, Range::ge(0));
-      l.boolean("shadows", light.shadows);
       out.directional.push_back(light);
     }
   }
@@ -118,8 +116,7 @@ struct WorldReader {
       c.principal_point_px = pp;
     }
 
-    const MapView ptz = cam.map("ptz", {"mode", "accel_max_deg_s2", "command_latency_s",
-                                        "encoder_resolution_deg", "backlash_deg", "k_velocity"});
+    const MapView ptz = cam.map("ptz", keys_at("camera.ptz"));
     std::string mode;
     if (ptz.string("mode", mode)) {
       if (mode == "position")
@@ -130,43 +127,19 @@ struct WorldReader {
         d.error(ptz.loc_of("mode"),
                 "unknown ptz mode " + yaml::quote(mode) + " (expected one of: position, velocity)");
     }
-    ptz.degrees("accel_max_deg_s2", c.ptz.accel_max_rad_s2, Range::ge(0));
-    ptz.number("command_latency_s", c.ptz.command_latency_s, Range::closed(0, 10));
-    ptz.degrees("encoder_resolution_deg", c.ptz.encoder_resolution_rad, Range::closed(0, 10));
-    ptz.degrees("backlash_deg", c.ptz.backlash_rad, Range::closed(0, 10));
-    ptz.number("k_velocity", c.ptz.k_velocity_rad_s_per_rad, Range::gt(0));
+    read_fields(ptz, schema::ptz_fields(), c.ptz);
 
-    const MapView fx_map = cam.map(
-        "effects", {"distortion", "exposure_ev", "gain", "white_balance", "vignetting", "gamma",
-                    "read_noise_dn", "shot_noise_dn_per_dn", "salt_pepper_prob", "defocus_sigma_px",
-                    "exposure_time_s", "jpeg_quality", "frame_drop_prob", "latency_frames"});
-    CameraEffects& e = c.effects;
-    const MapView dist = fx_map.map("distortion", {"k1", "k2", "k3", "p1", "p2"});
-    dist.number("k1", e.distortion.k1, Range::closed(-2, 2));
-    dist.number("k2", e.distortion.k2, Range::closed(-2, 2));
-    dist.number("k3", e.distortion.k3, Range::closed(-2, 2));
-    dist.number("p1", e.distortion.p1, Range::closed(-0.5, 0.5));
-    dist.number("p2", e.distortion.p2, Range::closed(-0.5, 0.5));
-    fx_map.number("exposure_ev", e.exposure_ev, Range::closed(-10, 10));
-    fx_map.number("gain", e.gain, Range::ge(0));
-    fx_map.vec3("white_balance", e.white_balance, Range::ge(0));
-    fx_map.number("vignetting", e.vignetting, Range::closed(0, 1));
-    fx_map.number("gamma", e.gamma, Range::gt(0));
-    fx_map.number("read_noise_dn", e.read_noise_dn, Range::closed(0, 255));
-    fx_map.number("shot_noise_dn_per_dn", e.shot_noise_dn_per_dn, Range::closed(0, 255));
-    fx_map.number("salt_pepper_prob", e.salt_pepper_prob, Range::closed(0, 1));
-    fx_map.number("defocus_sigma_px", e.defocus_sigma_px, Range::closed(0, 50));
-    fx_map.number("exposure_time_s", e.exposure_time_s, Range::closed(0, 1));
-    fx_map.integer("jpeg_quality", e.jpeg_quality, Range::closed(0, 100));
-    fx_map.number("frame_drop_prob", e.frame_drop_prob, Range::closed(0, 1));
-    fx_map.integer("latency_frames", e.latency_frames, Range::closed(0, 100));
+    const MapView fx_map = cam.map("effects", keys_at("camera.effects"));
+    read_fields(fx_map, schema::effects_fields(), c.effects);
+    read_fields(fx_map.map("distortion", keys_at("camera.effects.distortion")),
+                schema::distortion_fields(), c.effects.distortion);
   }
 
   void obstacles(const MapView& top, std::vector<model::Obstacle>& out) {
     const Node* list = top.list("obstacles");
     if (!list) return;
     for (std::size_t i = 0; i < list->items.size(); ++i) {
-      const MapView e(list->items[i], idx_path("obstacles", i), {"box", "cylinder", "mesh"}, d);
+      const MapView e(list->items[i], idx_path("obstacles", i), keys_at("obstacles[]"), d);
       if (!e.valid()) continue;
       const int shapes = int(e.has("box")) + int(e.has("cylinder")) + int(e.has("mesh"));
       if (shapes != 1) {
@@ -178,21 +151,21 @@ struct WorldReader {
       model::Obstacle o;
       if (e.has("box")) {
         o.shape = model::ObstacleShape::box;
-        const MapView b = e.map("box", {"size_m", "pose", "albedo"});
+        const MapView b = e.map("box", keys_at("obstacles[].box"));
         b.vec3("size_m", o.box_size_m, Range::gt(0));
-        read_pose(b, o.pose_W);
+        read_pose(b, "obstacles[].box", o.pose_W);
         b.vec3("albedo", o.albedo, Range::closed(0, 1));
       } else if (e.has("cylinder")) {
         o.shape = model::ObstacleShape::cylinder;
-        const MapView c = e.map("cylinder", {"radius_m", "height_m", "pose", "albedo"});
+        const MapView c = e.map("cylinder", keys_at("obstacles[].cylinder"));
         c.number("radius_m", o.cylinder_radius_m, Range::gt(0));
         c.number("height_m", o.cylinder_height_m, Range::gt(0));
-        read_pose(c, o.pose_W);
+        read_pose(c, "obstacles[].cylinder", o.pose_W);
         c.vec3("albedo", o.albedo, Range::closed(0, 1));
       } else {
         o.shape = model::ObstacleShape::mesh;
-        const MapView m = e.map("mesh", {"file", "pose", "albedo"});
-        read_pose(m, o.pose_W);
+        const MapView m = e.map("mesh", keys_at("obstacles[].mesh"));
+        read_pose(m, "obstacles[].mesh", o.pose_W);
         m.vec3("albedo", o.albedo, Range::closed(0, 1));
         std::string file;
         if (m.require("file") && m.string("file", file)) {
@@ -246,10 +219,11 @@ struct WorldReader {
 
   // One robot with its own start: {id, pose, heading_random_deg} (robots.list, events' add).
   // Returns whether a valid id was read.
-  bool robot_start(const MapView& e, model::RobotStart& s) {
+  // schema_path: "robots.list[]" or "events[].add".
+  bool robot_start(const MapView& e, const std::string& schema_path, model::RobotStart& s) {
     const bool have_id = e.require("id") && e.integer("id", s.id, Range::gt(0));
     e.require("pose");
-    read_pose(e, s.pose_W);
+    read_pose(e, schema_path, s.pose_W);
     double half_deg = 0.0;
     if (e.number("heading_random_deg", half_deg, Range::closed(0, 180)) && half_deg > 0)
       s.yaw_random_half_range_rad = deg_to_rad(half_deg);
@@ -258,7 +232,7 @@ struct WorldReader {
 
   void robots(const MapView& top, std::vector<model::RobotStart>& out) {
     if (!top.require("robots")) return;
-    const MapView r = top.map("robots", {"ids", "start", "list"});
+    const MapView r = top.map("robots", keys_at("robots"));
     if (!r.valid()) return;
     const bool has_ids = r.has("ids"), has_start = r.has("start"), has_list = r.has("list");
     bool ok = true;
@@ -276,14 +250,13 @@ struct WorldReader {
       const Node* list = r.list("list");
       if (!list) return;
       for (std::size_t i = 0; i < list->items.size(); ++i) {
-        const MapView e(list->items[i], idx_path("robots.list", i),
-                        {"id", "pose", "heading_random_deg"}, d);
+        const MapView e(list->items[i], idx_path("robots.list", i), keys_at("robots.list[]"), d);
         if (!e.valid()) {
           ok = false;
           continue;
         }
         model::RobotStart s;
-        const bool have_id = robot_start(e, s);
+        const bool have_id = robot_start(e, "robots.list[]", s);
         if (!have_id || !add_id(s.id, e.loc_of("id"))) {
           ok = false;
           continue;
@@ -308,8 +281,7 @@ struct WorldReader {
         if (ok && list->items.empty())
           d.error(list->loc, "'robots.ids' must hold at least one robot id");
       }
-      const MapView s =
-          r.map("start", {"layout", "spacing_m", "origin", "heading_deg", "heading_random_deg"});
+      const MapView s = r.map("start", keys_at("robots.start"));
       std::string layout;
       double spacing = 0.7, heading = 0.0, half_deg = 0.0;
       Vec2 origin(0, 0);
@@ -321,7 +293,7 @@ struct WorldReader {
         layout.clear();
       }
       s.number("spacing_m", spacing, Range::gt(0));
-      const MapView o = s.map("origin", {"x", "y"});
+      const MapView o = s.map("origin", keys_at("robots.start.origin"));
       o.number("x", origin.x());
       o.number("y", origin.y());
       s.number("heading_deg", heading);
@@ -350,7 +322,7 @@ struct WorldReader {
   }
 
   void formation(const MapView& top, model::FormationSpec& out) {
-    const MapView f = top.map("formation", {"initial", "d_desired_m", "custom"});
+    const MapView f = top.map("formation", keys_at("formation"));
     f.number("d_desired_m", out.d_desired_m, Range::gt(0));
     std::vector<std::string> names = formation::builtin_formation_names();
     if (const Node* list = f.list("custom")) {
@@ -358,7 +330,7 @@ struct WorldReader {
       for (std::size_t i = 0; i < list->items.size(); ++i) {
         const std::size_t errors_before = d.items().size();
         const MapView c(list->items[i], idx_path("formation.custom", i),
-                        {"name", "centred", "left_camangles_deg", "right_camangles_deg"}, d);
+                        keys_at("formation.custom[]"), d);
         if (!c.valid()) continue;
         model::FormationDef def;
         if (c.require("name") && c.string("name", def.name)) {
@@ -504,10 +476,7 @@ struct WorldReader {
     std::map<int, SourceLocation> known = robot_ids;  // grows with each add
     for (std::size_t i = 0; i < list->items.size(); ++i) {
       const std::string path = idx_path("events", i);
-      const MapView e(list->items[i], path,
-                      {"at_conductor_travel_m", "at_time_s", "switch_to", "remove", "add",
-                       "conductor_speed_m_s"},
-                      d);
+      const MapView e(list->items[i], path, keys_at("events[]"), d);
       if (!e.valid()) continue;
       const std::string name = "event " + std::to_string(i);
       auto count = [&](const auto& keys, std::string& present) {
@@ -550,9 +519,10 @@ struct WorldReader {
       if (const Node* r = e.get("remove"))
         remove_targets(*r, e.path_of("remove"), known, ev.remove);
       if (e.has("add")) {
-        const MapView a = e.map("add", {"id", "pose", "heading_random_deg"});
+        const MapView a = e.map("add", keys_at("events[].add"));
         model::RobotStart s;
-        if (a.valid() && robot_start(a, s) && claim_id(known, s.id, a.loc_of("id"))) ev.add = s;
+        if (a.valid() && robot_start(a, "events[].add", s) && claim_id(known, s.id, a.loc_of("id")))
+          ev.add = s;
       }
       if (e.number("conductor_speed_m_s", v, Range::ge(0))) ev.conductor_speed_m_s = v;
       out.push_back(std::move(ev));
@@ -560,30 +530,16 @@ struct WorldReader {
   }
 
   void read(const Node& root, model::World& w) {
-    const MapView top(
-        root, "",
-        {"name",   "physics", "duration",   "floor",      "lights",     "obstacles", "robot_model",
-         "robots", "camera",  "laser",      "controller", "radio",      "formation", "evaluation",
-         "events", "removal", "perception", "oracle",     "appearance", "detector"},
-        d);
+    const MapView top(root, "", keys_at(""), d);
     if (!top.valid()) return;
 
     if (top.require("name") && top.string("name", w.name) && w.name.empty())
       d.error(top.loc_of("name"), "'name' must not be empty");
 
-    const MapView physics = top.map("physics", {"step_hz", "solver_iterations"});
-    const bool step_ok =
-        physics.number("step_hz", w.physics.step_hz, Range::open_closed(0, 10000)) ||
-        !physics.has("step_hz");
-    physics.integer("solver_iterations", w.physics.solver_iterations, Range::ge(1));
-
-    const MapView duration = top.map("duration", {"conductor_travel_m", "max_sim_s"});
-    duration.number("conductor_travel_m", w.duration.conductor_travel_m, Range::gt(0));
-    duration.number("max_sim_s", w.duration.max_sim_s, Range::gt(0));
-
-    const MapView floor = top.map("floor", {"size_m", "albedo"});
-    floor.vec2("size_m", w.floor.size_m, Range::gt(0));
-    floor.vec3("albedo", w.floor.albedo, Range::closed(0, 1));
+    const MapView physics = top.map("physics", keys_at("physics"));
+    const bool step_ok = read_fields(physics, schema::physics_fields(), w.physics).ok("step_hz");
+    read_fields(top.map("duration", keys_at("duration")), schema::duration_fields(), w.duration);
+    read_fields(top.map("floor", keys_at("floor")), schema::floor_fields(), w.floor);
 
     lights(top, w.lights);
     obstacles(top, w.obstacles);
@@ -592,18 +548,10 @@ struct WorldReader {
     robots(top, w.robots);
     robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
 
-    const MapView cam = top.map(
-        "camera", {"width", "height", "hfov_deg", "fx_px", "fy_px", "principal_point_px", "rate_hz",
-                   "pan_max_deg", "pan_speed_max_deg_s", "near_m", "far_m", "ptz", "effects"});
-    cam.integer("width", w.camera.width_px, Range::closed(16, 4096));
-    cam.integer("height", w.camera.height_px, Range::closed(16, 4096));
-    cam.degrees("hfov_deg", w.camera.hfov_rad, Range::open(0, 170));
-    const bool cam_rate_ok =
-        cam.number("rate_hz", w.camera.rate_hz, Range::gt(0)) || !cam.has("rate_hz");
-    cam.degrees("pan_max_deg", w.camera.pan_max_rad, Range::closed(0, 180));
-    cam.degrees("pan_speed_max_deg_s", w.camera.pan_speed_max_rad_s, Range::gt(0));
-    const bool near_ok = cam.number("near_m", w.camera.near_m, Range::gt(0)) || !cam.has("near_m");
-    const bool far_ok = cam.number("far_m", w.camera.far_m, Range::gt(0)) || !cam.has("far_m");
+    const MapView cam = top.map("camera", keys_at("camera"));
+    const auto cam_read = read_fields(cam, schema::camera_fields(), w.camera);
+    const bool cam_rate_ok = cam_read.ok("rate_hz");
+    const bool near_ok = cam_read.ok("near_m"), far_ok = cam_read.ok("far_m");
     if (near_ok && far_ok && !(w.camera.far_m > w.camera.near_m)) {
       d.error(loc_in(cam, cam.has("far_m") ? "far_m" : "near_m", top.loc()),
               "'camera.far_m' (" + yaml::format_number(w.camera.far_m) +
@@ -613,46 +561,18 @@ struct WorldReader {
 
     camera_optics(cam, w.camera);
 
-    const MapView laser = top.map("laser", {"fov_deg", "beams", "range_m", "rate_hz"});
-    laser.degrees("fov_deg", w.laser.fov_rad, Range::open_closed(0, 360));
-    laser.integer("beams", w.laser.beams, Range::ge(2));
-    laser.number("range_m", w.laser.range_m, Range::gt(0));
-    const bool laser_rate_ok =
-        laser.number("rate_hz", w.laser.rate_hz, Range::gt(0)) || !laser.has("rate_hz");
+    const MapView laser = top.map("laser", keys_at("laser"));
+    const bool laser_rate_ok = read_fields(laser, schema::laser_fields(), w.laser).ok("rate_hz");
 
-    const MapView ctl = top.map(
-        "controller",
-        {"rate_hz", "conductor_speed_m_s", "follower_speed_max_m_s", "rspeed_max_deg_s",
-         "k_bearing", "k_distance", "aheadbuffer_high_factor", "lookahead_horizon_s", "k_avoid",
-         "out_of_place_long_s", "sonar_stop_m", "heading_return_gain", "dead_zone", "dead_zone_m"});
+    const MapView ctl = top.map("controller", keys_at("controller"));
     auto& c = w.controller;
-    const bool ctl_rate_ok = ctl.number("rate_hz", c.rate_hz, Range::gt(0)) || !ctl.has("rate_hz");
-    ctl.number("conductor_speed_m_s", c.conductor_speed_m_s, Range::ge(0));
-    ctl.number("follower_speed_max_m_s", c.follower_speed_max_m_s, Range::gt(0));
-    ctl.degrees("rspeed_max_deg_s", c.rspeed_max_rad_s, Range::gt(0));
-    ctl.number("k_bearing", c.k_bearing, Range::ge(0));
-    ctl.number("k_distance", c.k_distance, Range::ge(0));
-    ctl.number("aheadbuffer_high_factor", c.aheadbuffer_high_factor, Range::ge(0));
-    ctl.number("lookahead_horizon_s", c.lookahead_horizon_s, Range::gt(0));
-    ctl.number("k_avoid", c.k_avoid, Range::ge(0));
-    ctl.number("out_of_place_long_s", c.out_of_place_long_s, Range::gt(0));
-    ctl.number("sonar_stop_m", c.sonar_stop_m, Range::ge(0));
-    ctl.number("heading_return_gain", c.heading_return_gain, Range::ge(0));
-    ctl.boolean("dead_zone", c.dead_zone);
-    ctl.number("dead_zone_m", c.dead_zone_m, Range::ge(0));
+    const bool ctl_rate_ok = read_fields(ctl, schema::controller_fields(), c).ok("rate_hz");
 
-    const MapView radio = top.map(
-        "radio", {"heartbeat_hz", "conductor_msg_hz", "loss", "latency_s", "range_m", "timeout_s"});
+    const MapView radio = top.map("radio", keys_at("radio"));
     auto& ra = w.radio;
-    const bool hb_ok =
-        radio.number("heartbeat_hz", ra.heartbeat_hz, Range::gt(0)) || !radio.has("heartbeat_hz");
-    const bool cm_ok = radio.number("conductor_msg_hz", ra.conductor_msg_hz, Range::gt(0)) ||
-                       !radio.has("conductor_msg_hz");
-    radio.number("loss", ra.loss, Range::closed(0, 1));
-    radio.number("latency_s", ra.latency_s, Range::ge(0));
-    radio.number("range_m", ra.range_m, Range::ge(0));
-    const bool timeout_ok =
-        radio.number("timeout_s", ra.timeout_s, Range::gt(0)) || !radio.has("timeout_s");
+    const auto radio_read = read_fields(radio, schema::radio_fields(), ra);
+    const bool hb_ok = radio_read.ok("heartbeat_hz"), cm_ok = radio_read.ok("conductor_msg_hz");
+    const bool timeout_ok = radio_read.ok("timeout_s");
 
     formation(top, w.formation);
     events(top, w.events);
@@ -668,10 +588,8 @@ struct WorldReader {
                 "unknown removal mode '" + removal + "' (expected one of: remove, inert)");
     }
 
-    const MapView ev = top.map("evaluation", {"eps_d1_frac", "eps_d2_frac", "eps_a_deg"});
-    ev.number("eps_d1_frac", w.evaluation.eps_d1_frac, Range::open(0, 1));
-    ev.number("eps_d2_frac", w.evaluation.eps_d2_frac, Range::open(0, 1));
-    ev.degrees("eps_a_deg", w.evaluation.eps_a_rad, Range::gt(0));
+    read_fields(top.map("evaluation", keys_at("evaluation")), schema::evaluation_fields(),
+                w.evaluation);
 
     std::string perception;
     if (top.string("perception", perception)) {
@@ -683,30 +601,21 @@ struct WorldReader {
         d.error(top.loc_of("perception"),
                 "unknown perception '" + perception + "' (expected one of: vision, oracle)");
     }
-    const MapView oracle =
-        top.map("oracle", {"range_max_m", "min_visible_fraction", "occlusion_samples"});
-    oracle.number("range_max_m", w.oracle.range_max_m, Range::gt(0));
-    oracle.number("min_visible_fraction", w.oracle.min_visible_fraction, Range::closed(0, 1));
-    oracle.integer("occlusion_samples", w.oracle.occlusion_samples, Range::closed(1, 4096));
+    read_fields(top.map("oracle", keys_at("oracle")), schema::oracle_fields(), w.oracle);
 
-    const MapView det = top.map("detector", {"hue_tolerance_deg", "saturation_min", "value_min",
-                                             "area_min_px", "median_px", "open_px"});
-    det.number("hue_tolerance_deg", w.detector.hue_tolerance_deg, Range::open_closed(0, 90));
-    det.integer("saturation_min", w.detector.saturation_min, Range::closed(0, 255));
-    det.integer("value_min", w.detector.value_min, Range::closed(0, 255));
-    det.number("area_min_px", w.detector.area_min_px, Range::ge(0));
-    if (det.integer("median_px", w.detector.median_px, Range::closed(0, 15)) &&
-        w.detector.median_px != 0 && (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
+    const MapView det = top.map("detector", keys_at("detector"));
+    const auto det_read = read_fields(det, schema::detector_fields(), w.detector);
+    if (det.has("median_px") && det_read.ok("median_px") && w.detector.median_px != 0 &&
+        (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
       std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";
       m += std::to_string(w.detector.median_px);
       d.error(det.loc_of("median_px"), m);
     }
-    det.integer("open_px", w.detector.open_px, Range::closed(0, 15));
 
-    const MapView appearance = top.map("appearance", {"marker"});
-    const MapView marker = appearance.map("marker", {"hues_deg", "hue_offset_deg", "saturation",
-                                                     "value", "scale", "specular", "shininess"});
+    const MapView appearance = top.map("appearance", keys_at("appearance"));
+    const MapView marker = appearance.map("marker", keys_at("appearance.marker"));
     auto& ma = w.appearance.marker;
+    read_fields(marker, schema::marker_fields(), ma);
     if (const Node* hues = marker.get("hues_deg")) {
       if (auto v =
               yaml::read_number_list(*hues, marker.path_of("hues_deg"), Range::closed(0, 360), d)) {
@@ -716,10 +625,6 @@ struct WorldReader {
                   yaml::quote(marker.path_of("hues_deg")) + " must not be empty");
       }
     }
-    marker.number("hue_offset_deg", ma.hue_offset_deg, Range::closed(-180, 180));
-    marker.number("saturation", ma.saturation, Range::closed(0, 1));
-    marker.number("value", ma.value, Range::closed(0, 1));
-    marker.number("scale", ma.scale, Range::closed(0.1, 4));
     double specular = 0.0, shininess = 0.0;
     if (marker.number("specular", specular, Range::closed(0, 1))) ma.specular = specular;
     if (marker.number("shininess", shininess, Range::gt(0))) ma.shininess = shininess;

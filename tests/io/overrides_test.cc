@@ -32,6 +32,21 @@ TEST(Overrides, Number) {
   EXPECT_NEAR(w.camera.hfov_rad, kPi / 2, 1e-12);
 }
 
+// The controller's former inline tunables are keys like the others: degrees in the file,
+// radians in the model, defaults untouched when absent, ranges checked.
+TEST(Overrides, ControllerTunables) {
+  const auto w =
+      load_ok({"controller.min_clearance_half_angle_deg=25", "controller.friend_scan_step_m=0.01",
+               "controller.lookahead_slowdown=0.5"});
+  EXPECT_NEAR(w.controller.min_clearance_half_angle_rad, deg_to_rad(25.0), 1e-15);
+  EXPECT_EQ(w.controller.friend_scan_step_m, 0.01);
+  EXPECT_EQ(w.controller.lookahead_slowdown, 0.5);
+  EXPECT_EQ(w.controller.chase_reverse_turn_rad_s, ControllerDef{}.chase_reverse_turn_rad_s);
+  EXPECT_EQ(load_errors({"controller.lookahead_slowdown=2"}),
+            "--set controller.lookahead_slowdown=2: error: 'controller.lookahead_slowdown' must be "
+            "<= 1, got 2\n");
+}
+
 TEST(Overrides, String) {
   EXPECT_EQ(load_ok({"formation.initial=line"}).formation.initial, "line");
   EXPECT_EQ(load_ok({"name=renamed"}).name, "renamed");
