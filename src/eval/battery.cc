@@ -24,6 +24,7 @@
 #include "core/diagnostics.h"
 #include "eval/report_text.h"
 #include "io/atomic_file.h"
+#include "io/json_num.h"
 
 extern char** environ;
 
@@ -46,6 +47,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
+using io::json_num;
 using report::csv_cell;
 using report::csv_num;
 using report::fixed;
@@ -56,8 +58,6 @@ using report::world_stem;
 
 // ---------------------------------------------------------------------------------------------
 // Formatting
-
-Json json_num(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
 
 Json stat_json(const Stat& s) {
   Json j;

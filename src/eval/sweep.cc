@@ -17,6 +17,7 @@
 #include "core/rng.h"
 #include "eval/report_text.h"
 #include "io/atomic_file.h"
+#include "io/json_num.h"
 #include "io/world_loader.h"
 #include "io/yaml_schema.h"
 
@@ -26,6 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 namespace yaml = io::yaml;
 using Json = nlohmann::ordered_json;
+using io::json_num;
 using report::csv_cell;
 using report::csv_num;
 using report::fixed;
@@ -91,8 +93,6 @@ double t_upper_tail(double t, double df) {
 
 // ---------------------------------------------------------------------------------------------
 // Formatting
-
-Json json_num(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
 
 // "2.31 [1.90, 2.72]"; "2.31" for one value; "—" for none. The interval is clipped to [lo, hi]
 // of the metric (a t interval knows nothing of a percentage's bounds).

@@ -1,5 +1,6 @@
 add_library(formsim_io STATIC
   atomic_file.cc
+  json_num.cc
   mesh_loader.cc
   robot_loader.cc
   trial_record.cc
@@ -10,6 +11,6 @@ add_library(formsim_io STATIC
 )
 target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_io
-  PUBLIC formsim_core formsim_formation formsim_model
+  PUBLIC formsim_core formsim_formation formsim_model nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp assimp::assimp opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs
-          nlohmann_json::nlohmann_json formsim_warnings)
+          formsim_warnings)

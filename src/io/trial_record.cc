@@ -6,6 +6,7 @@
 
 #include "core/diagnostics.h"
 #include "io/atomic_file.h"
+#include "io/json_num.h"
 
 namespace formsim::io {
 namespace {
@@ -22,21 +23,17 @@ void append_optional(std::string& out, const std::optional<double>& v) {
   if (v) append(out, "%.6f", *v);
 }
 
-nlohmann::ordered_json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
-}
-
 nlohmann::ordered_json detection_json(const DetectionStats& d) {
   return {{"frames", d.frames},
           {"truly_visible", d.truly_visible},
           {"detections", d.detections},
           {"true_positives", d.true_positives},
-          {"precision", optional_json(d.precision)},
-          {"recall", optional_json(d.recall)},
-          {"bearing_error_rad_rms", optional_json(d.bearing_error_rad_rms)},
-          {"bearing_error_rad_mean", optional_json(d.bearing_error_rad_mean)},
-          {"bearing_error_rad_p95", optional_json(d.bearing_error_rad_p95)},
-          {"centroid_error_px_rms", optional_json(d.centroid_error_px_rms)}};
+          {"precision", json_num(d.precision)},
+          {"recall", json_num(d.recall)},
+          {"bearing_error_rad_rms", json_num(d.bearing_error_rad_rms)},
+          {"bearing_error_rad_mean", json_num(d.bearing_error_rad_mean)},
+          {"bearing_error_rad_p95", json_num(d.bearing_error_rad_p95)},
+          {"centroid_error_px_rms", json_num(d.centroid_error_px_rms)}};
 }
 
 }  // namespace
@@ -96,11 +93,9 @@ std::string summary_json(const TrialSummary& s) {
   j["real_time_factor"] = s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0;
   j["conductor_travel_m"] = s.conductor_travel_m;
   auto ft2 = nlohmann::ordered_json::array();
-  for (const auto& f : s.ft2_m) ft2.push_back(f ? nlohmann::ordered_json(*f) : nullptr);
+  for (const auto& f : s.ft2_m) ft2.push_back(json_num(f));
   j["ft2_m"] = ft2;
-  j["pct_in_formation_after_ft2"] = s.pct_in_formation_after_ft2
-                                        ? nlohmann::ordered_json(*s.pct_in_formation_after_ft2)
-                                        : nlohmann::ordered_json(nullptr);
+  j["pct_in_formation_after_ft2"] = json_num(s.pct_in_formation_after_ft2);
   j["success"] = s.success;
   j["failure_reason"] = s.failure_reason;
   j["control_ticks"] = s.control_ticks;
@@ -111,8 +106,7 @@ std::string summary_json(const TrialSummary& s) {
                       {"conductor_travel_m", e.conductor_travel_m},
                       {"action", e.action}});
   j["events"] = events;
-  j["time_to_form_s"] = s.time_to_form_s ? nlohmann::ordered_json(*s.time_to_form_s)
-                                         : nlohmann::ordered_json(nullptr);
+  j["time_to_form_s"] = json_num(s.time_to_form_s);
   j["times_lost"] = s.times_lost;
   j["longest_out_spell_s"] = s.longest_out_spell_s;
   auto errors = nlohmann::ordered_json::array();
