@@ -1,8 +1,13 @@
 #pragma once
-// Strict YAML (internal to io): a YAML document as a plain tree whose every node knows its
-// file:line:col, "--set dotted.key=value" overrides applied to that tree, and typed readers that
-// check unknown keys, types and ranges and collect every error instead of stopping at the first.
-// yaml-cpp appears only in yaml_schema.cc.
+// Strict YAML, io's reader of every YAML input (world, robot and sweep files): a YAML document
+// as a plain tree whose every node knows its file:line:col, "--set dotted.key=value" overrides
+// applied to that tree, and typed readers that check unknown keys, types and ranges and collect
+// every error instead of stopping at the first, so that one pass reports all of a file's errors
+// as "file:line:col: error: ...".
+//
+// Reading a file against a schema: parse_file() (or parse()) gives the tree; a MapView over a
+// map checks its keys and reads typed values (number, integer, string, degrees, ...), and
+// append_sorted() puts the diagnostics in file order. yaml-cpp appears only in yaml_schema.cc.
 #include <filesystem>
 #include <optional>
 #include <string>
