@@ -4,7 +4,6 @@ add_library(formsim_io STATIC
   mesh_loader.cc
   robot_loader.cc
   trial_record.cc
-  video_writer.cc
   world_loader.cc
   world_schema.cc
   yaml_schema.cc
@@ -12,5 +11,4 @@ add_library(formsim_io STATIC
 target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_io
   PUBLIC formsim_core formsim_formation formsim_model nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp assimp::assimp opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs
-          formsim_warnings)
+  PRIVATE yaml-cpp assimp::assimp formsim_warnings)

@@ -1,28 +1,9 @@
 #pragma once
-// H.264 MP4 at simulation time (one frame per control tick at the control rate), written through
-// OpenCV's FFmpeg back end to a temporary file that is renamed into place by close().
-#include <filesystem>
-#include <memory>
-
-#include "core/image.h"
+// The MP4 writer moved to src/video (target formsim_video, namespace formsim::video); include
+// "video/video_writer.h" and link formsim_video. This forwarding header keeps the old name
+// compiling until its last user (eval/trial.cc) switches.
+#include "video/video_writer.h"
 
 namespace formsim::io {
-
-class VideoWriter {
- public:
-  // Throws formsim::Error when no H.264 encoder can be opened.
-  VideoWriter(const std::filesystem::path& path, int width_px, int height_px, double fps);
-  ~VideoWriter();  // closes (and renames) if close() was not called
-  VideoWriter(const VideoWriter&) = delete;
-  VideoWriter& operator=(const VideoWriter&) = delete;
-
-  void write(const ImageRgba& frame);  // frame size must match
-  void close();
-  int frames_written() const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
+using video::VideoWriter;
 }  // namespace formsim::io

@@ -1,4 +1,4 @@
-#include "io/video_writer.h"
+#include "video/video_writer.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -8,7 +8,7 @@
 
 #include "core/diagnostics.h"
 
-namespace formsim::io {
+namespace formsim::video {
 
 struct VideoWriter::Impl {
   std::filesystem::path final_path;
@@ -83,4 +83,4 @@ void VideoWriter::close() {
 
 int VideoWriter::frames_written() const { return impl_->frames; }
 
-}  // namespace formsim::io
+}  // namespace formsim::video

@@ -1,4 +1,4 @@
-#include "io/video_writer.h"
+#include "video/video_writer.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 
 #include "core/diagnostics.h"
 
-namespace formsim::io {
+namespace formsim::video {
 namespace {
 
 namespace fs = std::filesystem;
@@ -95,4 +95,4 @@ TEST_F(Video, UnopenableThrows) {
 }
 
 }  // namespace
-}  // namespace formsim::io
+}  // namespace formsim::video
