@@ -9,9 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "app/worker_command.h"
+#include "batch/paper_tables.h"
+#include "batch/plan.h"
+#include "batch/runner.h"
+#include "batch/spec.h"
 #include "core/diagnostics.h"
-#include "eval/battery.h"
-#include "eval/sweep.h"
 #include "eval/trial.h"
 #include "io/trial_record.h"
 #include "io/world_loader.h"
@@ -108,10 +111,10 @@ int battery_command(const BatteryArgs& a) {
     std::cerr << "formsim battery: error: " << message << '\n';
     return kExitBadInput;
   };
-  eval::BatteryOptions o;
+  std::vector<fs::path> worlds;
   try {
-    o.worlds = eval::expand_world_paths(a.paths);
-  } catch (const eval::BatteryArgError& e) {
+    worlds = batch::expand_world_paths(a.paths);
+  } catch (const batch::ArgError& e) {
     return bad(e.what());
   }
   for (const auto& s : a.sets) {
@@ -127,7 +130,7 @@ int battery_command(const BatteryArgs& a) {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     std::vector<fs::path> searched;
-    if (auto found = eval::find_paper_tables(o.worlds, exe, &searched)) {
+    if (auto found = batch::find_paper_tables(worlds, exe, &searched)) {
       tables = *found;
     } else {
       std::string m = "cannot find the paper's tables (paper-tables.json); looked in";
@@ -139,27 +142,28 @@ int battery_command(const BatteryArgs& a) {
       return bad(m);
     }
   }
+  batch::RunOptions o;
   try {
     std::ifstream f(tables, std::ios::binary);
     if (!f) throw Error("cannot read it");
     std::stringstream text;
     text << f.rdbuf();
-    o.paper = eval::parse_paper_tables(text.str());
+    o.paper = batch::parse_paper_tables(text.str());
   } catch (const std::exception& e) {
     std::string m = tables.string();
     m += ": ";
     m += e.what();
     return bad(m);
   }
-  o.seeds = a.seeds;
+  std::vector<std::string> sets = a.sets;
+  if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
   o.jobs = a.jobs;
   o.out = a.out;
-  o.sets = a.sets;
-  if (!a.perception.empty()) o.sets.push_back(std::string("perception=").append(a.perception));
+  o.command = app::run_worker_command();
   o.quiet = a.quiet;
   try {
-    return eval::run_battery(o);
-  } catch (const eval::BatteryArgError& e) {
+    return batch::run_plan(batch::battery_plan(std::move(worlds), a.seeds, std::move(sets)), o);
+  } catch (const batch::ArgError& e) {
     return bad(e.what());
   } catch (const std::exception& e) {
     std::cerr << "formsim battery: error: " << e.what() << '\n';
@@ -176,19 +180,19 @@ struct SweepArgs {
 
 int sweep_command(const SweepArgs& a) {
   Diagnostics diags;
-  auto spec = eval::load_sweep_spec(a.spec, diags, /*check_overrides=*/true);
-  if (!spec) {
+  auto plan = batch::load_sweep_spec(a.spec, diags, /*check_overrides=*/true);
+  if (!plan) {
     std::cerr << diags.format_all();
     return kExitBadInput;
   }
-  eval::SweepOptions o;
-  o.spec = std::move(*spec);
+  batch::RunOptions o;
   o.jobs = a.jobs;
   o.out = a.out;
+  o.command = app::run_worker_command();
   o.quiet = a.quiet;
   try {
-    return eval::run_sweep(o);
-  } catch (const eval::BatteryArgError& e) {
+    return batch::run_plan(*plan, o);
+  } catch (const batch::ArgError& e) {
     std::cerr << "formsim sweep: error: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
@@ -207,16 +211,19 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunArgs run;
-  CLI::App* cmd = app.add_subcommand("run", "Run one trial of a world file and write its outputs.");
+  // The flags that batteries and sweeps pass to their workers are named in app/worker_command.h.
+  namespace flags = formsim::app::run_flags;
+  CLI::App* cmd =
+      app.add_subcommand(flags::kCommand, "Run one trial of a world file and write its outputs.");
   cmd->add_option("world", run.world, "World file (YAML), see docs/world-format.md")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", run.out,
+  cmd->add_option(flags::kOut, run.out,
                   "Output directory: trajectory.csv, formation.csv, perception.csv, summary.json")
       ->required();
-  cmd->add_option("--seed", run.seed, "Master seed (start headings, noise streams)")
+  cmd->add_option(flags::kSeed, run.seed, "Master seed (start headings, noise streams)")
       ->default_val(1);
-  cmd->add_option("--set", run.sets,
+  cmd->add_option(flags::kSet, run.sets,
                   "Override a scalar of the world: dotted.key=value (repeatable), e.g. "
                   "--set camera.width=320 --set formation.initial=line")
       ->allow_extra_args(false);  // one value per --set: a later positional is not swallowed
@@ -232,7 +239,7 @@ int main(int argc, char** argv) {
                   "What drives the controllers: vision (pixels) or oracle (Stage's geometric "
                   "blobfinder); both are logged in perception.csv. Default: the world's")
       ->check(CLI::IsMember({"vision", "oracle"}));
-  cmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
+  cmd->add_flag(std::string("--quiet,") + flags::kQuiet, run.quiet, "Print nothing but errors");
 
   BatteryArgs battery;
   CLI::App* bat = app.add_subcommand(

@@ -1,14 +1,10 @@
 add_library(formsim_eval
-  battery.cc
-  sweep.cc
   radio.cc
   trial.cc
   definition1.cc
   perception_metrics.cc
-  report_text.cc
 )
 target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_eval
   PUBLIC formsim_core formsim_formation formsim_model formsim_io formsim_sim formsim_render formsim_vision formsim_control
   PRIVATE formsim_video formsim_warnings)
-target_link_libraries(formsim_eval PRIVATE nlohmann_json::nlohmann_json)

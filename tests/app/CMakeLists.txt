@@ -7,3 +7,5 @@ add_dependencies(battery_test formsim)
 formsim_add_test(sweep_test SOURCES sweep_test.cc LIBS formsim_core nlohmann_json::nlohmann_json LABELS gl)
 target_compile_definitions(sweep_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>")
 add_dependencies(sweep_test formsim)
+# The worker command line alone (no binary run, no GL).
+formsim_add_test(app_worker_command_test SOURCES worker_command_test.cc LIBS formsim_app_worker)

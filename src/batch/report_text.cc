@@ -1,11 +1,12 @@
-#include "eval/report_text.h"
+#include "batch/report_text.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
-namespace formsim::eval::report {
+namespace formsim::batch {
 
 std::string fixed(double v, int decimals) {
   char buf[64];
@@ -54,4 +55,17 @@ std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
-}  // namespace formsim::eval::report
+std::string duration_text(double s) {
+  if (!(s >= 0)) s = 0;
+  const long t = std::lround(s);
+  char buf[64];
+  if (t < 60)
+    std::snprintf(buf, sizeof buf, "%lds", t);
+  else if (t < 3600)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  return buf;
+}
+
+}  // namespace formsim::batch

@@ -1,7 +1,7 @@
 // The battery's parts without GL: summary parsing, statistics over successes, the paper's rows,
 // the report formats, and the process management with a shell script standing in for the
 // `formsim run` worker (crash, non-zero exit, no or garbled summary.json, interruption).
-#include "eval/battery.h"
+// Linked against formsim_batch alone: no Bullet, EGL or OpenCV.
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -19,13 +19,24 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "batch/aggregate.h"
+#include "batch/paper_tables.h"
+#include "batch/plan.h"
+#include "batch/pool.h"
+#include "batch/reports.h"
+#include "batch/runner.h"
+#include "batch/stats.h"
+#include "batch/summary_reader.h"
 #include "core/diagnostics.h"
+#include "script_worker.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace formsim;
-using namespace formsim::eval;
+using namespace formsim::batch;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
@@ -52,9 +63,9 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-BatteryRun run(const std::string& world, int seed, bool success,
-               std::vector<std::optional<double>> ft2, std::optional<double> pct) {
-  BatteryRun r;
+RunRow run(const std::string& world, int seed, bool success, std::vector<std::optional<double>> ft2,
+           std::optional<double> pct) {
+  RunRow r;
   r.world = world;
   r.seed = seed;
   r.perception = "vision";
@@ -97,26 +108,26 @@ TEST(Battery, GarbledSummaryThrows) {
 }
 
 TEST(Battery, StatIsSampleStd) {
-  const Stat none = stat_of({});
+  const Estimate none = estimate({});
   EXPECT_EQ(none.n, 0);
   EXPECT_FALSE(none.mean);
   EXPECT_FALSE(none.std);
-  const Stat one = stat_of({2.0});
+  const Estimate one = estimate({2.0});
   EXPECT_DOUBLE_EQ(*one.mean, 2.0);
   EXPECT_FALSE(one.std);
-  const Stat s = stat_of({1.0, 2.0, 3.0, 4.0});
+  const Estimate s = estimate({1.0, 2.0, 3.0, 4.0});
   EXPECT_EQ(s.n, 4);
   EXPECT_DOUBLE_EQ(*s.mean, 2.5);
   EXPECT_NEAR(*s.std, 1.2909944487, 1e-9);
 }
 
 TEST(Battery, AggregatesOverSuccessesOnly) {
-  const std::vector<BatteryRun> runs = {
+  const std::vector<RunRow> runs = {
       run("a", 1, true, {1.0, 8.0}, 90.0),
       run("a", 2, true, {3.0, 10.0}, 80.0),
       run("a", 3, false, {0.5, std::nullopt}, 50.0),  // failed: left out of every mean
       [] {
-        BatteryRun r;  // a worker that crashed: nothing but its reason
+        RunRow r;  // a worker that crashed: nothing but its reason
         r.world = "a";
         r.seed = 4;
         r.failure_reason = "worker exited with signal 11";
@@ -137,8 +148,8 @@ TEST(Battery, AggregatesOverSuccessesOnly) {
   EXPECT_DOUBLE_EQ(*a.ft2_m[1].mean, 9.0);
   EXPECT_DOUBLE_EQ(*a.pct_in_formation_after_ft2.mean, 85.0);
   EXPECT_EQ(a.pct_in_formation_after_ft2.n, 2);
-  EXPECT_DOUBLE_EQ(a.sim_s, 30.0);  // the crashed run has no times
-  EXPECT_DOUBLE_EQ(a.wall_s, 6.0);
+  EXPECT_DOUBLE_EQ(a.times.sim_s, 30.0);  // the crashed run has no times
+  EXPECT_DOUBLE_EQ(a.times.wall_s, 6.0);
   const WorldStats& b = stats[1];
   EXPECT_EQ(b.successes, 0);
   ASSERT_EQ(b.ft2_m.size(), 1u);
@@ -147,11 +158,11 @@ TEST(Battery, AggregatesOverSuccessesOnly) {
 }
 
 TEST(Battery, RunsCsvHasEmptyCellsForNulls) {
-  BatteryRun crashed;
+  RunRow crashed;
   crashed.world = "w";
   crashed.seed = 2;
   crashed.failure_reason = "exit status 1: a, \"quoted\" reason";
-  const std::string csv = runs_csv({run("w", 1, true, {0.75}, 88.5), crashed});
+  const std::string csv = battery_runs_csv({run("w", 1, true, {0.75}, 88.5), crashed});
   const auto l = lines(csv);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0],
@@ -198,20 +209,19 @@ TEST(Battery, EveryPaperWorldMapsToItsRow) {
 
 TEST(Battery, ReportMarkdownHasThePaperLayout) {
   const PaperTables p = paper();
-  const std::vector<BatteryRun> runs = {
+  const std::vector<RunRow> runs = {
       run("demo-diamond-n4", 1, true, {2.0}, 100.0),
       run("t1-line-n4", 1, true, {1.0}, 80.0),
       run("t1-line-n4", 2, false, {std::nullopt}, std::nullopt),
       run("t4-diamond-to-wedge-n4", 1, true, {3.5, 8.0}, 70.0),
       run("t4-diamond-to-wedge-n4", 2, true, {3.7, 8.4}, 75.0),
   };
-  BatteryTotals t;
-  t.seeds = 2;
+  Totals t;
   t.jobs = 2;
   t.planned = 6;
   t.done = 5;
   t.failed = 1;
-  const std::string md = report_md(runs, p, t);
+  const std::string md = battery_report_md(battery_plan({}, 2, {}), runs, p, t);
   EXPECT_NE(md.find("## Table 1: Stability, averaged over 10 runs for each formation."),
             std::string::npos)
       << md;
@@ -241,12 +251,12 @@ TEST(Battery, ExpandsDirectoriesAndRejectsBadPaths) {
   ASSERT_EQ(files.size(), 2u);  // non-recursive, the duplicate dropped, sorted by name
   EXPECT_EQ(files[0].filename(), "a.yaml");
   EXPECT_EQ(files[1].filename(), "b.yaml");
-  EXPECT_THROW(expand_world_paths({(d / "nope.yaml").string()}), BatteryArgError);
+  EXPECT_THROW(expand_world_paths({(d / "nope.yaml").string()}), ArgError);
   EXPECT_THROW(expand_world_paths({(d / "w").string(), (d / "x" / "a.yaml").string()}),
-               BatteryArgError);  // two worlds named a
+               ArgError);  // two worlds named a
   fs::create_directories(d / "empty");
-  EXPECT_THROW(expand_world_paths({(d / "empty").string()}), BatteryArgError);
-  EXPECT_THROW(expand_world_paths({}), BatteryArgError);
+  EXPECT_THROW(expand_world_paths({(d / "empty").string()}), ArgError);
+  EXPECT_THROW(expand_world_paths({}), ArgError);
 }
 
 TEST(Battery, FindsPaperTablesBesideTheWorlds) {
@@ -258,6 +268,24 @@ TEST(Battery, FindsPaperTablesBesideTheWorlds) {
   std::vector<fs::path> searched;
   EXPECT_FALSE(find_paper_tables({d / "a" / "w.yaml"}, d / "x" / "y" / "z" / "formsim", &searched));
   EXPECT_EQ(searched.size(), 2u);
+}
+
+TEST(BatteryPlan, AWorldBySeedGridWithoutFactors) {
+  const Plan plan = battery_plan({"w/b.yaml", "w/a.yaml"}, 2, {"radio.loss=0.1"});
+  EXPECT_TRUE(plan.is_battery());
+  EXPECT_STREQ(tool_name(plan), "battery");
+  EXPECT_EQ(plan.seeds, (std::vector<int>{1, 2}));
+  const auto jobs = jobs_of(plan, "out");
+  ASSERT_EQ(jobs.size(), 4u);  // world (by name), then seed
+  EXPECT_EQ(jobs[0].world, "a");
+  EXPECT_EQ(jobs[0].file, fs::path("w/a.yaml"));
+  EXPECT_EQ(jobs[1].seed, 2);
+  EXPECT_EQ(jobs[1].dir, fs::path("out/runs/a/seed-2"));  // no combination directory
+  EXPECT_EQ(jobs[2].world, "b");
+  EXPECT_EQ(jobs[3].sets, (std::vector<std::string>{"radio.loss=0.1"}));
+  EXPECT_TRUE(jobs[3].levels.empty());
+  EXPECT_EQ(jobs[3].label, "");
+  EXPECT_THROW(battery_plan({"w/a.yaml"}, 0, {}), ArgError);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -279,23 +307,27 @@ printf '{"world":"%s","seed":%s,"perception":"vision","sim_seconds":10,"wall_sec
 
 struct FakeBattery {
   fs::path dir;
-  BatteryOptions options;
-  explicit FakeBattery(const std::string& name, const std::vector<std::string>& worlds) {
+  std::vector<fs::path> worlds;
+  int seeds = 1;
+  RunOptions options;
+  explicit FakeBattery(const std::string& name, const std::vector<std::string>& names) {
     dir = scratch(name);
     const fs::path exe = dir / "fake-formsim";
     std::ofstream(exe) << kFakeWorker;
     fs::permissions(exe, fs::perms::owner_all);
     std::vector<std::string> paths;
-    for (const auto& w : worlds) {
+    for (const auto& w : names) {
       std::ofstream(dir / (w + ".yaml")) << "name: " << w << "\n";
       paths.push_back((dir / (w + ".yaml")).string());
     }
-    options.worlds = expand_world_paths(paths);
+    worlds = expand_world_paths(paths);
     options.out = dir / "out";
-    options.exe = exe;
+    options.command = script_worker(exe);
     options.paper = paper();
     options.quiet = true;
   }
+  Plan plan() const { return battery_plan(worlds, seeds, {}); }
+  int run() const { return run_plan(plan(), options); }
   fs::path run_dir(const std::string& world, int seed) const {
     return options.out / "runs" / world / ("seed-" + std::to_string(seed));
   }
@@ -303,9 +335,9 @@ struct FakeBattery {
 
 TEST(BatteryProcesses, FailuresAreRowsWithReasonsAndTheBatteryGoesOn) {
   FakeBattery b("failures", {"crash", "exit1", "garbled", "good", "nosummary"});
-  b.options.seeds = 2;
+  b.seeds = 2;
   b.options.jobs = 3;
-  ASSERT_EQ(run_battery(b.options), 0);
+  ASSERT_EQ(b.run(), 0);
   const auto l = lines(slurp(b.options.out / "runs.csv"));
   ASSERT_EQ(l.size(), 11u);
   EXPECT_EQ(l[1].rfind("crash,1,,,,,false,worker exited with signal 11", 0), 0u) << l[1];
@@ -328,7 +360,7 @@ TEST(BatteryProcesses, FailuresAreRowsWithReasonsAndTheBatteryGoesOn) {
   const auto mtime = fs::last_write_time(b.run_dir("good", 1) / "summary.json");
   fs::remove(b.run_dir("crash", 2) / "lp");
   fs::remove(b.run_dir("good", 2) / "lp");
-  ASSERT_EQ(run_battery(b.options), 0);
+  ASSERT_EQ(b.run(), 0);
   EXPECT_EQ(fs::last_write_time(b.run_dir("good", 1) / "summary.json"), mtime);
   EXPECT_FALSE(fs::exists(b.run_dir("good", 2) / "lp"));
   EXPECT_TRUE(fs::exists(b.run_dir("crash", 2) / "lp"));
@@ -340,10 +372,10 @@ TEST(BatteryProcesses, FailuresAreRowsWithReasonsAndTheBatteryGoesOn) {
 
 TEST(BatteryProcesses, OneJobLeavesLpNumThreadsAlone) {
   FakeBattery b("onejob", {"good"});
-  b.options.seeds = 1;
+  b.seeds = 1;
   b.options.jobs = 1;
   ::unsetenv("LP_NUM_THREADS");
-  ASSERT_EQ(run_battery(b.options), 0);
+  ASSERT_EQ(b.run(), 0);
   EXPECT_EQ(slurp(b.run_dir("good", 1) / "lp"), "unset\n");
 }
 
@@ -354,7 +386,7 @@ int interrupted_battery(const FakeBattery& b, int interrupts) {
   if (pid == 0) {
     int rc = 1;
     try {
-      rc = run_battery(b.options);
+      rc = b.run();
     } catch (...) {
     }
     ::_exit(rc);
@@ -373,7 +405,7 @@ int interrupted_battery(const FakeBattery& b, int interrupts) {
 
 TEST(BatteryProcesses, InterruptWaitsForRunningWorkersAndReports) {
   FakeBattery b("interrupt", {"slow", "slow2", "slow3"});
-  b.options.seeds = 1;
+  b.seeds = 1;
   b.options.jobs = 1;
   EXPECT_EQ(interrupted_battery(b, 1), 130);
   const auto l = lines(slurp(b.options.out / "runs.csv"));
@@ -384,19 +416,75 @@ TEST(BatteryProcesses, InterruptWaitsForRunningWorkersAndReports) {
   EXPECT_NE(slurp(b.options.out / "report.md").find("1 of 3 runs done (interrupted)"),
             std::string::npos);
   // Resumed, it does the rest.
-  ASSERT_EQ(run_battery(b.options), 0);
+  ASSERT_EQ(b.run(), 0);
   EXPECT_EQ(lines(slurp(b.options.out / "runs.csv")).size(), 4u);
 }
 
 TEST(BatteryProcesses, SecondInterruptStopsRunningWorkers) {
   FakeBattery b("interrupt2", {"slow", "slow2"});
-  b.options.seeds = 1;
+  b.seeds = 1;
   b.options.jobs = 1;
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(interrupted_battery(b, 2), 130);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(900));
   EXPECT_EQ(lines(slurp(b.options.out / "runs.csv")).size(), 1u);  // header only
   EXPECT_FALSE(fs::exists(b.run_dir("slow", 1) / "summary.json"));
+}
+
+TEST(BatteryProcesses, TheReportsAreRebuiltFromRunsAlone) {
+  FakeBattery b("rebuild", {"crash", "garbled", "good"});
+  b.seeds = 2;
+  b.options.jobs = 2;
+  ASSERT_EQ(b.run(), 0);
+  const std::string csv = slurp(b.options.out / "runs.csv");
+  const auto json = nlohmann::json::parse(slurp(b.options.out / "report.json"));
+  // A worker's failure is kept beside its run, so that runs/ tells the whole story.
+  EXPECT_EQ(slurp(b.run_dir("crash", 1) / "failure.txt").rfind("worker exited with signal 11", 0),
+            0u);
+  EXPECT_FALSE(fs::exists(b.run_dir("good", 1) / "failure.txt"));
+  for (const char* f : {"runs.csv", "report.json", "report.md"}) fs::remove(b.options.out / f);
+
+  Invocation inv;
+  inv.jobs = 2;
+  const Collected c = write_reports(b.plan(), b.options.out, inv, paper());
+  EXPECT_EQ(c.totals.planned, 6);
+  EXPECT_EQ(c.totals.done, 6);
+  EXPECT_EQ(c.totals.failed, 4);
+  EXPECT_EQ(slurp(b.options.out / "runs.csv"), csv);
+  const auto again = nlohmann::json::parse(slurp(b.options.out / "report.json"));
+  EXPECT_EQ(again["worlds"], json["worlds"]);
+  EXPECT_EQ(again["battery"]["runs_failed"], 4);
+  EXPECT_NE(slurp(b.options.out / "report.md").find("6 of 6 runs done, 2 successful, 4 failed."),
+            std::string::npos);
+
+  // A run that is not done (no summary.json, no recorded failure) is no row.
+  fs::remove_all(b.run_dir("crash", 2));
+  EXPECT_EQ(write_reports(b.plan(), b.options.out, inv, paper()).totals.done, 5);
+}
+
+TEST(BatteryProcesses, ThePoolRunsWhatTheWorkerCommandSays) {
+  FakeBattery b("command", {"good", "other"});
+  // Not `formsim run`'s flags at all: the pool knows only the argv the command returns.
+  b.options.command = [](const Job& job) -> std::vector<std::string> {
+    if (job.world == "other") return {"/nonexistent/formsim-worker"};
+    return {
+        "/bin/sh", "-c",
+        "printf '{\"ft2_m\":[2.5],\"pct_in_formation_after_ft2\":75,\"success\":true,"
+        "\"sim_seconds\":4,\"wall_seconds\":1,\"perception\":\"oracle\"}' > \"$0/summary.json\"",
+        job.dir.string()};
+  };
+  ASSERT_EQ(b.run(), 0);
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[1], "good,1,oracle,2.5,,75,true,,4,1");
+  EXPECT_EQ(l[2],
+            "other,1,,,,,false,exit status 127: formsim battery: cannot execute "
+            "/nonexistent/formsim-worker: No such file or directory,,");
+
+  PoolOptions no_command;
+  EXPECT_THROW(run_pool(jobs_of(b.plan(), b.options.out), no_command), Error);
+  b.options.jobs = 0;
+  EXPECT_THROW(b.run(), ArgError);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // world keys of factors checked by loading the real worlds), the run list, the Student-t and
 // Wilson intervals against published values, the per-level and grid aggregation over hand-made
 // rows, the report formats, and the process side with a shell script as the worker.
-#include "eval/sweep.h"
+// Linked against formsim_batch alone: no Bullet, EGL or OpenCV.
 
 #include <gtest/gtest.h>
 
@@ -14,13 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "batch/aggregate.h"
+#include "batch/plan.h"
+#include "batch/reports.h"
+#include "batch/runner.h"
+#include "batch/spec.h"
+#include "batch/stats.h"
+#include "batch/summary_reader.h"
 #include "core/diagnostics.h"
+#include "script_worker.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace formsim;
-using namespace formsim::eval;
+using namespace formsim::batch;
 
 const fs::path kSrc = FORMSIM_SOURCE_DIR;
 
@@ -104,17 +112,17 @@ TEST(SweepStats, WilsonIntervalMatchesPublishedValues) {
 }
 
 TEST(SweepStats, MeanTInterval) {
-  const MeanInterval m = mean_t_interval({1, 2, 3, 4, 5});
+  const Estimate m = estimate({1, 2, 3, 4, 5});
   EXPECT_EQ(m.n, 5);
   EXPECT_DOUBLE_EQ(*m.mean, 3.0);
   const double half = 2.7764451 * std::sqrt(2.5) / std::sqrt(5.0);
   EXPECT_NEAR(*m.lo, 3.0 - half, 1e-6);
   EXPECT_NEAR(*m.hi, 3.0 + half, 1e-6);
-  const MeanInterval single = mean_t_interval({7});
+  const Estimate single = estimate({7});
   EXPECT_DOUBLE_EQ(*single.mean, 7.0);
   EXPECT_FALSE(single.lo);
   EXPECT_FALSE(single.hi);
-  const MeanInterval empty = mean_t_interval({});
+  const Estimate empty = estimate({});
   EXPECT_EQ(empty.n, 0);
   EXPECT_FALSE(empty.mean);
 }
@@ -149,7 +157,7 @@ factors:
   EXPECT_EQ(spec->factors[1].loc.line, 9);
   EXPECT_EQ(spec->factors[1].level_locs[2].col, 37);
 
-  const auto points = expand_sweep(*spec);
+  const auto points = expand_plan(*spec);
   ASSERT_EQ(points.size(), 2u * 2u * 3u * 2u);  // worlds x grid x seeds
   // World, then the grid with the first factor slowest, then the seeds in the spec's order.
   EXPECT_EQ(points[0].world, 0u);
@@ -179,11 +187,11 @@ TEST(SweepSpec, SeedCountAndDefaultName) {
   EXPECT_EQ(spec->name, "unit");
   EXPECT_EQ(spec->seeds, (std::vector<int>{1, 2, 3, 4}));
   EXPECT_TRUE(spec->sets.empty());
-  EXPECT_EQ(expand_sweep(*spec).size(), 8u);
+  EXPECT_EQ(expand_plan(*spec).size(), 8u);
 }
 
 TEST(SweepSpec, DirectoryNamesAreSafeAndDistinct) {
-  SweepSpec spec;
+  Plan spec;
   spec.worlds = {"w.yaml"};
   spec.factors = {{"a.b", {"x/y", "x_y", "[1, 2]"}, {}, {}}};
   const std::string slash = combination_dir_name(spec, {0});
@@ -200,7 +208,7 @@ TEST(SweepSpec, ShippedSpecsAreValid) {
     Diagnostics d;
     const auto spec = load_sweep_spec(kSrc / "sweeps" / file, d, /*check_overrides=*/true);
     ASSERT_TRUE(spec) << file << "\n" << d.format_all();
-    EXPECT_EQ(expand_sweep(*spec).size(), runs) << file;
+    EXPECT_EQ(expand_plan(*spec).size(), runs) << file;
     EXPECT_EQ(spec->worlds[0].filename(), "demo-diamond-n4.yaml");
   }
 }
@@ -275,8 +283,8 @@ TEST(SweepSpec, StructuralErrors) {
 // -----------------------------------------------------------------------------------------------
 // Aggregation and reports over hand-made rows
 
-SweepSpec two_factor_spec() {
-  SweepSpec spec;
+Plan two_factor_spec() {
+  Plan spec;
   spec.file = "sweeps/unit.yaml";
   spec.name = "unit";
   spec.worlds = {"worlds/w.yaml"};
@@ -287,25 +295,25 @@ SweepSpec two_factor_spec() {
   return spec;
 }
 
-SweepRun row(const std::string& noise, const std::string& perception, int seed, bool success,
-             std::optional<double> ft2, std::optional<double> pct,
-             std::optional<double> recall = std::nullopt) {
-  SweepRun r;
+RunRow row(const std::string& noise, const std::string& perception, int seed, bool success,
+           std::optional<double> ft2, std::optional<double> pct,
+           std::optional<double> recall = std::nullopt) {
+  RunRow r;
   r.levels = {noise, perception};
-  r.run.world = "w";
-  r.run.seed = seed;
-  r.run.perception = perception;
-  r.run.success = success;
-  r.run.failure_reason = success ? "" : "a formation phase never formed";
-  r.run.ft2_m = {ft2};
-  r.run.pct_in_formation_after_ft2 = pct;
-  r.run.detection_recall = recall;
-  r.run.sim_s = 10;
-  r.run.wall_s = 2;
+  r.world = "w";
+  r.seed = seed;
+  r.perception = perception;
+  r.success = success;
+  r.failure_reason = success ? "" : "a formation phase never formed";
+  r.ft2_m = {ft2};
+  r.pct_in_formation_after_ft2 = pct;
+  r.detection_recall = recall;
+  r.sim_s = 10;
+  r.wall_s = 2;
   return r;
 }
 
-std::vector<SweepRun> hand_made_rows() {
+std::vector<RunRow> hand_made_rows() {
   return {
       row("0", "vision", 1, true, 1.0, 90.0, 0.9),
       row("0", "vision", 2, true, 2.0, 80.0, 0.8),
@@ -319,7 +327,7 @@ std::vector<SweepRun> hand_made_rows() {
 }
 
 TEST(SweepReport, TablesMarginaliseAndCoverTheGrid) {
-  const SweepSpec spec = two_factor_spec();
+  const Plan spec = two_factor_spec();
   const auto tables = sweep_tables(spec, hand_made_rows());
   ASSERT_EQ(tables.size(), 3u);  // two factors, then the grid
 
@@ -371,9 +379,9 @@ TEST(SweepReport, TablesMarginaliseAndCoverTheGrid) {
 }
 
 TEST(SweepReport, MarkdownJsonAndCsv) {
-  const SweepSpec spec = two_factor_spec();
+  const Plan spec = two_factor_spec();
   const auto runs = hand_made_rows();
-  SweepTotals t;
+  Totals t;
   t.jobs = 2;
   t.planned = 12;
   t.done = 8;
@@ -397,8 +405,8 @@ TEST(SweepReport, MarkdownJsonAndCsv) {
   // Precision and the bearing error (shown in mrad) when the runs report them.
   auto with_bearing = runs;
   for (auto& r : with_bearing) {
-    r.run.detection_precision = 0.98;
-    r.run.bearing_error_rad_rms = 0.0125;
+    r.detection_precision = 0.98;
+    r.bearing_error_rad_rms = 0.0125;
   }
   EXPECT_NE(sweep_report_md(spec, with_bearing, t)
                 .find("| 0 | 5 | 5/5: 1.00 [0.57, 1.00] | 2.00 [1.02, 2.98] | 84.0 [72.1, 95.9] "
@@ -416,8 +424,8 @@ TEST(SweepReport, MarkdownJsonAndCsv) {
       << md;
 
   // Without detection metrics the column is left out.
-  std::vector<SweepRun> no_detection = runs;
-  for (auto& r : no_detection) r.run.detection_recall.reset();
+  std::vector<RunRow> no_detection = runs;
+  for (auto& r : no_detection) r.detection_recall.reset();
   EXPECT_EQ(sweep_report_md(spec, no_detection, t).find("detection recall"), std::string::npos);
 
   const auto j = nlohmann::json::parse(sweep_report_json(spec, runs, t));
@@ -444,9 +452,9 @@ TEST(SweepReport, MarkdownJsonAndCsv) {
             "bearing_error_rad_rms,centroid_error_px_rms,sim_s,wall_s");
   EXPECT_EQ(csv[1], "w,1,0,vision,true,,1,90,,0.9,,,10,2");
   EXPECT_EQ(csv[6], "w,1,20,vision,false,a formation phase never formed,,,,0.5,,,10,2");
-  SweepSpec one = spec;
+  Plan one = spec;
   one.factors.pop_back();
-  std::vector<SweepRun> one_runs = {runs[0]};
+  std::vector<RunRow> one_runs = {runs[0]};
   one_runs[0].levels = {"0"};
   EXPECT_EQ(lines(sweep_runs_csv(one, one_runs))[0].rfind(
                 "world,seed,camera.effects.read_noise_dn,perception,success,", 0),
@@ -496,13 +504,12 @@ TEST(SweepProcesses, RunsTheGridResumesAndRecordsFailures) {
   Diagnostics diags;
   auto spec = load_sweep_spec(d / "spec.yaml", diags);  // no world checks: the worlds are fake
   ASSERT_TRUE(spec) << diags.format_all();
-  SweepOptions o;
-  o.spec = *spec;
+  RunOptions o;
   o.jobs = 2;
   o.out = d / "out";
-  o.exe = exe;
+  o.command = script_worker(exe);
   o.quiet = true;
-  ASSERT_EQ(run_sweep(o), 0);
+  ASSERT_EQ(run_plan(*spec, o), 0);
 
   const auto csv = lines(slurp(d / "out" / "runs.csv"));
   ASSERT_EQ(csv.size(), 7u) << slurp(d / "out" / "runs.csv");
@@ -525,7 +532,7 @@ TEST(SweepProcesses, RunsTheGridResumesAndRecordsFailures) {
   // Again: the good runs are skipped, the failed ones run again.
   const auto mtime = fs::last_write_time(good1 / "summary.json");
   fs::remove(good1 / "args");
-  ASSERT_EQ(run_sweep(o), 0);
+  ASSERT_EQ(run_plan(*spec, o), 0);
   EXPECT_EQ(fs::last_write_time(good1 / "summary.json"), mtime);
   EXPECT_FALSE(fs::exists(good1 / "args"));
   EXPECT_TRUE(fs::exists(d / "out" / "runs" / "w" / "fake.mode=crash" / "seed-1" / "args"));
@@ -535,7 +542,7 @@ TEST(SweepProcesses, RunsTheGridResumesAndRecordsFailures) {
   EXPECT_EQ(lines(slurp(d / "out" / "runs.csv")), csv);
 
   o.jobs = 0;
-  EXPECT_THROW(run_sweep(o), BatteryArgError);
+  EXPECT_THROW(run_plan(*spec, o), ArgError);
 }
 
 }  // namespace

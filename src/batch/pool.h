@@ -1,0 +1,48 @@
+#pragma once
+// The worker pool of the battery and the sweep: every job a separate worker process (at most
+// `jobs` at once, each in its own process group), progress with ETA, resume, failed rows and
+// interrupts. Linux only (fork/execve/waitpid).
+//
+// The pool does not know what a worker is: the WorkerCommand of its options turns a job into
+// the argv to execute (src/app defines the `formsim run` command line).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "batch/job.h"
+#include "batch/summary_reader.h"
+
+namespace formsim::batch {
+
+// A job -> the worker's argv; argv[0] is the program to execute (a path). It must make the
+// worker write job.dir/summary.json.
+using WorkerCommand = std::function<std::vector<std::string>(const Job&)>;
+
+struct PoolOptions {
+  int jobs = 2;
+  WorkerCommand command;
+  bool quiet = false;            // no progress lines
+  std::string tool = "battery";  // messages read "formsim <tool>: ..."
+};
+
+struct PoolOutcome {
+  std::vector<std::optional<RunRow>> runs;  // per job; nullopt: not done (interrupted)
+  int done = 0;                             // jobs with a row (now or before)
+  int failed = 0;                           // of those, unsuccessful
+  int skipped = 0;                          // already had a summary.json
+  bool interrupted = false;                 // SIGINT/SIGTERM stopped it before every job was done
+};
+
+// Runs the jobs whose dir/summary.json is missing or garbled, `jobs` at once, each in its own
+// process group with stdout and stderr in dir/worker.log (kept when not empty), LP_NUM_THREADS=1
+// when jobs > 1 unless set. A worker that crashes, exits non-zero or writes no readable
+// summary.json gives a failed row with the reason, recorded in its directory (record_failure;
+// a job that runs again loses its old record first). Progress goes to stderr: "[done/total] F
+// failed, ETA ..." (one line per finished run, or redrawn on a terminal). The first SIGINT or
+// SIGTERM stops launching and waits for the running workers; the second terminates them (their
+// runs are not done). Throws ArgError for jobs < 1, formsim::Error on I/O errors or without a
+// command.
+PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& options);
+
+}  // namespace formsim::batch
