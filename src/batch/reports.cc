@@ -22,12 +22,9 @@ Collected write_reports(const Plan& plan, const std::filesystem::path& out, cons
       c.totals.failed += r->success ? 0 : 1;
       c.rows.push_back(std::move(*r));
     }
-  c.totals.jobs = inv.jobs;
+  static_cast<Invocation&>(c.totals) = inv;
   c.totals.planned = static_cast<int>(jobs.size());
   c.totals.done = static_cast<int>(c.rows.size());
-  c.totals.skipped = inv.skipped;
-  c.totals.interrupted = inv.interrupted;
-  c.totals.wall_s = inv.wall_s;
   const Reports r = render_reports(plan, c.rows, c.totals, paper);
   io::write_file_atomic(out / "runs.csv", r.runs_csv);
   io::write_file_atomic(out / "report.json", r.report_json);

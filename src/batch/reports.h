@@ -23,15 +23,11 @@ struct Invocation {
   double wall_s = 0;  // its wall time
 };
 
-// The plan as a whole, for the reports.
-struct Totals {
-  int jobs = 0;
+// The plan as a whole, for the reports: the invocation, and what runs/ holds.
+struct Totals : Invocation {
   int planned = 0;  // the plan's runs
   int done = 0;     // rows in runs.csv
   int failed = 0;
-  int skipped = 0;  // already had a summary.json
-  bool interrupted = false;
-  double wall_s = 0;  // of this invocation
 };
 
 struct Reports {
