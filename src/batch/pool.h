@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "batch/arg_error.h"
 #include "batch/job.h"
 #include "batch/summary_reader.h"
 
