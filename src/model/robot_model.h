@@ -61,4 +61,18 @@ struct RobotModel {
 // height), marker and sonar directions, projected into the floor plane.
 BodyGeometry body_geometry(const RobotModel& robot);
 
+// The camera frame C in W given the body pose and the head's pan angle: C sits on the pan axis at
+// camera_mount_B_m, turned by pan_rad about B's z axis, with B's axes (x forward along the optical
+// axis, y left, z up). Sim places the camera with this, the renderer turns the PTZ part with it.
+inline Isometry3 X_W_C(const Isometry3& X_W_B, const Vec3& camera_mount_B_m, double pan_rad) {
+  Isometry3 X_B_mount = Isometry3::Identity();
+  X_B_mount.translation() = camera_mount_B_m;
+  Isometry3 X = X_W_B * X_B_mount;
+  X.rotate(Eigen::AngleAxisd(pan_rad, Vec3::UnitZ()));
+  return X;
+}
+inline Isometry3 X_W_C(const RobotModel& robot, const Isometry3& X_W_B, double pan_rad) {
+  return X_W_C(X_W_B, robot.camera_mount_B_m, pan_rad);
+}
+
 }  // namespace formsim::model

@@ -1,4 +1,4 @@
-// EGL display + OpenGL 3.3+ core context without any window system (DESIGN.md section 3).
+// EGL display + OpenGL 3.3+ core context without any window system (headless servers and CI).
 //
 // GL entry points: the library links GLVND's libOpenGL and uses the core prototypes from
 // <GL/glcorearb.h> (GL_GLEXT_PROTOTYPES). libOpenGL exports every core function up to 4.6 and
@@ -29,7 +29,7 @@ namespace {
 
 // llvmpipe allocates and frees many large blocks per frame (scene bins, tile buffers). With
 // glibc's default thresholds each of them is a fresh mmap/munmap plus page faults, which made
-// frames up to 3.6x slower in a VM (DESIGN.md section 3); raising the thresholds keeps those
+// frames up to 3.6x slower in a VM; raising the thresholds keeps those
 // blocks in the heap and gives identical images. Done once per process, unless the user set
 // MALLOC_MMAP_THRESHOLD_ / MALLOC_TRIM_THRESHOLD_ in the environment (glibc then obeys those).
 void tune_malloc_for_llvmpipe() {

@@ -7,7 +7,7 @@
 //  - Each view costs at most five draws: one instanced draw each for the robots' body, ptz and
 //    marker parts, mesh obstacles (not culled), then boxes, cylinders and the floor, nearest
 //    first so that early depth tests spare hidden floor fragments. Back faces of closed geometry
-//    are culled; nothing is re-uploaded (llvmpipe's cost is submitted triangles, DESIGN.md 3).
+//    are culled; nothing is re-uploaded (on llvmpipe a frame's cost is the triangles submitted).
 //  - Lighting is per vertex (shaders/scene.vert): per-fragment Blinn-Phong took ~90 % of a
 //    frame on llvmpipe. Point lights are the exception (per fragment, shaders/scene.frag: their
 //    falloff varies across the floor's few large triangles). The shaders are compiled for the
@@ -34,6 +34,7 @@
 
 #include "core/diagnostics.h"
 #include "model/marker_color.h"
+#include "model/robot_model.h"
 #include "render/projection.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
@@ -234,6 +235,7 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
     : options(opt),
       camera_mount_B_m(world.robot.camera_mount_B_m),
       marker_appearance(world.appearance.marker) {
+  // The shaders' light arrays have fixed sizes: more lights would write past them.
   if (world.lights.directional.size() > static_cast<std::size_t>(kMaxDirectionalLights))
     throw Error("render: " + std::to_string(world.lights.directional.size()) +
                 " directional lights; at most " + std::to_string(kMaxDirectionalLights) +
@@ -241,11 +243,6 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
   if (world.lights.point.size() > static_cast<std::size_t>(kMaxPointLights))
     throw Error("render: " + std::to_string(world.lights.point.size()) + " point lights; at most " +
                 std::to_string(kMaxPointLights) + " are supported");
-  for (const model::PointLight& l : world.lights.point)
-    if (!(l.falloff_m > 0.0) || !std::isfinite(l.falloff_m))
-      throw Error("render: a point light's falloff_m must be positive and finite");
-  if (!(world.appearance.marker.scale > 0.0) || !std::isfinite(world.appearance.marker.scale))
-    throw Error("render: appearance.marker.scale must be positive and finite");
   while (glGetError() != GL_NO_ERROR) {
   }
 
@@ -463,7 +460,6 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
                                    std::size_t n_views) {
   // Per visible robot: its three instance records (body, ptz turned about the camera mount,
   // marker painted with the world's marker appearance) and its bounding-sphere centre.
-  const Isometry3 T_mount{Eigen::Translation3d(camera_mount_B_m)};
   const Isometry3 T_mount_inv{Eigen::Translation3d(-camera_mount_B_m)};
   const Vec3 centre_B(0.0, 0.0, (geometry.robot_z_min_m + geometry.robot_z_max_m) / 2.0);
   robot_records.clear();
@@ -478,8 +474,8 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
   for (const RobotDrawState& r : scene.robots) {
     if (!r.visible) continue;
     record(r.X_W_B, Vec3::Zero(), 0.0f);
-    record(r.X_W_B * T_mount * Eigen::AngleAxisd(r.pan_rad, Vec3::UnitZ()) * T_mount_inv,
-           Vec3::Zero(), 0.0f);
+    // The head's mesh is modelled in B: take it to the mount, then along with the camera frame.
+    record(model::X_W_C(r.X_W_B, camera_mount_B_m, r.pan_rad) * T_mount_inv, Vec3::Zero(), 0.0f);
     record(r.X_W_B, model::marker_albedo(marker_appearance, r.id), 1.0f);
     robot_centre_W.push_back(r.X_W_B * centre_B);
   }
@@ -722,8 +718,10 @@ CameraView camera_view(const model::CameraSpec& camera, const Isometry3& X_W_C) 
 Renderer::Renderer(GlContext& ctx, const model::World& world)
     : Renderer(ctx, world, RendererOptions{}) {}
 
-Renderer::Renderer(GlContext& /*ctx*/, const model::World& world, const RendererOptions& options)
-    : impl_(std::make_unique<Impl>(world, options)) {}
+Renderer::Renderer(GlContext& ctx, const model::World& world, const RendererOptions& options) {
+  ctx.make_current();  // the uploads below, and every later frame, go to this context
+  impl_ = std::make_unique<Impl>(world, options);
+}
 
 Renderer::~Renderer() = default;
 

@@ -60,7 +60,7 @@ struct SceneState {
   std::vector<RobotDrawState> robots;
 };
 
-// A pinhole camera: C frame as in sim::PhysicsWorld::X_W_C (x forward, y left, z up).
+// A pinhole camera: C frame as model::X_W_C places it (x forward, y left, z up).
 struct CameraView {
   Isometry3 X_W_C = Isometry3::Identity();
   double hfov_rad = deg_to_rad(48.8);
@@ -112,10 +112,11 @@ class Renderer {
   static constexpr int kMaxShadowedLights = 4;
   static constexpr int kMaxPointLights = static_cast<int>(model::kMaxPointLights);  // 8
 
-  // Uploads the floor, obstacles and the robot mesh of `world`. The context must be current.
-  // Throws formsim::Error when a shader fails to build, the world has more than
-  // kMaxDirectionalLights directional or kMaxPointLights point lights, a point light's
-  // falloff_m is not positive, or appearance.marker.scale is not positive.
+  // Makes ctx current on the calling thread and uploads the floor, obstacles and the robot mesh
+  // of `world` to it; every later call must run on a thread where ctx is current. The world's
+  // values are taken as the loader validated them; only the shaders' capacity is checked here:
+  // throws formsim::Error when a shader fails to build or the world has more than
+  // kMaxDirectionalLights directional or kMaxPointLights point lights.
   Renderer(GlContext& ctx, const model::World& world);
   Renderer(GlContext& ctx, const model::World& world, const RendererOptions& options);
   ~Renderer();

@@ -503,9 +503,7 @@ Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
 
 Isometry3 PhysicsWorld::X_W_C(int robot) const {
   const Robot& r = impl_->robot(robot);
-  Isometry3 X = impl_->X_W_B(r) * translation(impl_->world.robot.camera_mount_B_m);
-  X.rotate(Eigen::AngleAxisd(r.ptz.pan_rad(), Vec3::UnitZ()));
-  return X;
+  return model::X_W_C(impl_->world.robot, impl_->X_W_B(r), r.ptz.pan_rad());
 }
 
 // One ray from a point of B along a unit direction of B (both taken through the current 3-D

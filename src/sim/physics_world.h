@@ -1,7 +1,8 @@
 #pragma once
 // The Bullet world of one trial (MuJoCo's mjData in spirit: all mutable physical state). Built
-// fresh per trial from the immutable model::World, stepped at a fixed rate; deterministic per
-// DESIGN.md section 4. Bullet types never appear in this header.
+// fresh per trial from the immutable model::World, stepped at a fixed rate; deterministic: the
+// same world and inputs give the same trajectory bit for bit. Bullet types never appear in this
+// header.
 #include <memory>
 #include <vector>
 

@@ -441,9 +441,6 @@ TEST_F(GoldenTest, EightPointLightsAddUp) {
   EXPECT_GT(patch_mean(one, kNearFloor).x(), 40.0);
   w.lights.point.push_back(part);
   EXPECT_THROW(Renderer(*ctx_, w, no_checker()), Error);
-  w.lights.point = {l};
-  w.lights.point[0].falloff_m = 0.0;
-  EXPECT_THROW(Renderer(*ctx_, w, no_checker()), Error);
 }
 
 // A point light of zero intensity adds exactly nothing: the per-fragment path leaves the rest
