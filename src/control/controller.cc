@@ -456,4 +456,28 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
   return cmd;
 }
 
+Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs,
+                     ControllerTelemetry& telemetry) {
+  Command cmd = control_step(p, s, obs);
+  telemetry = telemetry_of(s, cmd);
+  return cmd;
+}
+
+ControllerTelemetry telemetry_of(const ControllerState& s, const Command& last) {
+  ControllerTelemetry t;
+  const ChainSlot& slot = s.know.slot;
+  t.conductor = slot.conductor;
+  t.friend_id = slot.friend_id;
+  t.camangle_rad = slot.camangle_rad;
+  t.watch_ids = last.watch_ids;
+  if (t.watch_ids.empty() && !slot.conductor && slot.friend_id >= 0)
+    t.watch_ids.push_back(slot.friend_id);
+  t.obstacle_ahead = s.obstacle_ahead;
+  t.aheadbuffer_m = s.aheadbuffer_m;
+  t.friend_seen = s.friend_seen;
+  t.friend_range_m = s.friend_range_m;
+  t.friend_bearing_rad = s.friend_bearing_rad;
+  return t;
+}
+
 }  // namespace formsim::control

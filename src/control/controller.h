@@ -10,6 +10,7 @@
 #include "control/formation.h"
 #include "control/look_ahead.h"
 #include "control/observation.h"
+#include "control/telemetry.h"
 #include "control/what_do_i_know.h"
 #include "core/body_geometry.h"
 #include "core/controller_def.h"
@@ -77,6 +78,12 @@ ControllerState initial_controller_state(const ControllerParams& params, int my_
 // One control tick.
 Command control_step(const ControllerParams& params, ControllerState& state,
                      const Observation& obs);
+// The same, also reporting what the controller believes after the tick.
+Command control_step(const ControllerParams& params, ControllerState& state, const Observation& obs,
+                     ControllerTelemetry& telemetry);
+// What a controller in `state` reports, `last` being its latest Command (a default Command
+// before its first tick).
+ControllerTelemetry telemetry_of(const ControllerState& state, const Command& last);
 
 // A friend measurement from one frame: its B origin in the observer's B frame.
 struct FriendFix {
