@@ -1,6 +1,14 @@
 add_library(formsim_eval
   radio.cc
   trial.cc
+  trial_params.cc
+  trial_video.cc
+  camera_pipeline.cc
+  laser_sensor.cc
+  sonar_sensor.cc
+  odometry_sensor.cc
+  formation_scoring.cc
+  marker_geometry.cc
   definition1.cc
   perception_metrics.cc
 )

@@ -2,24 +2,21 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <deque>
 #include <map>
 #include <stdexcept>
 
 #include "control/formation.h"
-#include "control/what_do_i_know.h"
 #include "core/diagnostics.h"
 #include "core/rng.h"
-#include "eval/definition1.h"
+#include "eval/camera_pipeline.h"
+#include "eval/formation_scoring.h"
+#include "eval/laser_sensor.h"
+#include "eval/odometry_sensor.h"
 #include "eval/perception_metrics.h"
 #include "eval/radio.h"
-#include "io/video_writer.h"
-#include "model/marker_color.h"
+#include "eval/sonar_sensor.h"
+#include "eval/trial_video.h"
 #include "vision/blob_detector.h"
-#include "vision/camera_model.h"
-#include "vision/oracle.h"
-#include "vision/overlay.h"
 
 namespace formsim::eval {
 namespace {
@@ -30,72 +27,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Dead reckoning as a Pioneer with the gyro kit does it: distance from the wheel encoders
-// (midpoint integration; slip shows up as odometry error), heading change from the gyro, so that
-// a bump that slides the wheels sideways does not corrupt the heading. The gyro is ideal for now
-// (the chassis' true yaw change).
-void integrate_odometry(Pose2& odom, const sim::WheelOdometry& prev, const sim::WheelOdometry& now,
-                        double gyro_dyaw_rad, double wheel_radius_m) {
-  const double dl = (now.left_angle_rad - prev.left_angle_rad) * wheel_radius_m;
-  const double dr = (now.right_angle_rad - prev.right_angle_rad) * wheel_radius_m;
-  const double ds = 0.5 * (dl + dr);
-  const double mid = odom.yaw_rad + 0.5 * gyro_dyaw_rad;
-  odom.x_m += ds * std::cos(mid);
-  odom.y_m += ds * std::sin(mid);
-  odom.yaw_rad = wrap_angle_rad(odom.yaw_rad + gyro_dyaw_rad);
-}
-
-// True when the segment from -> to passes through the vertical cylinder m (its side or caps).
-// The markers are visual only in the physics world, so the oracle tests them here.
-bool segment_hits_marker(const Vec3& from, const Vec3& to, const vision::MarkerCylinder& m) {
-  const Vec3 d = to - from;
-  const double z_lo = m.center_W.z() - 0.5 * m.height_m, z_hi = m.center_W.z() + 0.5 * m.height_m;
-  // Parameter interval where the segment is within the cylinder's height...
-  double t0 = 0.0, t1 = 1.0;
-  if (std::abs(d.z()) < 1e-12) {
-    if (from.z() < z_lo || from.z() > z_hi) return false;
-  } else {
-    double a = (z_lo - from.z()) / d.z(), b = (z_hi - from.z()) / d.z();
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return false;
-  }
-  // ... intersected with where it is inside the circle.
-  const Vec2 o = from.head<2>() - m.center_W.head<2>(), v = d.head<2>();
-  const double A = v.squaredNorm(), B = 2.0 * o.dot(v),
-               C = o.squaredNorm() - m.radius_m * m.radius_m;
-  if (A < 1e-18) return C <= 0.0;
-  const double disc = B * B - 4.0 * A * C;
-  if (disc < 0.0) return false;
-  const double r = std::sqrt(disc);
-  const double c0 = (-B - r) / (2.0 * A), c1 = (-B + r) / (2.0 * A);
-  return std::max(t0, c0) <= std::min(t1, c1);
-}
-
 }  // namespace
-
-control::ControllerParams controller_params_for(const model::World& w) {
-  control::ControllerParams p;
-  p.def = w.controller;
-  p.d_desired_m = w.formation.d_desired_m;
-  p.speed_max_m_s = std::min(w.controller.follower_speed_max_m_s, w.robot.max_speed_m_s);
-  p.rspeed_max_rad_s = std::min(w.controller.rspeed_max_rad_s, w.robot.max_rspeed_rad_s);
-  p.pan_max_rad = w.camera.pan_max_rad;
-  p.pan_speed_max_rad_s = w.camera.pan_speed_max_rad_s;
-  p.pan_velocity_mode = w.camera.ptz.mode == model::PtzMode::velocity;
-  p.k_pan_velocity_rad_s_per_rad = w.camera.ptz.k_velocity_rad_s_per_rad;
-  p.body = model::body_geometry(w.robot);
-  p.radio = w.radio;
-  p.formations.custom = w.formation.custom;
-  return p;
-}
-
-formation::FormationDef formation_for(const model::World& w, const std::string& name, int n) {
-  formation::FormationLibrary lib{w.formation.custom};
-  if (auto f = lib.lookup(name, n)) return *f;
-  throw Error("unknown formation '" + name + "'");
-}
 
 struct Trial::Impl {
   const model::World& world;
@@ -103,24 +35,23 @@ struct Trial::Impl {
   render::GlContext& gl;
   std::unique_ptr<sim::PhysicsWorld> physics;
   std::unique_ptr<render::Renderer> renderer;
-  vision::BlobDetector detector;
-  std::optional<vision::CameraModel> camera_model;  // absent: the ideal camera
-  std::vector<vision::FrameDelayLine> delay_lines;  // per robot index
-  std::vector<bool> frame_delivered;                // per view, this tick
-  // Per robot index: the friend's ground truth of the last latency_frames + 1 camera ticks.
-  std::vector<std::deque<std::optional<vision::MarkerTruth>>> capture_truths;
-  Intrinsics intrinsics;
   control::ControllerParams params;
-  RadioChannel radio;
+  Intrinsics intrinsics;
   std::vector<RobotRuntime> robots;  // index = physics robot index
-  std::vector<render::CameraView> views;
-  std::vector<ImageRgba> images;
-  std::vector<int> view_robot;  // robot index of each view
-  std::unique_ptr<io::VideoWriter> video;
-  ImageRgba overhead, frame;
+  // The sensors, in the order they update when several are due at one physics step. The radio
+  // is not among them: messages leave and arrive on control ticks (the controllers' inboxes).
+  std::unique_ptr<CameraPipeline> camera;
+  std::unique_ptr<LaserSensor> laser;
+  std::unique_ptr<SonarSensor> sonar;
+  std::unique_ptr<OdometrySensor> odometry;
+  std::vector<Sensor*> sensors;
+  RadioChannel radio;
+  FormationScoring scoring;
+  std::optional<TrialVideo> video;
 
-  int substeps = 1;
-  int tick_index = 0;
+  int substeps = 1;                       // physics steps per control tick
+  int tick_index = 0;                     // control ticks so far
+  std::int64_t step_index = 0;            // physics steps so far
   std::string formation;                  // the conductor's formation (ground truth, for scoring)
   std::vector<control::ChainSlot> chain;  // ground-truth chain over live robots
   double conductor_travel_m = 0.0;
@@ -134,25 +65,9 @@ struct Trial::Impl {
   std::string failure_reason;
   io::TrialRecord record;
   Clock::time_point wall_start = Clock::now();
-  // Scoring: one phase per event; ft2 of each phase, % in formation after the first ft2.
-  std::vector<std::optional<double>> phase_ft2;
-  // An obstacle phase only counts the re-forming: its ft2 is taken once the formation has broken
-  // (and is the sighting's travel if it never breaks).
-  bool phase_waits_for_break = false;
-  double phase_start_travel_m = 0.0;
-  int ticks_after_ft2 = 0;
-  int in_formation_after_ft2 = 0;
-  // Quality metrics (see io::TrialSummary).
-  bool was_in_formation = false;
-  double out_since_s = 0.0;
-  struct ErrorSums {
-    int ticks = 0;
-    double de2 = 0.0, be2 = 0.0;
-  };
-  std::map<int, ErrorSums> error_sums;  // by robot id
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
-      : world(w), config(c), gl(g), detector(w.detector), radio(w.radio, c.seed) {}
+      : world(w), config(c), gl(g), radio(w.radio, c.seed), scoring(w) {}
 
   void build();
   void add_runtime(int id, double t_s);
@@ -160,14 +75,11 @@ struct Trial::Impl {
   void fire_events();
   void apply_event(int index, const model::WorldEvent& e);
   void remove_robot(int index);
-  void sense();
-  void perceive_oracle_and_score();
-  std::vector<vision::MarkerCylinder> markers_in_world() const;
+  void sense();  // the sensors due at this physics step
   void control_all();
   void step_physics();
   void record_tick();
   void write_video_frame();
-  render::SceneState scene_state() const;
   std::vector<int> live_ids() const;
   int index_of(int id) const;  // -1 if no such robot
 };
@@ -200,17 +112,15 @@ void Trial::Impl::add_runtime(int id, double t_s) {
   RobotRuntime rt;
   rt.id = id;
   rt.controller = control::initial_controller_state(params, id, world.formation.initial, t_s);
-  rt.last_wheels = physics->wheel_odometry(static_cast<int>(robots.size()));
-  rt.last_gyro_yaw_rad = physics->robot_pose_W(static_cast<int>(robots.size())).yaw_rad;
+  rt.telemetry = control::telemetry_of(rt.controller, rt.command);
   robots.push_back(std::move(rt));
-  delay_lines.emplace_back(world.camera.effects.latency_frames,
-                           world.camera.effects.frame_drop_prob);
-  capture_truths.emplace_back();
+  for (Sensor* s : sensors) s->add_robot(*physics, static_cast<int>(robots.size()) - 1);
 }
 
 void Trial::Impl::build() {
   vision::use_single_threaded_opencv();
   params = controller_params_for(world);
+  intrinsics = world.camera.intrinsics();
   formation = world.formation.initial;
   const int n = static_cast<int>(world.robots.size());
   std::vector<int> ids;
@@ -231,26 +141,23 @@ void Trial::Impl::build() {
     inits.push_back({r.id, pose});
   }
   physics = std::make_unique<sim::PhysicsWorld>(world, inits);
+  renderer = std::make_unique<render::Renderer>(gl, world);
+  const double step_hz = world.physics.step_hz;
+  camera = std::make_unique<CameraPipeline>(world, config.seed, step_hz, *renderer);
+  laser = std::make_unique<LaserSensor>(world.laser.rate_hz, step_hz);
+  // The sonar ring and the odometry report with every control cycle (P2OS).
+  sonar = std::make_unique<SonarSensor>(world.controller.rate_hz, step_hz);
+  odometry = std::make_unique<OdometrySensor>(world, world.controller.rate_hz, step_hz);
+  sensors = {camera.get(), laser.get(), sonar.get(), odometry.get()};
   for (const auto& r : world.robots) add_runtime(r.id, 0.0);
   update_true_chain();
   event_fired.assign(world.events.size(), false);
-  phase_ft2 = {std::nullopt};
-  const double ratio = world.physics.step_hz / world.controller.rate_hz;
+  const double ratio = step_hz / world.controller.rate_hz;
   substeps = std::max(1, static_cast<int>(std::lround(ratio)));
 
-  renderer = std::make_unique<render::Renderer>(gl, world);
-  intrinsics = world.camera.intrinsics();
-  if (world.camera.effects.any_pixel_operator())
-    camera_model.emplace(world.camera.effects, intrinsics, world.camera.width_px,
-                         world.camera.height_px);
-  if (config.video_path) {
-    const int tiles = static_cast<int>(robots.size() + (world.events.empty() ? 0 : 2));
-    const int rows = 4, cols = std::max(1, (tiles + rows - 1) / rows);
-    const int w = config.video_overhead_px + 160 * cols;
-    video = std::make_unique<io::VideoWriter>(*config.video_path, w, config.video_overhead_px,
-                                              world.controller.rate_hz);
-    frame.resize(w, config.video_overhead_px);
-  }
+  if (config.video_path)
+    video.emplace(*config.video_path, world, static_cast<int>(robots.size()),
+                  VideoLayout{config.video_overhead_px, config.video_overhead_width_m});
   record.summary.world = world.name;
   record.summary.seed = config.seed;
   record.summary.perception = world.perception == model::Perception::oracle ? "oracle" : "vision";
@@ -324,10 +231,7 @@ void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
   }
   update_true_chain();
   record.summary.events.push_back({index, t, conductor_travel_m, action});
-  if (e.switch_to || !e.remove.empty() || e.add) {
-    phase_ft2.push_back(std::nullopt);
-    phase_waits_for_break = false;
-  }
+  if (e.switch_to || !e.remove.empty() || e.add) scoring.start_event_phase();
 }
 
 void Trial::Impl::fire_events() {
@@ -342,216 +246,9 @@ void Trial::Impl::fire_events() {
   }
 }
 
-render::SceneState Trial::Impl::scene_state() const {
-  render::SceneState s;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const int k = static_cast<int>(i);
-    s.robots.push_back(
-        {robots[i].id, physics->X_W_B(k), physics->pan_rad(k), physics->robot_in_world(k)});
-  }
-  return s;
-}
-
 void Trial::Impl::sense() {
-  auto t0 = Clock::now();
-  views.clear();
-  view_robot.clear();
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    if (!robots[i].alive) continue;
-    render::CameraView v;
-    v.X_W_C = physics->X_W_C(static_cast<int>(i));
-    v.hfov_rad = world.camera.hfov_rad;
-    v.width_px = world.camera.width_px;
-    v.height_px = world.camera.height_px;
-    v.near_m = world.camera.near_m;
-    v.far_m = world.camera.far_m;
-    v.intrinsics = intrinsics;
-    views.push_back(v);
-    view_robot.push_back(static_cast<int>(i));
-  }
-  renderer->render_cameras(scene_state(), views, images);
-  record.summary.stage_times.render_s += seconds_since(t0);
-
-  t0 = Clock::now();
-  // The camera model: pixel corruption, then drops and latency. Each robot's camera draws from
-  // its own stream per tick, so a robot's noise does not depend on the others.
-  frame_delivered.assign(views.size(), true);
-  const double dt_tick_s = 1.0 / world.controller.rate_hz;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    const int i = view_robot[v];
-    RobotRuntime& r = robots[static_cast<std::size_t>(i)];
-    RngStream rng = RngStream::for_purpose(config.seed, static_cast<std::uint64_t>(tick_index),
-                                           r.id, "camera_effects");
-    if (camera_model) {
-      // The camera's angular velocity: the body's mean yaw rate over the last tick plus the head's.
-      const double body_rate =
-          wrap_angle_rad(physics->robot_pose_W(i).yaw_rad - r.last_gyro_yaw_rad) / dt_tick_s;
-      camera_model->apply(images[v], body_rate + physics->pan_rate_rad_s(i), rng);
-    }
-    auto& line = delay_lines[static_cast<std::size_t>(i)];
-    if (line.latency_frames() > 0 || line.drop_prob() > 0.0) {
-      const ImageRgba* delivered = line.push(images[v], rng);
-      if (!delivered) {
-        frame_delivered[v] = false;
-        ++record.summary.camera_frames_dropped;
-      } else if (delivered != &images[v]) {
-        images[v] = *delivered;
-      }
-    }
-  }
-  std::vector<vision::ColorTarget> targets;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
-    targets.clear();
-    for (int id : r.command.watch_ids)
-      targets.push_back({id, model::marker_hue_deg(world.appearance.marker, id)});
-    const auto& slot = r.controller.know.slot;
-    if (r.command.watch_ids.empty() && !slot.conductor && slot.friend_id >= 0)
-      targets.push_back(
-          {slot.friend_id, model::marker_hue_deg(world.appearance.marker, slot.friend_id)});
-    r.vision_blobs.clear();
-    if (frame_delivered[v]) detector.detect(images[v], targets, r.vision_blobs);
-  }
-  perceive_oracle_and_score();
-  record.summary.stage_times.vision_s += seconds_since(t0);
-
-  t0 = Clock::now();
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    if (!robots[i].alive) continue;
-    const int k = static_cast<int>(i);
-    physics->laser_scan(k, robots[i].laser_ranges_m);
-    physics->sonar_scan(k, robots[i].sonar_ranges_m);
-    const auto wheels = physics->wheel_odometry(k);
-    const double yaw = physics->robot_pose_W(k).yaw_rad;
-    integrate_odometry(robots[i].odometry, robots[i].last_wheels, wheels,
-                       wrap_angle_rad(yaw - robots[i].last_gyro_yaw_rad),
-                       world.robot.wheel_radius_m);
-    robots[i].last_wheels = wheels;
-    robots[i].last_gyro_yaw_rad = yaw;
-  }
-  record.summary.stage_times.physics_s += seconds_since(t0);
-}
-
-std::vector<vision::MarkerCylinder> Trial::Impl::markers_in_world() const {
-  std::vector<vision::MarkerCylinder> markers;
-  const auto& rm = world.robot;
-  const double scale = world.appearance.marker.scale;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const int k = static_cast<int>(i);
-    if (!physics->robot_in_world(k)) continue;
-    markers.push_back({robots[i].id, physics->X_W_B(k) * rm.marker_center_B_m,
-                       rm.marker_radius_m * scale, rm.marker_height_m * scale});
-  }
-  return markers;
-}
-
-// The oracle blobfinder and the ground truth, every camera tick beside the pixel pipeline: the
-// oracle's blobs for the same targets, one perception row per follower, and the blobs that drive
-// the controller (the world's perception).
-void Trial::Impl::perceive_oracle_and_score() {
-  const auto markers = markers_in_world();
-  const vision::OracleParams& op = world.oracle;
-  const double t = physics->time_s();
-  std::vector<vision::MarkerTruth> truths;
-  std::vector<vision::MarkerCylinder> one(1);
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    const int i = view_robot[v];
-    RobotRuntime& r = robots[static_cast<std::size_t>(i)];
-    vision::OracleCamera cam;
-    cam.X_W_C = views[v].X_W_C;
-    cam.k = intrinsics;
-    cam.width_px = world.camera.width_px;
-    cam.height_px = world.camera.height_px;
-    cam.distortion = world.camera.effects.distortion;
-    // The oracle looks for what the pixel pipeline looked for (the detector's target order).
-    std::vector<int> wanted = r.command.watch_ids;
-    const auto& slot = r.controller.know.slot;
-    if (wanted.empty() && !slot.conductor && slot.friend_id >= 0) wanted.push_back(slot.friend_id);
-    r.oracle_blobs.clear();
-    truths.clear();
-    for (int id : wanted) {
-      const auto m = std::find_if(markers.begin(), markers.end(),
-                                  [&](const vision::MarkerCylinder& c) { return c.id == id; });
-      if (m == markers.end()) continue;
-      const int target = index_of(id);
-      const vision::SegmentBlocked blocked = [&](const Vec3& from, const Vec3& to) {
-        for (const auto& other : markers)
-          if (other.id != id && other.id != r.id && segment_hits_marker(from, to, other))
-            return true;
-        return physics->segment_blocked(from, to, {i, target});
-      };
-      one[0] = *m;
-      vision::oracle_detect(cam, one, {id}, blocked, op, r.oracle_blobs, &truths);
-    }
-
-    // Score the follower's view of its friend.
-    if (slot.conductor || slot.friend_id < 0) continue;
-    io::PerceptionRow row{};
-    row.t_s = t;
-    row.id = r.id;
-    row.friend_id = slot.friend_id;
-    row.frame_delivered = frame_delivered[v];
-    const auto truth = std::find_if(truths.begin(), truths.end(),
-                                    [&](const auto& tr) { return tr.id == slot.friend_id; });
-    const auto find_blob = [&](const std::vector<Blob>& blobs) -> const Blob* {
-      for (const Blob& b : blobs)
-        if (b.color_id == slot.friend_id) return &b;
-      return nullptr;
-    };
-    const Blob* vb = find_blob(r.vision_blobs);
-    const Blob* ob = find_blob(r.oracle_blobs);
-    row.seen_vision = vb != nullptr;
-    row.seen_oracle = ob != nullptr;
-    const double pan_true = physics->pan_rad(i), pan_encoder = physics->pan_encoder_rad(i);
-    auto bearing_of = [&](const Blob& b, double pan) {
-      return pan + bearing_of_column_rad(intrinsics, b.cx_px);
-    };
-    // With camera latency the delivered frame was taken latency_frames ticks ago: vision's
-    // detection is judged against the truth of then, its bearing against the truth of now (the
-    // error the controller suffers).
-    auto& history = capture_truths[static_cast<std::size_t>(i)];
-    history.push_back(truth != truths.end() ? std::optional(*truth) : std::nullopt);
-    while (history.size() > static_cast<std::size_t>(world.camera.effects.latency_frames) + 1)
-      history.pop_front();
-    const auto visible = [&](const vision::MarkerTruth& tr) {
-      return tr.in_front && tr.range_m <= op.range_max_m &&
-             tr.visible_fraction >= op.min_visible_fraction && tr.box.area_px > 0.0;
-    };
-    const auto inside_box = [](const Blob& b, const Blob& box) {
-      return b.cx_px >= box.left_px - 2.0 && b.cx_px <= box.right_px + 2.0 &&
-             b.cy_px >= box.top_px - 2.0 && b.cy_px <= box.bottom_px + 2.0;
-    };
-    if (truth != truths.end()) {
-      row.visible_fraction = truth->visible_fraction;
-      row.true_bearing_rad = pan_true + truth->bearing_rad;
-      row.true_range_m = truth->range_m;
-      row.truly_visible = visible(*truth);
-      if (vb)
-        row.bearing_error_rad = wrap_angle_rad(bearing_of(*vb, pan_encoder) - row.true_bearing_rad);
-      if (ob) {
-        row.oracle_bearing_error_rad =
-            wrap_angle_rad(bearing_of(*ob, pan_encoder) - row.true_bearing_rad);
-        row.oracle_correct = row.truly_visible && inside_box(*ob, truth->box);
-      }
-    }
-    if (const auto& captured = history.front(); vb && captured) {
-      // Against the centroid of the marker's visible part (clipped by the image edges and
-      // occluders), which is what pixels can show.
-      const Blob& seen = captured->box;
-      const Vec2 truth_px =
-          seen.area_px > 0.0 ? Vec2(seen.cx_px, seen.cy_px) : captured->centroid_px;
-      row.centroid_error_px = (Vec2(vb->cx_px, vb->cy_px) - truth_px).norm();
-      row.vision_correct = visible(*captured) && inside_box(*vb, captured->box);
-    }
-    record.perception.push_back(row);
-  }
-  // What drives the controllers.
-  const bool oracle = world.perception == model::Perception::oracle;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
-    r.blobs = oracle ? r.oracle_blobs : r.vision_blobs;
-    r.camera_fresh = oracle || frame_delivered[v];
-  }
+  const SensorContext c{step_index, *physics, robots, record};
+  for (Sensor* s : sensors) s->update_if_due(c);
 }
 
 void Trial::Impl::control_all() {
@@ -582,7 +279,8 @@ void Trial::Impl::control_all() {
     obs.odometry = r.odometry;
     obs.inbox = std::move(inboxes[r.id]);
     obs.orders = pending_orders;
-    r.command = control::control_step(params, r.controller, obs);
+    r.command = control::control_step(params, r.controller, obs, r.telemetry);
+    r.camera_fresh = false;  // used: fresh again only with the camera's next delivered frame
     physics->set_drive(idx, r.command.tspeed_m_s, r.command.rspeed_rad_s);
     if (r.command.pan_rate_rad_s)
       physics->set_pan_command(idx, {model::PtzMode::velocity, *r.command.pan_rate_rad_s});
@@ -594,146 +292,46 @@ void Trial::Impl::control_all() {
   // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
   // when the conductor's look-ahead first sights one.
   if (!obstacle_sighted && conductor_index >= 0 &&
-      robots[static_cast<std::size_t>(conductor_index)].controller.obstacle_ahead) {
+      robots[static_cast<std::size_t>(conductor_index)].telemetry.obstacle_ahead) {
     obstacle_sighted = true;
     record.summary.events.push_back({-1, t, conductor_travel_m, "conductor sights an obstacle"});
-    phase_ft2.push_back(std::nullopt);
-    phase_waits_for_break = true;
-    phase_start_travel_m = conductor_travel_m;
+    scoring.start_obstacle_phase(conductor_travel_m);
   }
   record.summary.stage_times.control_s += seconds_since(t0);
 }
 
 void Trial::Impl::step_physics() {
   const auto t0 = Clock::now();
-  for (int s = 0; s < substeps; ++s) physics->step();
-  if (!physics->state_finite()) {
-    failed = true;
-    failure_reason = "numerical blow-up in the physics at t=" + std::to_string(physics->time_s());
-  }
-  if (conductor_index >= 0) {
-    const Vec2 p = physics->robot_pose_W(conductor_index).position();
-    conductor_travel_m += (p - conductor_last_W).norm();
-    conductor_last_W = p;
-  }
+  physics->step();
+  ++step_index;
   record.summary.stage_times.physics_s += seconds_since(t0);
 }
 
 void Trial::Impl::record_tick() {
   const auto t0 = Clock::now();
   const double t = physics->time_s();
-  const double d = world.formation.d_desired_m;
   if (config.record_trajectory) {
     for (std::size_t i = 0; i < robots.size(); ++i) {
       const RobotRuntime& r = robots[i];
       const Pose2 pose = physics->robot_pose_W(static_cast<int>(i));
-      const auto& slot = r.controller.know.slot;
+      const auto& tel = r.telemetry;
       record.trajectory.push_back({t, r.id, pose.x_m, pose.y_m, pose.yaw_rad,
-                                   physics->pan_rad(static_cast<int>(i)), r.alive && slot.conductor,
-                                   r.alive ? slot.friend_id : -1, r.alive});
+                                   physics->pan_rad(static_cast<int>(i)), r.alive && tel.conductor,
+                                   r.alive ? tel.friend_id : -1, r.alive});
     }
   }
-  // Simple in-formation test (Definition 1 replaces it in the evaluation issue): every follower
-  // of the true chain within eps_d1 of the desired distance to its friend, and the friend's
-  // bearing within eps_a of camangle. Like Definition 1 it judges positions against the
-  // formation's heading (the conductor's), not each robot's own heading.
-  bool in_formation = true;
-  double max_de = 0.0, max_be = 0.0;
   const double heading = conductor_index >= 0 ? physics->robot_pose_W(conductor_index).yaw_rad : 0;
-  for (const auto& slot : chain) {
-    if (slot.conductor) continue;
-    const int me = index_of(slot.id), fr = index_of(slot.friend_id);
-    const Pose2 shape_frame{physics->robot_pose_W(me).x_m, physics->robot_pose_W(me).y_m, heading};
-    const Vec2 rel = shape_frame.to_local(physics->robot_pose_W(fr).position());
-    const double de = std::abs(rel.norm() - d);
-    const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
-    max_de = std::max(max_de, de);
-    max_be = std::max(max_be, be);
-    if (record.summary.time_to_form_s) {  // holding the formation, not forming it
-      ErrorSums& e = error_sums[slot.id];
-      ++e.ticks;
-      e.de2 += de * de;
-      e.be2 += be * be;
-    }
-    if (de >= world.evaluation.eps_d1_frac * d || be >= world.evaluation.eps_a_rad)
-      in_formation = false;
-  }
-  // Definition 1 decides (the per-link test above is kept as a diagnostic column).
-  std::vector<RobotPosition> positions;
-  std::vector<int> ids;
-  for (const auto& slot : chain) {
-    const Pose2 p = physics->robot_pose_W(index_of(slot.id));
-    positions.push_back({slot.id, p.x_m, p.y_m});
-    ids.push_back(slot.id);
-  }
-  Definition1Tolerances tol;
-  tol.eps_d1_m = world.evaluation.eps_d1_frac * d;
-  tol.eps_d2_m = world.evaluation.eps_d2_frac * d;
-  tol.eps_a_rad = world.evaluation.eps_a_rad;
-  const Definition1Result def1 =
-      evaluate_definition1(positions, formation_for(world, formation, static_cast<int>(ids.size())),
-                           ids, d, heading, tol);
-  const bool links_in_place = in_formation;
-  in_formation = def1.in_formation;
-  record.formation.push_back({t, conductor_travel_m, formation, static_cast<int>(chain.size()),
-                              in_formation, links_in_place, max_de, max_be,
-                              def1.dispersion.margin_m, def1.shape.distance_margin_m,
-                              def1.shape.angle_margin_rad, def1.orientation.margin_rad});
-  if (phase_waits_for_break && !in_formation) phase_waits_for_break = false;
-  if (!phase_ft2.back() && in_formation && !phase_waits_for_break)
-    phase_ft2.back() = conductor_travel_m;
-  if (phase_ft2.front()) {
-    ++ticks_after_ft2;
-    if (in_formation) ++in_formation_after_ft2;
-  }
-  auto& sum = record.summary;
-  if (in_formation && !sum.time_to_form_s) sum.time_to_form_s = t;
-  if (sum.time_to_form_s) {
-    if (was_in_formation && !in_formation) {
-      ++sum.times_lost;
-      out_since_s = t;
-    }
-    if (!in_formation) sum.longest_out_spell_s = std::max(sum.longest_out_spell_s, t - out_since_s);
-  }
-  was_in_formation = in_formation;
+  scoring.score({t, conductor_travel_m, formation, chain, heading,
+                 [&](int id) { return physics->robot_pose_W(index_of(id)); }},
+                record);
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 
 void Trial::Impl::write_video_frame() {
   if (!video) return;
   const auto t0 = Clock::now();
-  const auto scene = scene_state();
-  Vec2 center = Vec2::Zero();
-  int n = 0;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    if (!robots[i].alive) continue;
-    center += physics->robot_pose_W(static_cast<int>(i)).position();
-    ++n;
-  }
-  if (n > 0) center /= n;
-  renderer->render_overhead(scene, center, config.video_overhead_width_m, config.video_overhead_px,
-                            config.video_overhead_px, overhead);
-  std::fill(frame.pixels.begin(), frame.pixels.end(), std::uint8_t{24});
-  vision::blit_scaled(overhead, frame, 0, 0, overhead.width, overhead.height);
-  char label[96];
-  std::snprintf(label, sizeof label, "t=%.1fs  travel=%.2fm  %s", physics->time_s(),
-                conductor_travel_m, formation.c_str());
-  vision::draw_label(frame, 8, 16, label, {255, 255, 255});
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    const int i = view_robot[v];
-    const RobotRuntime& r = robots[static_cast<std::size_t>(i)];
-    const int tile_w = 160, tile_h = 120;
-    const int x = config.video_overhead_px + tile_w * static_cast<int>(v / 4);
-    const int y = tile_h * static_cast<int>(v % 4);
-    ImageRgba tile = images[v];
-    for (const Blob& b : r.blobs) vision::draw_blob(tile, b, {255, 255, 255});
-    vision::blit_scaled(tile, frame, x, y, tile_w, tile_h);
-    const auto& slot = r.controller.know.slot;
-    std::snprintf(label, sizeof label, "R%d %s", r.id,
-                  slot.conductor ? "conductor" : ("-> " + std::to_string(slot.friend_id)).c_str());
-    vision::draw_label(frame, x + 4, y + 12, label, {255, 255, 255});
-  }
-  video->write(frame);
+  video->write(*renderer, *physics, robots, camera->images(), camera->view_robot(),
+               conductor_travel_m, formation);
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 
@@ -749,11 +347,27 @@ void Trial::tick() {
   if (done()) return;
   try {
     m.fire_events();
-    m.sense();
-    m.record_tick();
-    m.write_video_frame();
-    m.control_all();
-    m.step_physics();
+    // One control period of physics steps; the sensors due at a step update before it, and the
+    // control tick runs at the first, after its sensors.
+    for (int s = 0; s < m.substeps; ++s) {
+      m.sense();
+      if (s == 0) {
+        m.record_tick();
+        m.write_video_frame();
+        m.control_all();
+      }
+      m.step_physics();
+    }
+    if (!m.physics->state_finite()) {
+      m.failed = true;
+      m.failure_reason =
+          "numerical blow-up in the physics at t=" + std::to_string(m.physics->time_s());
+    }
+    if (m.conductor_index >= 0) {
+      const Vec2 p = m.physics->robot_pose_W(m.conductor_index).position();
+      m.conductor_travel_m += (p - m.conductor_last_W).norm();
+      m.conductor_last_W = p;
+    }
     ++m.tick_index;
   } catch (const std::exception& e) {
     m.failed = true;
@@ -790,12 +404,7 @@ io::TrialRecord Trial::finish() {
   s.wall_seconds = seconds_since(m.wall_start);
   s.conductor_travel_m = m.conductor_travel_m;
   s.control_ticks = m.tick_index;
-  if (m.phase_waits_for_break) m.phase_ft2.back() = m.phase_start_travel_m;  // never broke
-  s.ft2_m = m.phase_ft2;
-  if (m.phase_ft2.front() && m.ticks_after_ft2 > 0)
-    s.pct_in_formation_after_ft2 = 100.0 * m.in_formation_after_ft2 / m.ticks_after_ft2;
-  for (const auto& [id, e] : m.error_sums)
-    s.robot_errors.push_back({id, e.ticks, std::sqrt(e.de2 / e.ticks), std::sqrt(e.be2 / e.ticks)});
+  const bool all_phases_formed = m.scoring.finish(s);
   s.robot_robot_contacts = m.physics->robot_robot_contact_count();
   s.robot_obstacle_contacts = m.physics->robot_obstacle_contact_count();
   s.radio_sent = m.radio.stats().sent;
@@ -803,8 +412,6 @@ io::TrialRecord Trial::finish() {
   s.radio_lost = m.radio.stats().lost;
   s.vision_detection = detection_stats(m.record.perception, PerceptionPath::vision);
   s.oracle_detection = detection_stats(m.record.perception, PerceptionPath::oracle);
-  const bool all_phases_formed = std::all_of(m.phase_ft2.begin(), m.phase_ft2.end(),
-                                             [](const auto& f) { return f.has_value(); });
   s.success = !m.failed && all_phases_formed;
   s.failure_reason =
       m.failed ? m.failure_reason : (all_phases_formed ? "" : "a formation phase never formed");
@@ -815,7 +422,8 @@ double Trial::time_s() const { return impl_->physics->time_s(); }
 double Trial::conductor_travel_m() const { return impl_->conductor_travel_m; }
 const sim::PhysicsWorld& Trial::physics() const { return *impl_->physics; }
 const std::vector<RobotRuntime>& Trial::robots() const { return impl_->robots; }
-const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->images; }
+const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->camera->images(); }
+std::int64_t Trial::camera_frames() const { return impl_->camera->schedule().updates(); }
 const control::ControllerParams& Trial::controller_params() const { return impl_->params; }
 bool Trial::failed() const { return impl_->failed; }
 const std::vector<control::ChainSlot>& Trial::true_chain() const { return impl_->chain; }

@@ -1,7 +1,10 @@
 #pragma once
-// One trial: the closed loop of DESIGN.md section 1 over a fresh physics world. Drive it tick by
-// tick (tests) or with run() (the app, benchmarks). The World is immutable; all mutable state
-// lives here.
+// One trial: the closed loop over a fresh physics world. Each control tick fires the due events,
+// then walks the physics steps of one control period; at every step the sensors whose time has
+// come update (camera pipeline, laser, sonar, odometry, each on its own schedule), and at the
+// tick's first step the tick is scored and recorded and the controllers run (radio, observation,
+// Command) before the physics steps on. Drive it tick by tick (tests) or with run() (the app,
+// benchmarks). The World is immutable; all mutable state lives here.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -11,6 +14,8 @@
 
 #include "control/controller.h"
 #include "core/image.h"
+#include "eval/robot_runtime.h"
+#include "eval/trial_params.h"
 #include "io/trial_record.h"
 #include "model/world.h"
 #include "render/renderer.h"
@@ -26,30 +31,13 @@ struct TrialConfig {
   bool record_trajectory = true;
 };
 
-// Per-robot mutable state of the loop.
-struct RobotRuntime {
-  int id = 0;
-  bool alive = true;  // false once removed by an event
-  control::ControllerState controller;
-  control::Command command;
-  Pose2 odometry;
-  sim::WheelOdometry last_wheels;
-  double last_gyro_yaw_rad = 0.0;
-  std::vector<Blob> blobs;         // what drives the controller (vision or oracle, per world)
-  std::vector<Blob> vision_blobs;  // found in this tick's delivered pixels
-  std::vector<Blob> oracle_blobs;  // the geometric oracle's, for the same targets
-  bool camera_fresh = false;       // a frame was delivered this tick
-  std::vector<double> laser_ranges_m;
-  std::vector<double> sonar_ranges_m;
-};
-
 class Trial {
  public:
   // The GL context must be current on this thread for the trial's lifetime.
   Trial(const model::World& world, const TrialConfig& config, render::GlContext& gl);
   ~Trial();
 
-  // One control tick: sense (render, detect, laser), control, actuate, physics substeps, record.
+  // One control tick (see the top of this file).
   void tick();
   bool done() const;
   // Ticks until done() and returns the record (also when the trial failed).
@@ -61,7 +49,10 @@ class Trial {
   double conductor_travel_m() const;
   const sim::PhysicsWorld& physics() const;
   const std::vector<RobotRuntime>& robots() const;
+  // The latest delivered frame of each live robot's camera (robot index order).
   const std::vector<ImageRgba>& camera_images() const;
+  // Camera frames taken so far (by the camera's own schedule).
+  std::int64_t camera_frames() const;
   const control::ControllerParams& controller_params() const;
   bool failed() const;
   // The chain of friendships by ground truth (live robots, the conductor's formation): what the
@@ -74,11 +65,5 @@ class Trial {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// Controller parameters derived from the world (and its robot model).
-control::ControllerParams controller_params_for(const model::World& world);
-
-// The formation `name` for n robots (the world's custom formations first, then the built-ins).
-formation::FormationDef formation_for(const model::World& world, const std::string& name, int n);
 
 }  // namespace formsim::eval

@@ -1,0 +1,225 @@
+#include "eval/camera_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/rng.h"
+#include "eval/marker_geometry.h"
+#include "eval/trial_params.h"
+#include "model/marker_color.h"
+
+namespace formsim::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+render::SceneState scene_state(const sim::PhysicsWorld& physics,
+                               const std::vector<RobotRuntime>& robots) {
+  render::SceneState s;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const int k = static_cast<int>(i);
+    s.robots.push_back(
+        {robots[i].id, physics.X_W_B(k), physics.pan_rad(k), physics.robot_in_world(k)});
+  }
+  return s;
+}
+
+CameraPipeline::CameraPipeline(const model::World& world, std::uint64_t seed, double step_hz,
+                               render::Renderer& renderer)
+    : Sensor(world.camera.rate_hz, step_hz),
+      world_(world),
+      seed_(seed),
+      renderer_(renderer),
+      detector_(world.detector),
+      intrinsics_(world.camera.intrinsics()) {
+  if (world.camera.effects.any_pixel_operator())
+    camera_model_.emplace(world.camera.effects, intrinsics_, world.camera.width_px,
+                          world.camera.height_px);
+}
+
+void CameraPipeline::add_robot(const sim::PhysicsWorld& physics, int index) {
+  const auto& fx = world_.camera.effects;
+  per_robot_.push_back({vision::FrameDelayLine(fx.latency_frames, fx.frame_drop_prob),
+                        {},
+                        physics.robot_pose_W(index).yaw_rad});
+}
+
+void CameraPipeline::update(const SensorContext& c) {
+  auto t0 = Clock::now();
+  views_.clear();
+  view_robot_.clear();
+  for (std::size_t i = 0; i < c.robots.size(); ++i) {
+    if (!c.robots[i].alive) continue;
+    views_.push_back(render::camera_view(world_.camera, c.physics.X_W_C(static_cast<int>(i))));
+    view_robot_.push_back(static_cast<int>(i));
+  }
+  renderer_.render_cameras(scene_state(c.physics, c.robots), views_, images_);
+  c.record.summary.stage_times.render_s += seconds_since(t0);
+
+  t0 = Clock::now();
+  apply_camera_model(c);
+  std::vector<vision::ColorTarget> targets;
+  for (std::size_t v = 0; v < views_.size(); ++v) {
+    RobotRuntime& r = c.robots[static_cast<std::size_t>(view_robot_[v])];
+    targets.clear();
+    for (int id : r.telemetry.watch_ids)
+      targets.push_back({id, model::marker_hue_deg(world_.appearance.marker, id)});
+    r.vision_blobs.clear();
+    if (frame_delivered_[v]) detector_.detect(images_[v], targets, r.vision_blobs);
+  }
+  oracle_and_score(c);
+  // What drives the controllers: the latest frame's (a dropped frame shows nothing).
+  const bool oracle = world_.perception == model::Perception::oracle;
+  for (std::size_t v = 0; v < views_.size(); ++v) {
+    RobotRuntime& r = c.robots[static_cast<std::size_t>(view_robot_[v])];
+    r.blobs = oracle ? r.oracle_blobs : r.vision_blobs;
+    r.camera_fresh = oracle || frame_delivered_[v];
+  }
+  c.record.summary.stage_times.vision_s += seconds_since(t0);
+}
+
+// Pixel corruption, then drops and latency. Each robot's camera draws from its own stream per
+// frame (keyed by the camera's frame count), so a robot's noise does not depend on the others.
+void CameraPipeline::apply_camera_model(const SensorContext& c) {
+  frame_delivered_.assign(views_.size(), true);
+  const double dt_frame_s = schedule().period_s();
+  for (std::size_t v = 0; v < views_.size(); ++v) {
+    const int i = view_robot_[v];
+    PerRobot& pr = per_robot_[static_cast<std::size_t>(i)];
+    RngStream rng =
+        RngStream::for_purpose(seed_, static_cast<std::uint64_t>(schedule().updates()),
+                               c.robots[static_cast<std::size_t>(i)].id, "camera_effects");
+    const double yaw_rad = c.physics.robot_pose_W(i).yaw_rad;
+    if (camera_model_) {
+      // The camera's angular velocity: the body's mean yaw rate over the last frame period plus
+      // the head's.
+      const double body_rate = wrap_angle_rad(yaw_rad - pr.last_yaw_rad) / dt_frame_s;
+      camera_model_->apply(images_[v], body_rate + c.physics.pan_rate_rad_s(i), rng);
+    }
+    pr.last_yaw_rad = yaw_rad;
+    auto& line = pr.delay_line;
+    if (line.latency_frames() > 0 || line.drop_prob() > 0.0) {
+      const ImageRgba* delivered = line.push(images_[v], rng);
+      if (!delivered) {
+        frame_delivered_[v] = false;
+        ++c.record.summary.camera_frames_dropped;
+      } else if (delivered != &images_[v]) {
+        images_[v] = *delivered;
+      }
+    }
+  }
+}
+
+// The oracle blobfinder and the ground truth beside the pixel pipeline: the oracle's blobs for
+// the same targets, and one perception row per follower.
+void CameraPipeline::oracle_and_score(const SensorContext& c) {
+  std::vector<int> ids;
+  for (const RobotRuntime& r : c.robots) ids.push_back(r.id);
+  const auto index_of = [&](int id) {
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    return it == ids.end() ? -1 : static_cast<int>(it - ids.begin());
+  };
+  const auto markers = markers_in_world(world_, c.physics, ids);
+  const vision::OracleParams& op = world_.oracle;
+  const double t = c.physics.time_s();
+  std::vector<vision::MarkerTruth> truths;
+  std::vector<vision::MarkerCylinder> one(1);
+  for (std::size_t v = 0; v < views_.size(); ++v) {
+    const int i = view_robot_[v];
+    RobotRuntime& r = c.robots[static_cast<std::size_t>(i)];
+    vision::OracleCamera cam;
+    cam.X_W_C = views_[v].X_W_C;
+    cam.k = intrinsics_;
+    cam.width_px = world_.camera.width_px;
+    cam.height_px = world_.camera.height_px;
+    cam.distortion = world_.camera.effects.distortion;
+    // The oracle looks for what the pixel pipeline looked for (the detector's target order).
+    const std::vector<int>& wanted = r.telemetry.watch_ids;
+    r.oracle_blobs.clear();
+    truths.clear();
+    for (int id : wanted) {
+      const auto m = std::find_if(markers.begin(), markers.end(),
+                                  [&](const vision::MarkerCylinder& mc) { return mc.id == id; });
+      if (m == markers.end()) continue;
+      const int target = index_of(id);
+      const vision::SegmentBlocked blocked = [&](const Vec3& from, const Vec3& to) {
+        for (const auto& other : markers)
+          if (other.id != id && other.id != r.id && segment_hits_marker(from, to, other))
+            return true;
+        return c.physics.segment_blocked(from, to, {i, target});
+      };
+      one[0] = *m;
+      vision::oracle_detect(cam, one, {id}, blocked, op, r.oracle_blobs, &truths);
+    }
+
+    // Score the follower's view of its friend (as the controller names it).
+    const control::ControllerTelemetry& tel = r.telemetry;
+    if (tel.conductor || tel.friend_id < 0) continue;
+    io::PerceptionRow row{};
+    row.t_s = t;
+    row.id = r.id;
+    row.friend_id = tel.friend_id;
+    row.frame_delivered = frame_delivered_[v];
+    const auto truth = std::find_if(truths.begin(), truths.end(),
+                                    [&](const auto& tr) { return tr.id == tel.friend_id; });
+    const auto find_blob = [&](const std::vector<Blob>& blobs) -> const Blob* {
+      for (const Blob& b : blobs)
+        if (b.color_id == tel.friend_id) return &b;
+      return nullptr;
+    };
+    const Blob* vb = find_blob(r.vision_blobs);
+    const Blob* ob = find_blob(r.oracle_blobs);
+    row.seen_vision = vb != nullptr;
+    row.seen_oracle = ob != nullptr;
+    const double pan_true = c.physics.pan_rad(i), pan_encoder = c.physics.pan_encoder_rad(i);
+    auto bearing_of = [&](const Blob& b, double pan) {
+      return pan + bearing_of_column_rad(intrinsics_, b.cx_px);
+    };
+    // With camera latency the delivered frame was taken latency_frames frames ago: vision's
+    // detection is judged against the truth of then, its bearing against the truth of now (the
+    // error the controller suffers).
+    auto& history = per_robot_[static_cast<std::size_t>(i)].capture_truths;
+    history.push_back(truth != truths.end() ? std::optional(*truth) : std::nullopt);
+    while (history.size() > static_cast<std::size_t>(world_.camera.effects.latency_frames) + 1)
+      history.pop_front();
+    const auto visible = [&](const vision::MarkerTruth& tr) {
+      return tr.in_front && tr.range_m <= op.range_max_m &&
+             tr.visible_fraction >= op.min_visible_fraction && tr.box.area_px > 0.0;
+    };
+    const auto inside_box = [](const Blob& b, const Blob& box) {
+      return b.cx_px >= box.left_px - 2.0 && b.cx_px <= box.right_px + 2.0 &&
+             b.cy_px >= box.top_px - 2.0 && b.cy_px <= box.bottom_px + 2.0;
+    };
+    if (truth != truths.end()) {
+      row.visible_fraction = truth->visible_fraction;
+      row.true_bearing_rad = pan_true + truth->bearing_rad;
+      row.true_range_m = truth->range_m;
+      row.truly_visible = visible(*truth);
+      if (vb)
+        row.bearing_error_rad = wrap_angle_rad(bearing_of(*vb, pan_encoder) - row.true_bearing_rad);
+      if (ob) {
+        row.oracle_bearing_error_rad =
+            wrap_angle_rad(bearing_of(*ob, pan_encoder) - row.true_bearing_rad);
+        row.oracle_correct = row.truly_visible && inside_box(*ob, truth->box);
+      }
+    }
+    if (const auto& captured = history.front(); vb && captured) {
+      // Against the centroid of the marker's visible part (clipped by the image edges and
+      // occluders), which is what pixels can show.
+      const Blob& seen = captured->box;
+      const Vec2 truth_px =
+          seen.area_px > 0.0 ? Vec2(seen.cx_px, seen.cy_px) : captured->centroid_px;
+      row.centroid_error_px = (Vec2(vb->cx_px, vb->cy_px) - truth_px).norm();
+      row.vision_correct = visible(*captured) && inside_box(*vb, captured->box);
+    }
+    c.record.perception.push_back(row);
+  }
+}
+
+}  // namespace formsim::eval

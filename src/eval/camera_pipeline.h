@@ -1,0 +1,62 @@
+#pragma once
+// The robots' cameras, on the camera's own schedule: render every live robot's view, corrupt it
+// with the camera model (pixel effects, then drops and latency), find the watched markers in the
+// delivered pixels, run the geometric oracle for the same targets, score the follower's view of
+// its friend against ground truth (one io::PerceptionRow per follower and frame), and hand the
+// world's perception (vision or oracle) to the controllers as RobotRuntime::blobs.
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "core/image.h"
+#include "eval/sensor.h"
+#include "model/world.h"
+#include "render/renderer.h"
+#include "vision/blob_detector.h"
+#include "vision/camera_model.h"
+#include "vision/oracle.h"
+
+namespace formsim::eval {
+
+// What the renderer draws of the robots now (robot index order).
+render::SceneState scene_state(const sim::PhysicsWorld& physics,
+                               const std::vector<RobotRuntime>& robots);
+
+class CameraPipeline final : public Sensor {
+ public:
+  // The renderer must outlive the pipeline.
+  CameraPipeline(const model::World& world, std::uint64_t seed, double step_hz,
+                 render::Renderer& renderer);
+  void add_robot(const sim::PhysicsWorld& physics, int index) override;
+
+  // The latest frame of each view as delivered (after effects, drops, latency), and the robot
+  // index each view belongs to.
+  const std::vector<ImageRgba>& images() const { return images_; }
+  const std::vector<int>& view_robot() const { return view_robot_; }
+
+ private:
+  void update(const SensorContext& c) override;
+  void apply_camera_model(const SensorContext& c);
+  void oracle_and_score(const SensorContext& c);
+
+  const model::World& world_;
+  std::uint64_t seed_;
+  render::Renderer& renderer_;
+  vision::BlobDetector detector_;
+  std::optional<vision::CameraModel> camera_model_;  // absent: the ideal camera
+  Intrinsics intrinsics_;
+  struct PerRobot {
+    vision::FrameDelayLine delay_line;
+    // The friend's ground truth at the last latency_frames + 1 frames.
+    std::deque<std::optional<vision::MarkerTruth>> capture_truths;
+    double last_yaw_rad = 0.0;  // body yaw at the previous frame (for the camera's motion)
+  };
+  std::vector<PerRobot> per_robot_;  // per robot index
+  std::vector<render::CameraView> views_;
+  std::vector<int> view_robot_;
+  std::vector<ImageRgba> images_;
+  std::vector<bool> frame_delivered_;  // per view, this frame
+};
+
+}  // namespace formsim::eval

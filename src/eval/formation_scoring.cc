@@ -1,0 +1,108 @@
+#include "eval/formation_scoring.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "eval/definition1.h"
+#include "eval/trial_params.h"
+
+namespace formsim::eval {
+
+FormationScoring::FormationScoring(const model::World& world)
+    : world_(world), phase_ft2_{std::nullopt} {}
+
+void FormationScoring::start_event_phase() {
+  phase_ft2_.push_back(std::nullopt);
+  phase_waits_for_break_ = false;
+}
+
+void FormationScoring::start_obstacle_phase(double travel_m) {
+  phase_ft2_.push_back(std::nullopt);
+  phase_waits_for_break_ = true;
+  phase_start_travel_m_ = travel_m;
+}
+
+void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
+  const double t = truth.t_s;
+  const double d = world_.formation.d_desired_m;
+  const double conductor_travel_m = truth.conductor_travel_m;
+  const auto& chain = truth.chain;
+  // Simple in-formation test: every follower of the true chain within eps_d1 of the desired
+  // distance to its friend, and the friend's bearing within eps_a of camangle. Like Definition 1
+  // it judges positions against the formation's heading (the conductor's), not each robot's own
+  // heading.
+  bool in_formation = true;
+  double max_de = 0.0, max_be = 0.0;
+  const double heading = truth.heading_W_rad;
+  for (const auto& slot : chain) {
+    if (slot.conductor) continue;
+    const Pose2 me = truth.pose_W(slot.id);
+    const Pose2 shape_frame{me.x_m, me.y_m, heading};
+    const Vec2 rel = shape_frame.to_local(truth.pose_W(slot.friend_id).position());
+    const double de = std::abs(rel.norm() - d);
+    const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
+    max_de = std::max(max_de, de);
+    max_be = std::max(max_be, be);
+    if (record.summary.time_to_form_s) {  // holding the formation, not forming it
+      ErrorSums& e = error_sums_[slot.id];
+      ++e.ticks;
+      e.de2 += de * de;
+      e.be2 += be * be;
+    }
+    if (de >= world_.evaluation.eps_d1_frac * d || be >= world_.evaluation.eps_a_rad)
+      in_formation = false;
+  }
+  // Definition 1 decides (the per-link test above is kept as a diagnostic column).
+  std::vector<RobotPosition> positions;
+  std::vector<int> ids;
+  for (const auto& slot : chain) {
+    const Pose2 p = truth.pose_W(slot.id);
+    positions.push_back({slot.id, p.x_m, p.y_m});
+    ids.push_back(slot.id);
+  }
+  Definition1Tolerances tol;
+  tol.eps_d1_m = world_.evaluation.eps_d1_frac * d;
+  tol.eps_d2_m = world_.evaluation.eps_d2_frac * d;
+  tol.eps_a_rad = world_.evaluation.eps_a_rad;
+  const Definition1Result def1 = evaluate_definition1(
+      positions, formation_for(world_, truth.formation, static_cast<int>(ids.size())), ids, d,
+      heading, tol);
+  const bool links_in_place = in_formation;
+  in_formation = def1.in_formation;
+  record.formation.push_back({t, conductor_travel_m, truth.formation,
+                              static_cast<int>(chain.size()), in_formation, links_in_place, max_de,
+                              max_be, def1.dispersion.margin_m, def1.shape.distance_margin_m,
+                              def1.shape.angle_margin_rad, def1.orientation.margin_rad});
+  if (phase_waits_for_break_ && !in_formation) phase_waits_for_break_ = false;
+  if (!phase_ft2_.back() && in_formation && !phase_waits_for_break_)
+    phase_ft2_.back() = conductor_travel_m;
+  if (phase_ft2_.front()) {
+    ++ticks_after_ft2_;
+    if (in_formation) ++in_formation_after_ft2_;
+  }
+  auto& sum = record.summary;
+  if (in_formation && !sum.time_to_form_s) sum.time_to_form_s = t;
+  if (sum.time_to_form_s) {
+    if (was_in_formation_ && !in_formation) {
+      ++sum.times_lost;
+      out_since_s_ = t;
+    }
+    if (!in_formation)
+      sum.longest_out_spell_s = std::max(sum.longest_out_spell_s, t - out_since_s_);
+  }
+  was_in_formation_ = in_formation;
+}
+
+bool FormationScoring::finish(io::TrialSummary& s) {
+  if (phase_waits_for_break_) phase_ft2_.back() = phase_start_travel_m_;  // never broke
+  s.ft2_m = phase_ft2_;
+  if (phase_ft2_.front() && ticks_after_ft2_ > 0)
+    s.pct_in_formation_after_ft2 = 100.0 * in_formation_after_ft2_ / ticks_after_ft2_;
+  s.robot_errors.clear();
+  for (const auto& [id, e] : error_sums_)
+    s.robot_errors.push_back({id, e.ticks, std::sqrt(e.de2 / e.ticks), std::sqrt(e.be2 / e.ticks)});
+  return std::all_of(phase_ft2_.begin(), phase_ft2_.end(),
+                     [](const auto& f) { return f.has_value(); });
+}
+
+}  // namespace formsim::eval

@@ -1,0 +1,62 @@
+#pragma once
+// The scoring of a trial, from ground truth only: Definition 1 every control tick (with the
+// simpler per-link test as a diagnostic column), one phase per formation-changing event and one
+// for the conductor's first obstacle, the paper's ft2 per phase and % in formation after the
+// first ft2, and the quality metrics of io::TrialSummary (time to form, times lost, longest spell
+// out, per-robot RMS errors).
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/formation.h"
+#include "core/pose2.h"
+#include "io/trial_record.h"
+#include "model/world.h"
+
+namespace formsim::eval {
+
+// The ground truth of one control tick.
+struct TruthTick {
+  double t_s = 0.0;
+  double conductor_travel_m = 0.0;
+  const std::string& formation;                  // the conductor's formation
+  const std::vector<control::ChainSlot>& chain;  // the true chain over live robots
+  double heading_W_rad = 0.0;                    // the formation's heading (the conductor's)
+  std::function<Pose2(int id)> pose_W;           // a live robot's true pose
+};
+
+class FormationScoring {
+ public:
+  explicit FormationScoring(const model::World& world);
+
+  // A formation-changing event (switch, removal, addition) starts a new phase.
+  void start_event_phase();
+  // The conductor first sighted an obstacle, its travel then being travel_m: a new phase that only
+  // counts the re-forming (ft2 is taken once the formation has broken, or is travel_m if it never
+  // breaks).
+  void start_obstacle_phase(double travel_m);
+  // Scores one control tick: appends its io::FormationRow and updates the summary's metrics.
+  void score(const TruthTick& truth, io::TrialRecord& record);
+  // Writes ft2 per phase, % in formation and the per-robot errors into `summary`; true when every
+  // phase formed.
+  bool finish(io::TrialSummary& summary);
+
+ private:
+  const model::World& world_;
+  std::vector<std::optional<double>> phase_ft2_;
+  bool phase_waits_for_break_ = false;
+  double phase_start_travel_m_ = 0.0;
+  int ticks_after_ft2_ = 0;
+  int in_formation_after_ft2_ = 0;
+  bool was_in_formation_ = false;
+  double out_since_s_ = 0.0;
+  struct ErrorSums {
+    int ticks = 0;
+    double de2 = 0.0, be2 = 0.0;
+  };
+  std::map<int, ErrorSums> error_sums_;  // by robot id
+};
+
+}  // namespace formsim::eval
