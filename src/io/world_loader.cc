@@ -642,15 +642,16 @@ struct WorldReader {
                                  ") into a whole number of physics steps");
       }
     }
-    auto same_rate = [&](const MapView& v, const std::string& name, bool rate_ok, double rate) {
-      if (!rate_ok || !ctl_rate_ok || rate == c.rate_hz) return;
-      d.error(v.has("rate_hz") ? v.loc_of("rate_hz") : ctl_rate_at,
+    // Each sensor runs on its own schedule on the physics clock: at most one update per step.
+    auto sensor_rate = [&](const MapView& v, const std::string& name, bool rate_ok, double rate) {
+      if (!rate_ok || !step_ok || rate <= w.physics.step_hz) return;
+      d.error(v.has("rate_hz") ? v.loc_of("rate_hz") : loc_in(physics, "step_hz", top.loc()),
               yaml::quote(name + ".rate_hz") + " (" + yaml::format_number(rate) +
-                  ") must equal 'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
-                  ") for now");
+                  ") must be <= 'physics.step_hz' (" + yaml::format_number(w.physics.step_hz) +
+                  "): a sensor updates at most once per physics step");
     };
-    same_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
-    same_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
+    sensor_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
+    sensor_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
     // Radio messages leave on control ticks: at most one per tick.
     auto at_most_rate = [&](std::string_view key, bool ok, double hz) {
       if (!ok || !ctl_rate_ok || hz <= c.rate_hz) return;

@@ -192,6 +192,11 @@ TEST(Overrides, RadioCrossChecksWithDefaults) {
   EXPECT_EQ(load_errors({"controller.rate_hz=4", "camera.rate_hz=4", "laser.rate_hz=4"}),
             "--set controller.rate_hz=4: error: 'radio.heartbeat_hz' (5) must be <= "
             "'controller.rate_hz' (4): messages are sent on control ticks\n");
+  // Sensors run on their own schedules: any rate up to one update per physics step.
+  EXPECT_EQ(load_ok({"camera.rate_hz=15", "laser.rate_hz=5"}).camera.rate_hz, 15.0);
+  EXPECT_EQ(load_errors({"physics.step_hz=240", "camera.rate_hz=480"}),
+            "--set camera.rate_hz=480: error: 'camera.rate_hz' (480) must be <= "
+            "'physics.step_hz' (240): a sensor updates at most once per physics step\n");
 }
 
 TEST(Overrides, FixAnErrorInTheFile) {

@@ -362,12 +362,10 @@ TEST(WorldLoaderErrors, AllErrorsInOnePassInFileOrder) {
 
 TEST(WorldLoaderErrors, RatesMustMatchThePhysicsStep) {
   const std::string f = data("worlds/bad/rates.yaml");
-  EXPECT_EQ(
-      errors_of("worlds/bad/rates.yaml"),
-      f + ":5:19: error: 'camera.rate_hz' (5) must equal 'controller.rate_hz' (7) for now\n" + f +
-          ":6:23: error: 'controller.rate_hz' (7) must divide 'physics.step_hz' (240) into "
-          "a whole number of physics steps\n" +
-          f + ":6:23: error: 'laser.rate_hz' (10) must equal 'controller.rate_hz' (7) for now\n");
+  // Camera and laser rates may differ from the controller's (each sensor has its own schedule).
+  EXPECT_EQ(errors_of("worlds/bad/rates.yaml"),
+            f + ":6:23: error: 'controller.rate_hz' (7) must divide 'physics.step_hz' (240) into "
+                "a whole number of physics steps\n");
 }
 
 TEST(WorldLoaderErrors, Obstacles) {
