@@ -2,6 +2,7 @@ add_library(formsim_eval
   radio.cc
   trial.cc
   trial_params.cc
+  trial_events.cc
   trial_video.cc
   camera_pipeline.cc
   laser_sensor.cc

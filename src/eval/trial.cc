@@ -7,7 +7,6 @@
 
 #include "control/formation.h"
 #include "core/diagnostics.h"
-#include "core/rng.h"
 #include "eval/camera_pipeline.h"
 #include "eval/formation_scoring.h"
 #include "eval/laser_sensor.h"
@@ -15,6 +14,7 @@
 #include "eval/perception_metrics.h"
 #include "eval/radio.h"
 #include "eval/sonar_sensor.h"
+#include "eval/trial_events.h"
 #include "eval/trial_video.h"
 #include "vision/blob_detector.h"
 
@@ -57,7 +57,7 @@ struct Trial::Impl {
   double conductor_travel_m = 0.0;
   int conductor_index = -1;
   Vec2 conductor_last_W = Vec2::Zero();
-  std::vector<bool> event_fired;
+  EventSchedule events;
   bool obstacle_sighted = false;
   control::OperatorOrders pending_orders;  // heard by every robot at the next control tick
   bool failed = false;
@@ -67,7 +67,7 @@ struct Trial::Impl {
   Clock::time_point wall_start = Clock::now();
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
-      : world(w), config(c), gl(g), radio(w.radio, c.seed), scoring(w) {}
+      : world(w), config(c), gl(g), radio(w.radio, c.seed), scoring(w), events(w.events) {}
 
   void build();
   void add_runtime(int id, double t_s);
@@ -127,18 +127,14 @@ void Trial::Impl::build() {
   for (const auto& r : world.robots) ids.push_back(r.id);
   const auto slots = control::assign_chain(formation_for(world, formation, n), ids);
 
-  // Start poses: robots with a random heading draw it from their own seeded stream; the
-  // conductor keeps its heading (the paper's set-up: the conductor's heading is correct).
+  // The conductor keeps its start heading (the paper's set-up: the conductor's heading is
+  // correct); the others may draw theirs.
   std::vector<sim::RobotInit> inits;
   for (std::size_t i = 0; i < world.robots.size(); ++i) {
     const auto& r = world.robots[i];
-    Pose2 pose = r.pose_W;
-    if (r.yaw_random_half_range_rad && !slots[i].conductor) {
-      RngStream rng = RngStream::for_purpose(config.seed, 0, r.id, "start_heading");
-      pose.yaw_rad = wrap_angle_rad(
-          pose.yaw_rad + rng.uniform(-*r.yaw_random_half_range_rad, *r.yaw_random_half_range_rad));
-    }
-    inits.push_back({r.id, pose});
+    inits.push_back({r.id, slots[i].conductor ? r.pose_W
+                                              : start_pose(config.seed, r.id, r.pose_W,
+                                                           r.yaw_random_half_range_rad)});
   }
   physics = std::make_unique<sim::PhysicsWorld>(world, inits);
   renderer = std::make_unique<render::Renderer>(gl, world);
@@ -151,7 +147,6 @@ void Trial::Impl::build() {
   sensors = {camera.get(), laser.get(), sonar.get(), odometry.get()};
   for (const auto& r : world.robots) add_runtime(r.id, 0.0);
   update_true_chain();
-  event_fired.assign(world.events.size(), false);
   const double ratio = step_hz / world.controller.rate_hz;
   substeps = std::max(1, static_cast<int>(std::lround(ratio)));
 
@@ -190,42 +185,17 @@ void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
     action = "conductor_speed " + std::to_string(*e.conductor_speed_m_s);
   }
   if (!e.remove.empty()) {
-    // Resolve every target against the chain as it is now, then remove them together.
-    std::vector<int> victims;
-    for (const auto& target : e.remove) {
-      switch (target.kind) {
-        case model::RemoveTarget::Kind::id:
-          victims.push_back(target.value);
-          break;
-        case model::RemoveTarget::Kind::conductor:
-          for (const auto& s : chain)
-            if (s.conductor) victims.push_back(s.id);
-          break;
-        case model::RemoveTarget::Kind::peripheral: {
-          // k robots from the chain's ends, alternating, lowest id first.
-          std::vector<int> ids = live_ids();
-          std::size_t lo = 0, hi = ids.size();
-          for (int k = 0; k < target.value && lo < hi; ++k)
-            victims.push_back(k % 2 == 0 ? ids[lo++] : ids[--hi]);
-          break;
-        }
-      }
-    }
+    // Every target is resolved before any is removed.
     action = "remove";
-    for (int id : victims) {
+    for (int id : removal_victims(e.remove, chain, live_ids())) {
       if (const int i = index_of(id); i >= 0) remove_robot(i);
       action += ' ';
       action += std::to_string(id);
     }
   }
   if (e.add) {
-    Pose2 pose = e.add->pose_W;
-    if (e.add->yaw_random_half_range_rad) {
-      RngStream rng = RngStream::for_purpose(config.seed, 0, e.add->id, "start_heading");
-      pose.yaw_rad = wrap_angle_rad(pose.yaw_rad + rng.uniform(-*e.add->yaw_random_half_range_rad,
-                                                               *e.add->yaw_random_half_range_rad));
-    }
-    physics->add_robot({e.add->id, pose});
+    physics->add_robot({e.add->id, start_pose(config.seed, e.add->id, e.add->pose_W,
+                                              e.add->yaw_random_half_range_rad)});
     add_runtime(e.add->id, t);
     action = "add " + std::to_string(e.add->id);
   }
@@ -235,15 +205,8 @@ void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
 }
 
 void Trial::Impl::fire_events() {
-  for (std::size_t i = 0; i < world.events.size(); ++i) {
-    if (event_fired[i]) continue;
-    const auto& e = world.events[i];
-    const bool due = (e.at_time_s && physics->time_s() >= *e.at_time_s - 1e-9) ||
-                     (e.at_conductor_travel_m && conductor_travel_m >= *e.at_conductor_travel_m);
-    if (!due) continue;
-    event_fired[i] = true;
-    apply_event(static_cast<int>(i), e);
-  }
+  for (int i : events.take_due(physics->time_s(), conductor_travel_m))
+    apply_event(i, world.events[static_cast<std::size_t>(i)]);
 }
 
 void Trial::Impl::sense() {
