@@ -3,6 +3,7 @@ add_library(formsim_eval
   trial.cc
   trial_params.cc
   trial_events.cc
+  control_robots.cc
   trial_video.cc
   camera_pipeline.cc
   laser_sensor.cc

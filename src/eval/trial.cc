@@ -2,17 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <stdexcept>
 
 #include "control/formation.h"
 #include "core/diagnostics.h"
 #include "eval/camera_pipeline.h"
+#include "eval/control_robots.h"
 #include "eval/formation_scoring.h"
 #include "eval/laser_sensor.h"
 #include "eval/odometry_sensor.h"
 #include "eval/perception_metrics.h"
-#include "eval/radio.h"
 #include "eval/sonar_sensor.h"
 #include "eval/trial_events.h"
 #include "eval/trial_video.h"
@@ -38,14 +37,13 @@ struct Trial::Impl {
   control::ControllerParams params;
   Intrinsics intrinsics;
   std::vector<RobotRuntime> robots;  // index = physics robot index
-  // The sensors, in the order they update when several are due at one physics step. The radio
-  // is not among them: messages leave and arrive on control ticks (the controllers' inboxes).
+  // The sensors, in the order they update when several are due at one physics step.
   std::unique_ptr<CameraPipeline> camera;
   std::unique_ptr<LaserSensor> laser;
   std::unique_ptr<SonarSensor> sonar;
   std::unique_ptr<OdometrySensor> odometry;
   std::vector<Sensor*> sensors;
-  RadioChannel radio;
+  RadioChannel radio;  // messages leave and arrive on control ticks
   FormationScoring scoring;
   std::optional<TrialVideo> video;
 
@@ -217,40 +215,7 @@ void Trial::Impl::sense() {
 void Trial::Impl::control_all() {
   const auto t0 = Clock::now();
   const double t = physics->time_s();
-  std::vector<RadioChannel::Receiver> receivers;
-  for (std::size_t i = 0; i < robots.size(); ++i)
-    if (robots[i].alive)
-      receivers.push_back({robots[i].id, physics->robot_pose_W(static_cast<int>(i)).position()});
-  std::map<int, control::Inbox> inboxes;
-  radio.deliver(t, receivers, inboxes);
-
-  const Intrinsics& k = intrinsics;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    RobotRuntime& r = robots[i];
-    if (!r.alive) continue;
-    const int idx = static_cast<int>(i);
-    control::Observation obs;
-    obs.t_s = t;
-    obs.camera_fresh = r.camera_fresh;
-    obs.blobs = r.blobs;
-    obs.camera = {k.fx_px, k.cx_px, world.camera.width_px};
-    obs.pan_rad = physics->pan_encoder_rad(idx);  // the controller reads the encoder
-    obs.laser_ranges_m = r.laser_ranges_m;
-    obs.laser_fov_rad = world.laser.fov_rad;
-    obs.laser_range_max_m = world.laser.range_m;
-    obs.sonar_ranges_m = r.sonar_ranges_m;
-    obs.odometry = r.odometry;
-    obs.inbox = std::move(inboxes[r.id]);
-    obs.orders = pending_orders;
-    r.command = control::control_step(params, r.controller, obs, r.telemetry);
-    r.camera_fresh = false;  // used: fresh again only with the camera's next delivered frame
-    physics->set_drive(idx, r.command.tspeed_m_s, r.command.rspeed_rad_s);
-    if (r.command.pan_rate_rad_s)
-      physics->set_pan_command(idx, {model::PtzMode::velocity, *r.command.pan_rate_rad_s});
-    else
-      physics->set_pan_target(idx, r.command.pan_target_rad);
-    radio.send(r.id, physics->robot_pose_W(idx).position(), r.command.outbox, t);
-  }
+  control_robots(world, params, intrinsics, pending_orders, *physics, radio, robots);
   pending_orders = {};
   // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
   // when the conductor's look-ahead first sights one.
