@@ -18,6 +18,7 @@ add_library(formsim_render STATIC
   gl_context.cc
   projection.cc
   renderer.cc
+  gl_helpers.cc
   scene_geometry.cc
   ${FORMSIM_SHADER_CC}
 )
