@@ -1,5 +1,6 @@
 add_library(formsim_sim STATIC
   physics_world.cc
+  physics_sensing.cc
   ptz_unit.cc
 )
 target_include_directories(formsim_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
