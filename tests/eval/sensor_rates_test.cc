@@ -1,6 +1,6 @@
 // Sensors own their schedules on the physics clock: a sensor at the controller's rate updates
-// exactly on the control ticks, and a camera at 15 Hz beside a 10 Hz controller takes 15 frames a
-// simulated second, and the follower still forms up.
+// exactly on the control ticks, a camera at 15 Hz beside a 10 Hz controller takes 15 frames a
+// simulated second and the follower still forms up, and slower or faster sensors run too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,6 +69,26 @@ TEST(SensorRates, Camera15HzBesideController10Hz) {
     ASSERT_NEAR(rec.perception[i].t_s - rec.perception[i - 1].t_s, 1.0 / 15.0, 1e-9) << i;
   // Controller ticks stay at 10 Hz: one trajectory row per robot and tick.
   EXPECT_EQ(rec.trajectory.size(), 2u * static_cast<std::size_t>(ticks));
+}
+
+// A camera slower than the controller (5 Hz) and a laser faster (20 Hz): each keeps its own rate,
+// and the controller, told which ticks bring no new frame, keeps running.
+TEST(SensorRates, SlowCameraFastLaser) {
+  const model::World world = testing::load_project_world(
+      "worlds/follow-n2.yaml", {"camera.rate_hz=5", "laser.rate_hz=20", "duration.max_sim_s=10"});
+  Trial trial(world, TrialConfig{}, testing::gl_context());
+  int ticks = 0;
+  while (!trial.done()) {
+    trial.tick();
+    ++ticks;
+  }
+  const io::TrialRecord rec = trial.finish();
+  EXPECT_FALSE(trial.failed()) << rec.summary.failure_reason;
+  EXPECT_EQ(trial.camera_frames(), (24LL * ticks + 47) / 48);
+  ASSERT_GT(rec.perception.size(), 40u);
+  for (std::size_t i = 1; i < rec.perception.size(); ++i)
+    ASSERT_NEAR(rec.perception[i].t_s - rec.perception[i - 1].t_s, 0.2, 1e-9) << i;
+  EXPECT_EQ(rec.summary.control_ticks, ticks);
 }
 
 }  // namespace
