@@ -465,7 +465,7 @@ Command control_step(const ControllerParams& p, ControllerState& s, const Observ
 
 ControllerTelemetry telemetry_of(const ControllerState& s, const Command& last) {
   ControllerTelemetry t;
-  const ChainSlot& slot = s.know.slot;
+  const formation::ChainSlot& slot = s.know.slot;
   t.conductor = slot.conductor;
   t.friend_id = slot.friend_id;
   t.camangle_rad = slot.camangle_rad;

@@ -7,7 +7,6 @@
 // in ControllerState, owned by the runner. The robot never learns its world pose.
 #include <optional>
 
-#include "control/formation.h"
 #include "control/look_ahead.h"
 #include "control/observation.h"
 #include "control/telemetry.h"
@@ -16,6 +15,7 @@
 #include "core/controller_def.h"
 #include "core/math.h"
 #include "core/radio_params.h"
+#include "formation/library.h"
 
 namespace formsim::control {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "control/formation.h"
 #include "core/pose2.h"
+#include "formation/chain.h"
 #include "io/trial_record.h"
 #include "model/world.h"
 
@@ -21,10 +21,10 @@ namespace formsim::eval {
 struct TruthTick {
   double t_s = 0.0;
   double conductor_travel_m = 0.0;
-  const std::string& formation;                  // the conductor's formation
-  const std::vector<control::ChainSlot>& chain;  // the true chain over live robots
-  double heading_W_rad = 0.0;                    // the formation's heading (the conductor's)
-  std::function<Pose2(int id)> pose_W;           // a live robot's true pose
+  const std::string& formation;                    // the conductor's formation
+  const std::vector<formation::ChainSlot>& chain;  // the true chain over live robots
+  double heading_W_rad = 0.0;                      // the formation's heading (the conductor's)
+  std::function<Pose2(int id)> pose_W;             // a live robot's true pose
 };
 
 class FormationScoring {

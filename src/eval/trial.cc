@@ -4,7 +4,6 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "control/formation.h"
 #include "core/diagnostics.h"
 #include "eval/camera_pipeline.h"
 #include "eval/control_robots.h"
@@ -15,6 +14,7 @@
 #include "eval/sonar_sensor.h"
 #include "eval/trial_events.h"
 #include "eval/trial_video.h"
+#include "formation/chain.h"
 #include "vision/blob_detector.h"
 
 namespace formsim::eval {
@@ -47,11 +47,11 @@ struct Trial::Impl {
   FormationScoring scoring;
   std::optional<TrialVideo> video;
 
-  int substeps = 1;                       // physics steps per control tick
-  int tick_index = 0;                     // control ticks so far
-  std::int64_t step_index = 0;            // physics steps so far
-  std::string formation;                  // the conductor's formation (ground truth, for scoring)
-  std::vector<control::ChainSlot> chain;  // ground-truth chain over live robots
+  int substeps = 1;                         // physics steps per control tick
+  int tick_index = 0;                       // control ticks so far
+  std::int64_t step_index = 0;              // physics steps so far
+  std::string formation;                    // the conductor's formation (ground truth, for scoring)
+  std::vector<formation::ChainSlot> chain;  // ground-truth chain over live robots
   double conductor_travel_m = 0.0;
   int conductor_index = -1;
   Vec2 conductor_last_W = Vec2::Zero();
@@ -98,7 +98,8 @@ std::vector<int> Trial::Impl::live_ids() const {
 
 void Trial::Impl::update_true_chain() {
   const auto ids = live_ids();
-  chain = control::assign_chain(formation_for(world, formation, static_cast<int>(ids.size())), ids);
+  chain =
+      formation::assign_chain(formation_for(world, formation, static_cast<int>(ids.size())), ids);
   int c = -1;
   for (const auto& s : chain)
     if (s.conductor) c = index_of(s.id);
@@ -123,7 +124,7 @@ void Trial::Impl::build() {
   const int n = static_cast<int>(world.robots.size());
   std::vector<int> ids;
   for (const auto& r : world.robots) ids.push_back(r.id);
-  const auto slots = control::assign_chain(formation_for(world, formation, n), ids);
+  const auto slots = formation::assign_chain(formation_for(world, formation, n), ids);
 
   // The conductor keeps its start heading (the paper's set-up: the conductor's heading is
   // correct); the others may draw theirs.
@@ -354,7 +355,7 @@ const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->camer
 std::int64_t Trial::camera_frames() const { return impl_->camera->schedule().updates(); }
 const control::ControllerParams& Trial::controller_params() const { return impl_->params; }
 bool Trial::failed() const { return impl_->failed; }
-const std::vector<control::ChainSlot>& Trial::true_chain() const { return impl_->chain; }
+const std::vector<formation::ChainSlot>& Trial::true_chain() const { return impl_->chain; }
 const std::string& Trial::formation() const { return impl_->formation; }
 int Trial::robot_index(int id) const { return impl_->index_of(id); }
 

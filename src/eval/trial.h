@@ -57,7 +57,7 @@ class Trial {
   bool failed() const;
   // The chain of friendships by ground truth (live robots, the conductor's formation): what the
   // robots should converge to, used for scoring.
-  const std::vector<control::ChainSlot>& true_chain() const;
+  const std::vector<formation::ChainSlot>& true_chain() const;
   const std::string& formation() const;  // the conductor's current formation
   int robot_index(int id) const;         // -1 if no such robot
 

@@ -22,7 +22,7 @@ std::vector<int> EventSchedule::take_due(double t_s, double conductor_travel_m) 
 }
 
 std::vector<int> removal_victims(const std::vector<model::RemoveTarget>& targets,
-                                 const std::vector<control::ChainSlot>& chain,
+                                 const std::vector<formation::ChainSlot>& chain,
                                  const std::vector<int>& live_ids) {
   std::vector<int> victims;
   for (const auto& target : targets) {

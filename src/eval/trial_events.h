@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "control/formation.h"
+#include "formation/chain.h"
 #include "core/pose2.h"
 #include "model/world.h"
 
@@ -28,7 +28,7 @@ class EventSchedule {
 // they are now: an id, the conductor, or k robots from the chain's ends, alternating, lowest id
 // first.
 std::vector<int> removal_victims(const std::vector<model::RemoveTarget>& targets,
-                                 const std::vector<control::ChainSlot>& chain,
+                                 const std::vector<formation::ChainSlot>& chain,
                                  const std::vector<int>& live_ids);
 
 // A robot's start pose: pose_W with, when a half range is given, a random heading offset drawn

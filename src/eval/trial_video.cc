@@ -15,7 +15,7 @@ TrialVideo::TrialVideo(const std::filesystem::path& path, const model::World& wo
   const int rows = 4, cols = std::max(1, (tiles + rows - 1) / rows);
   const int w = layout_.overhead_px + 160 * cols;
   writer_ =
-      std::make_unique<io::VideoWriter>(path, w, layout_.overhead_px, world.controller.rate_hz);
+      std::make_unique<video::VideoWriter>(path, w, layout_.overhead_px, world.controller.rate_hz);
   frame_.resize(w, layout_.overhead_px);
 }
 

@@ -9,10 +9,10 @@
 
 #include "core/image.h"
 #include "eval/robot_runtime.h"
-#include "io/video_writer.h"
 #include "model/world.h"
 #include "render/renderer.h"
 #include "sim/physics_world.h"
+#include "video/video_writer.h"
 
 namespace formsim::eval {
 
@@ -35,7 +35,7 @@ class TrialVideo {
 
  private:
   VideoLayout layout_;
-  std::unique_ptr<io::VideoWriter> writer_;
+  std::unique_ptr<video::VideoWriter> writer_;
   ImageRgba overhead_, frame_;
 };
 
