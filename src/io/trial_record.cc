@@ -11,11 +11,22 @@
 namespace formsim::io {
 namespace {
 
-// Fixed formatting so that the same trajectory gives the same bytes.
+// Fixed formatting so that the same trajectory gives the same bytes. A field can be longer than
+// any fixed buffer (a custom formation name, a 1e300 printed with %f), so a row that does not fit
+// is formatted again straight into the output at its full length.
 void append(std::string& out, const char* fmt, auto... args) {
   char buf[256];
   const int n = std::snprintf(buf, sizeof buf, fmt, args...);
-  out.append(buf, static_cast<std::size_t>(n));
+  if (n < 0) throw Error("cannot format an output row");
+  const auto len = static_cast<std::size_t>(n);
+  if (len < sizeof buf) {
+    out.append(buf, len);
+    return;
+  }
+  const std::size_t at = out.size();
+  out.resize(at + len + 1);  // snprintf writes the terminating NUL too
+  std::snprintf(out.data() + at, len + 1, fmt, args...);
+  out.resize(at + len);
 }
 
 void append_optional(std::string& out, const std::optional<double>& v) {

@@ -5,6 +5,7 @@ formsim_add_test(io_test
     overrides_test.cc
     paper_worlds_test.cc
     robot_model_test.cc
+    trial_record_test.cc
     world_keys_test.cc
     world_loader_test.cc
     yaml_schema_test.cc
