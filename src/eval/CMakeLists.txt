@@ -11,10 +11,8 @@ add_library(formsim_eval
   odometry_sensor.cc
   formation_scoring.cc
   marker_geometry.cc
-  definition1.cc
-  perception_metrics.cc
 )
 target_include_directories(formsim_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_eval
-  PUBLIC formsim_core formsim_formation formsim_model formsim_io formsim_sim formsim_render formsim_vision formsim_control
+  PUBLIC formsim_core formsim_formation formsim_model formsim_io formsim_sim formsim_render formsim_vision formsim_control formsim_scoring
   PRIVATE formsim_video formsim_warnings)

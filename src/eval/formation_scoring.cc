@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "eval/definition1.h"
 #include "eval/trial_params.h"
+#include "scoring/definition1.h"
 
 namespace formsim::eval {
 
@@ -53,18 +53,18 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
       in_formation = false;
   }
   // Definition 1 decides (the per-link test above is kept as a diagnostic column).
-  std::vector<RobotPosition> positions;
+  std::vector<scoring::RobotPosition> positions;
   std::vector<int> ids;
   for (const auto& slot : chain) {
     const Pose2 p = truth.pose_W(slot.id);
     positions.push_back({slot.id, p.x_m, p.y_m});
     ids.push_back(slot.id);
   }
-  Definition1Tolerances tol;
+  scoring::Definition1Tolerances tol;
   tol.eps_d1_m = world_.evaluation.eps_d1_frac * d;
   tol.eps_d2_m = world_.evaluation.eps_d2_frac * d;
   tol.eps_a_rad = world_.evaluation.eps_a_rad;
-  const Definition1Result def1 = evaluate_definition1(
+  const scoring::Definition1Result def1 = scoring::evaluate_definition1(
       positions, formation_for(world_, truth.formation, static_cast<int>(ids.size())), ids, d,
       heading, tol);
   const bool links_in_place = in_formation;

@@ -10,11 +10,11 @@
 #include "eval/formation_scoring.h"
 #include "eval/laser_sensor.h"
 #include "eval/odometry_sensor.h"
-#include "eval/perception_metrics.h"
 #include "eval/sonar_sensor.h"
 #include "eval/trial_events.h"
 #include "eval/trial_video.h"
 #include "formation/chain.h"
+#include "scoring/perception_metrics.h"
 #include "vision/blob_detector.h"
 
 namespace formsim::eval {
@@ -339,8 +339,10 @@ io::TrialRecord Trial::finish() {
   s.radio_sent = m.radio.stats().sent;
   s.radio_delivered = m.radio.stats().delivered;
   s.radio_lost = m.radio.stats().lost;
-  s.vision_detection = detection_stats(m.record.perception, PerceptionPath::vision);
-  s.oracle_detection = detection_stats(m.record.perception, PerceptionPath::oracle);
+  s.vision_detection =
+      scoring::detection_stats(m.record.perception, scoring::PerceptionPath::vision);
+  s.oracle_detection =
+      scoring::detection_stats(m.record.perception, scoring::PerceptionPath::oracle);
   s.success = !m.failed && all_phases_formed;
   s.failure_reason =
       m.failed ? m.failure_reason : (all_phases_formed ? "" : "a formation phase never formed");

@@ -1,4 +1,4 @@
-#include "eval/definition1.h"
+#include "scoring/definition1.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -12,7 +12,7 @@
 
 #include "formation/shape.h"
 
-namespace formsim::eval {
+namespace formsim::scoring {
 namespace {
 
 // The paper's inequalities are strict; a margin this close to zero is on the boundary (e.g.
@@ -463,4 +463,4 @@ Definition1Result evaluate_definition1(const std::vector<RobotPosition>& robots_
   return r;
 }
 
-}  // namespace formsim::eval
+}  // namespace formsim::scoring

@@ -17,7 +17,7 @@
 #include "formation/chain.h"
 #include "formation/formation_def.h"
 
-namespace formsim::eval {
+namespace formsim::scoring {
 
 // One robot's ground-truth position in the world frame.
 struct RobotPosition {
@@ -121,4 +121,4 @@ Definition1Result evaluate_definition1(const std::vector<RobotPosition>& robots_
                                        double heading_W_rad,
                                        const Definition1Tolerances& tolerances = {});
 
-}  // namespace formsim::eval
+}  // namespace formsim::scoring

@@ -1,9 +1,9 @@
-#include "eval/perception_metrics.h"
+#include "scoring/perception_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace formsim::eval {
+namespace formsim::scoring {
 
 io::DetectionStats detection_stats(const std::vector<io::PerceptionRow>& rows,
                                    PerceptionPath path) {
@@ -47,4 +47,4 @@ io::DetectionStats detection_stats(const std::vector<io::PerceptionRow>& rows,
   return d;
 }
 
-}  // namespace formsim::eval
+}  // namespace formsim::scoring

@@ -6,10 +6,10 @@
 
 #include "io/trial_record.h"
 
-namespace formsim::eval {
+namespace formsim::scoring {
 
 enum class PerceptionPath { vision, oracle };
 
 io::DetectionStats detection_stats(const std::vector<io::PerceptionRow>& rows, PerceptionPath path);
 
-}  // namespace formsim::eval
+}  // namespace formsim::scoring

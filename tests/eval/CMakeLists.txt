@@ -1,8 +1,6 @@
 formsim_add_test(eval_closed_loop_test SOURCES closed_loop_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_determinism_test SOURCES determinism_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_paper_behaviour_test SOURCES paper_behaviour_test.cc LIBS formsim_eval LABELS gl)
-formsim_add_test(eval_definition1_test SOURCES definition1_test.cc LIBS formsim_eval)
 formsim_add_test(eval_metrics_test SOURCES metrics_test.cc LIBS formsim_eval LABELS gl)
-formsim_add_test(eval_perception_metrics_test SOURCES perception_metrics_test.cc LIBS formsim_eval)
 formsim_add_test(eval_perception_test SOURCES perception_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_sensor_rates_test SOURCES sensor_rates_test.cc LIBS formsim_eval LABELS gl)

@@ -1,4 +1,4 @@
-#include "eval/definition1.h"
+#include "scoring/definition1.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "formation/builtin.h"
 #include "formation/shape.h"
 
-namespace formsim::eval {
+namespace formsim::scoring {
 namespace {
 
 constexpr double kD = 0.7;  // the paper's inter-robot distance
@@ -542,4 +542,4 @@ TEST(Definition1, SmallFormations) {
 }
 
 }  // namespace
-}  // namespace formsim::eval
+}  // namespace formsim::scoring

@@ -1,10 +1,10 @@
-#include "eval/perception_metrics.h"
+#include "scoring/perception_metrics.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace formsim::eval {
+namespace formsim::scoring {
 namespace {
 
 io::PerceptionRow row(bool visible, bool seen_vision, bool vision_correct,
@@ -58,4 +58,4 @@ TEST(DetectionStats, EmptyRunsHaveNoRates) {
 }
 
 }  // namespace
-}  // namespace formsim::eval
+}  // namespace formsim::scoring
