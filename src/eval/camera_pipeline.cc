@@ -1,24 +1,14 @@
 #include "eval/camera_pipeline.h"
 
 #include <algorithm>
-#include <chrono>
 
 #include "core/rng.h"
 #include "eval/marker_geometry.h"
+#include "eval/stage_clock.h"
 #include "eval/trial_params.h"
 #include "model/marker_color.h"
 
 namespace formsim::eval {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-}  // namespace
-
 render::SceneState scene_state(const sim::PhysicsWorld& physics,
                                const std::vector<RobotRuntime>& robots) {
   render::SceneState s;
@@ -51,7 +41,7 @@ void CameraPipeline::add_robot(const sim::PhysicsWorld& physics, int index) {
 }
 
 void CameraPipeline::update(const SensorContext& c) {
-  auto t0 = Clock::now();
+  auto t0 = StageClock::now();
   views_.clear();
   view_robot_.clear();
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
@@ -62,7 +52,7 @@ void CameraPipeline::update(const SensorContext& c) {
   renderer_.render_cameras(scene_state(c.physics, c.robots), views_, images_);
   c.record.summary.stage_times.render_s += seconds_since(t0);
 
-  t0 = Clock::now();
+  t0 = StageClock::now();
   apply_camera_model(c);
   std::vector<vision::ColorTarget> targets;
   for (std::size_t v = 0; v < views_.size(); ++v) {

@@ -1,7 +1,6 @@
 #include "eval/trial.h"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 
 #include "core/diagnostics.h"
@@ -11,6 +10,7 @@
 #include "eval/laser_sensor.h"
 #include "eval/odometry_sensor.h"
 #include "eval/sonar_sensor.h"
+#include "eval/stage_clock.h"
 #include "eval/trial_events.h"
 #include "eval/trial_video.h"
 #include "formation/chain.h"
@@ -18,16 +18,6 @@
 #include "vision/blob_detector.h"
 
 namespace formsim::eval {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-}  // namespace
-
 struct Trial::Impl {
   const model::World& world;
   TrialConfig config;
@@ -62,7 +52,7 @@ struct Trial::Impl {
   bool finished = false;
   std::string failure_reason;
   io::TrialRecord record;
-  Clock::time_point wall_start = Clock::now();
+  StageClock::time_point wall_start = StageClock::now();
 
   Impl(const model::World& w, const TrialConfig& c, render::GlContext& g)
       : world(w), config(c), gl(g), radio(w.radio, c.seed), scoring(w), events(w.events) {}
@@ -214,7 +204,7 @@ void Trial::Impl::sense() {
 }
 
 void Trial::Impl::control_all() {
-  const auto t0 = Clock::now();
+  const auto t0 = StageClock::now();
   const double t = physics->time_s();
   control_robots(world, params, intrinsics, pending_orders, *physics, radio, robots);
   pending_orders = {};
@@ -230,14 +220,14 @@ void Trial::Impl::control_all() {
 }
 
 void Trial::Impl::step_physics() {
-  const auto t0 = Clock::now();
+  const auto t0 = StageClock::now();
   physics->step();
   ++step_index;
   record.summary.stage_times.physics_s += seconds_since(t0);
 }
 
 void Trial::Impl::record_tick() {
-  const auto t0 = Clock::now();
+  const auto t0 = StageClock::now();
   const double t = physics->time_s();
   if (config.record_trajectory) {
     for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -258,7 +248,7 @@ void Trial::Impl::record_tick() {
 
 void Trial::Impl::write_video_frame() {
   if (!video) return;
-  const auto t0 = Clock::now();
+  const auto t0 = StageClock::now();
   video->write(*renderer, *physics, robots, camera->images(), camera->view_robot(),
                conductor_travel_m, formation);
   record.summary.stage_times.record_s += seconds_since(t0);
