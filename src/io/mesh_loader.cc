@@ -108,7 +108,10 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
   }
   Assimp::Importer importer;
   const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+      // ValidateDataStructure runs before the other steps: it rejects a face that indexes past
+      // the vertices, which JoinIdenticalVertices would otherwise follow out of bounds.
+      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                           aiProcess_JoinIdenticalVertices |
                                            aiProcess_GenSmoothNormals);
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
     diags.error(where, std::string("cannot load mesh: ") + importer.GetErrorString());
@@ -116,6 +119,24 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
   }
   Walker w{scene, {}};
   w.node(scene->mRootNode, aiMatrix4x4());
+  // A vertex that is not finite (or beyond float range, read as inf) would reach the renderer and
+  // the outputs; an index past its part's vertices would be read out of bounds.
+  for (const model::MeshPart& part : w.mesh.parts) {
+    for (const Vec3f& p : part.positions_m) {
+      if (!p.allFinite()) {
+        diags.error(where, "cannot load mesh: part '" + part.name +
+                               "' has a vertex that is not a finite number");
+        return std::nullopt;
+      }
+    }
+    for (const auto i : part.indices) {
+      if (i >= part.positions_m.size()) {
+        diags.error(
+            where, "cannot load mesh: part '" + part.name + "' has a face index past its vertices");
+        return std::nullopt;
+      }
+    }
+  }
   if (w.mesh.parts.empty()) {
     diags.error(where, "cannot load mesh: the file has no triangles");
     return std::nullopt;

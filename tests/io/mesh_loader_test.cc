@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace formsim::io {
@@ -77,6 +79,49 @@ TEST(MeshLoader, AssimpErrorIsReported) {
   ASSERT_EQ(diags.items().size(), 1u);
   EXPECT_EQ(diags.items()[0].where.file, data("meshes/garbage.obj"));
   EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: ", 0), 0u) << diags.format_all();
+}
+
+// Writes `text` to a fresh file under the test's temporary directory and returns its path.
+std::string temp_mesh(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "formsim_mesh_loader_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const char* kPlyHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+
+TEST(MeshLoader, FaceIndexPastTheVerticesIsAnErrorNotACrash) {
+  const std::string path =
+      temp_mesh("bad_index.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  Diagnostics diags;
+  EXPECT_FALSE(load_mesh(path, diags).has_value());
+  ASSERT_EQ(diags.items().size(), 1u);
+  EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: ", 0), 0u) << diags.format_all();
+}
+
+TEST(MeshLoader, VerticesThatAreNotFiniteAreAnError) {
+  for (const char* bad : {"nan", "1e39", "inf"}) {
+    const std::string path =
+        temp_mesh(std::string("bad_vertex_") + bad + ".obj",
+                  std::string("o body\nv 0 0 0\nv 1 0 0\nv 0 ") + bad + " 0\nf 1 2 3\n");
+    Diagnostics diags;
+    EXPECT_FALSE(load_mesh(path, diags).has_value()) << bad;
+    ASSERT_EQ(diags.items().size(), 1u) << bad;
+    EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: ", 0), 0u) << diags.format_all();
+  }
+}
+
+TEST(MeshLoader, AValidPlyStillLoads) {
+  const std::string path =
+      temp_mesh("good.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  Diagnostics diags;
+  const auto mesh = load_mesh(path, diags);
+  ASSERT_TRUE(mesh.has_value()) << diags.format_all();
+  EXPECT_EQ(mesh->triangle_count(), 1u);
 }
 
 }  // namespace
