@@ -8,671 +8,416 @@
 
 #include "formation/builtin.h"
 #include "io/mesh_loader.h"
+#include "io/world_reader.h"
 #include "io/world_schema.h"
 #include "io/yaml_schema.h"
 
-namespace formsim::io {
-namespace {
+namespace formsim::io::detail {
 
-using schema::keys_at;
-using schema::read_fields;
-using yaml::MapView;
-using yaml::Node;
-using yaml::Range;
+void WorldReader::lights(const MapView& top, model::LightsSpec& out) {
+  const MapView lights = top.map("lights", keys_at("lights"));
+  read_fields(lights.map("ambient", keys_at("lights.ambient")), schema::ambient_fields(),
+              out.ambient);
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-  return s;
-}
-
-std::string idx_path(const std::string& parent, std::size_t i) {
-  return yaml::join_path(parent, std::to_string(i));
-}
-
-// The location of `key` in `v` when present, else of the map, else `fallback`.
-SourceLocation loc_in(const MapView& v, std::string_view key, const SourceLocation& fallback) {
-  if (v.has(key)) return v.get(key)->loc;
-  if (v.valid()) return v.loc();
-  return fallback;
-}
-
-// pose_parent: the schema path of `parent` ("obstacles[].box").
-void read_pose(const MapView& parent, const std::string& pose_parent, Pose2& out) {
-  const MapView p = parent.map("pose", keys_at(yaml::join_path(pose_parent, "pose")));
-  p.number("x", out.x_m);
-  p.number("y", out.y_m);
-  if (p.degrees("yaw_deg", out.yaw_rad)) out.yaw_rad = wrap_angle_rad(out.yaw_rad);
-}
-
-struct WorldReader {
-  std::filesystem::path dir;
-  Diagnostics& d;
-  // Filled while reading, used by later sections (events).
-  std::map<int, SourceLocation> robot_ids;   // id -> where it was given
-  bool robots_ok = false;                    // the robots section had no error
-  std::vector<std::string> formation_names;  // built-ins and valid custom names
-
-  std::filesystem::path resolve(const std::string& rel) const {
-    return (dir / rel).lexically_normal();
+  out.point.clear();
+  if (const Node* points = lights.list("point")) {
+    if (points->items.size() > model::kMaxPointLights)
+      d.error(lights.loc_of("point"), yaml::quote(lights.path_of("point")) + " has " +
+                                          std::to_string(points->items.size()) +
+                                          " lights; at most " +
+                                          std::to_string(model::kMaxPointLights) + " are drawn");
+    for (std::size_t i = 0; i < points->items.size(); ++i) {
+      const MapView l(points->items[i], idx_path(lights.path_of("point"), i),
+                      keys_at("lights.point[]"), d);
+      model::PointLight light;
+      l.require("position");
+      read_fields(l, schema::point_light_fields(), light);
+      out.point.push_back(light);
+    }
   }
 
-  void lights(const MapView& top, model::LightsSpec& out) {
-    const MapView lights = top.map("lights", keys_at("lights"));
-    read_fields(lights.map("ambient", keys_at("lights.ambient")), schema::ambient_fields(),
-                out.ambient);
+  out.directional.clear();
+  if (!lights.has("directional")) {
+    out.directional.emplace_back();
+    return;
+  }
+  const Node* list = lights.list("directional");
+  if (!list) return;
+  for (std::size_t i = 0; i < list->items.size(); ++i) {
+    const MapView l(list->items[i], idx_path(lights.path_of("directional"), i),
+                    keys_at("lights.directional[]"), d);
+    model::DirectionalLight light;
+    const auto read = read_fields(l, schema::directional_light_fields(), light);
+    if (l.has("direction") && read.ok("direction") && light.direction_W.isZero(0.0))
+      d.error(l.loc_of("direction"), yaml::quote(l.path_of("direction")) + " must not be all zero");
+    out.directional.push_back(light);
+  }
+}
 
-    out.point.clear();
-    if (const Node* points = lights.list("point")) {
-      if (points->items.size() > model::kMaxPointLights)
-        d.error(lights.loc_of("point"), yaml::quote(lights.path_of("point")) + " has " +
-                                            std::to_string(points->items.size()) +
-                                            " lights; at most " +
-                                            std::to_string(model::kMaxPointLights) + " are drawn");
-      for (std::size_t i = 0; i < points->items.size(); ++i) {
-        const MapView l(points->items[i], idx_path(lights.path_of("point"), i),
-                        keys_at("lights.point[]"), d);
-        model::PointLight light;
-        l.require("position");
-        read_fields(l, schema::point_light_fields(), light);
-        out.point.push_back(light);
+void WorldReader::camera_optics(const MapView& cam, model::CameraSpec& c) {
+  double fx = 0.0, fy = 0.0;
+  if (cam.number("fx_px", fx, Range::gt(0))) {
+    c.fx_px = fx;
+    if (cam.has("hfov_deg"))
+      d.error(cam.loc_of("fx_px"), "give either 'camera.hfov_deg' or 'camera.fx_px', not both");
+  }
+  if (cam.number("fy_px", fy, Range::gt(0))) c.fy_px = fy;
+  if (c.fx_px) c.hfov_rad = 2.0 * std::atan(0.5 * c.width_px / *c.fx_px);  // kept consistent
+  Vec2 pp;
+  if (cam.vec2("principal_point_px", pp)) {
+    if (pp.x() < 0 || pp.x() > c.width_px || pp.y() < 0 || pp.y() > c.height_px)
+      d.error(cam.loc_of("principal_point_px"),
+              "'camera.principal_point_px' must lie in the image (0..width, 0..height)");
+    c.principal_point_px = pp;
+  }
+
+  const MapView ptz = cam.map("ptz", keys_at("camera.ptz"));
+  std::string mode;
+  if (ptz.string("mode", mode)) {
+    if (mode == "position")
+      c.ptz.mode = model::PtzMode::position;
+    else if (mode == "velocity")
+      c.ptz.mode = model::PtzMode::velocity;
+    else
+      d.error(ptz.loc_of("mode"),
+              "unknown ptz mode " + yaml::quote(mode) + " (expected one of: position, velocity)");
+  }
+  read_fields(ptz, schema::ptz_fields(), c.ptz);
+
+  const MapView fx_map = cam.map("effects", keys_at("camera.effects"));
+  read_fields(fx_map, schema::effects_fields(), c.effects);
+  read_fields(fx_map.map("distortion", keys_at("camera.effects.distortion")),
+              schema::distortion_fields(), c.effects.distortion);
+}
+
+void WorldReader::obstacles(const MapView& top, std::vector<model::Obstacle>& out) {
+  const Node* list = top.list("obstacles");
+  if (!list) return;
+  for (std::size_t i = 0; i < list->items.size(); ++i) {
+    const MapView e(list->items[i], idx_path("obstacles", i), keys_at("obstacles[]"), d);
+    if (!e.valid()) continue;
+    const int shapes = int(e.has("box")) + int(e.has("cylinder")) + int(e.has("mesh"));
+    if (shapes != 1) {
+      d.error(e.loc(), yaml::quote(e.path()) +
+                           " must have exactly one of the keys box, cylinder, mesh" +
+                           (shapes ? std::string(", found ") + std::to_string(shapes) : ""));
+      continue;
+    }
+    model::Obstacle o;
+    if (e.has("box")) {
+      o.shape = model::ObstacleShape::box;
+      const MapView b = e.map("box", keys_at("obstacles[].box"));
+      b.vec3("size_m", o.box_size_m, Range::gt(0));
+      read_pose(b, "obstacles[].box", o.pose_W);
+      b.vec3("albedo", o.albedo, Range::closed(0, 1));
+    } else if (e.has("cylinder")) {
+      o.shape = model::ObstacleShape::cylinder;
+      const MapView c = e.map("cylinder", keys_at("obstacles[].cylinder"));
+      c.number("radius_m", o.cylinder_radius_m, Range::gt(0));
+      c.number("height_m", o.cylinder_height_m, Range::gt(0));
+      read_pose(c, "obstacles[].cylinder", o.pose_W);
+      c.vec3("albedo", o.albedo, Range::closed(0, 1));
+    } else {
+      o.shape = model::ObstacleShape::mesh;
+      const MapView m = e.map("mesh", keys_at("obstacles[].mesh"));
+      read_pose(m, "obstacles[].mesh", o.pose_W);
+      m.vec3("albedo", o.albedo, Range::closed(0, 1));
+      std::string file;
+      if (m.require("file") && m.string("file", file)) {
+        const std::filesystem::path resolved = resolve(file);
+        std::error_code ec;
+        if (file.empty()) {
+          d.error(m.loc_of("file"), yaml::quote(m.path_of("file")) + " must not be empty");
+        } else if (!std::filesystem::exists(resolved, ec)) {
+          d.error(m.loc_of("file"),
+                  "mesh file '" + file + "' not found (resolved to '" + resolved.string() + "')");
+        } else {
+          o.mesh_path = std::filesystem::absolute(resolved, ec).lexically_normal().string();
+          if (auto mesh = load_mesh(resolved, d)) o.mesh = std::move(*mesh);
+        }
       }
     }
+    out.push_back(std::move(o));
+  }
+}
 
-    out.directional.clear();
-    if (!lights.has("directional")) {
-      out.directional.emplace_back();
-      return;
-    }
-    const Node* list = lights.list("directional");
+void WorldReader::robot_model(const MapView& top, model::RobotModel& out) {
+  std::string file;
+  if (!top.require("robot_model") || !top.string("robot_model", file)) return;
+  const SourceLocation at = top.loc_of("robot_model");
+  if (file.empty()) {
+    d.error(at, "'robot_model' must not be empty");
+    return;
+  }
+  const std::filesystem::path resolved = resolve(file);
+  std::error_code ec;
+  if (!std::filesystem::exists(resolved, ec)) {
+    d.error(at,
+            "robot model file '" + file + "' not found (resolved to '" + resolved.string() + "')");
+    return;
+  }
+  if (auto m = load_robot_model(resolved, d)) out = std::move(*m);
+}
+
+bool WorldReader::claim_id(std::map<int, SourceLocation>& ids, int id, const SourceLocation& at) {
+  const auto [it, inserted] = ids.emplace(id, at);
+  if (!inserted) {
+    std::string msg = "duplicate robot id " + std::to_string(id);
+    if (it->second.line > 0) msg += " (first at " + yaml::location_text(it->second, at.file) + ")";
+    d.error(at, msg);
+  }
+  return inserted;
+}
+
+bool WorldReader::robot_start(const MapView& e, const std::string& schema_path,
+                              model::RobotStart& s) {
+  const bool have_id = e.require("id") && e.integer("id", s.id, Range::gt(0));
+  e.require("pose");
+  read_pose(e, schema_path, s.pose_W);
+  double half_deg = 0.0;
+  if (e.number("heading_random_deg", half_deg, Range::closed(0, 180)) && half_deg > 0)
+    s.yaw_random_half_range_rad = deg_to_rad(half_deg);
+  return have_id;
+}
+
+void WorldReader::robots(const MapView& top, std::vector<model::RobotStart>& out) {
+  if (!top.require("robots")) return;
+  const MapView r = top.map("robots", keys_at("robots"));
+  if (!r.valid()) return;
+  const bool has_ids = r.has("ids"), has_start = r.has("start"), has_list = r.has("list");
+  bool ok = true;
+  auto add_id = [&](int id, const SourceLocation& at) {
+    const bool inserted = claim_id(robot_ids, id, at);
+    ok = ok && inserted;
+    return inserted;
+  };
+
+  if (has_list && (has_ids || has_start)) {
+    d.error(r.loc(), "'robots' takes either 'ids' with 'start' or 'list', not both");
+    return;
+  }
+  if (has_list) {
+    const Node* list = r.list("list");
     if (!list) return;
     for (std::size_t i = 0; i < list->items.size(); ++i) {
-      const MapView l(list->items[i], idx_path(lights.path_of("directional"), i),
-                      keys_at("lights.directional[]"), d);
-      model::DirectionalLight light;
-      const auto read = read_fields(l, schema::directional_light_fields(), light);
-      if (l.has("direction") && read.ok("direction") && light.direction_W.isZero(0.0))
-        d.error(l.loc_of("direction"),
-                yaml::quote(l.path_of("direction")) + " must not be all zero");
-      out.directional.push_back(light);
-    }
-  }
-
-  // Intrinsics overrides, the pan unit and the camera corruption model (camera.effects).
-  void camera_optics(const MapView& cam, model::CameraSpec& c) {
-    double fx = 0.0, fy = 0.0;
-    if (cam.number("fx_px", fx, Range::gt(0))) {
-      c.fx_px = fx;
-      if (cam.has("hfov_deg"))
-        d.error(cam.loc_of("fx_px"), "give either 'camera.hfov_deg' or 'camera.fx_px', not both");
-    }
-    if (cam.number("fy_px", fy, Range::gt(0))) c.fy_px = fy;
-    if (c.fx_px) c.hfov_rad = 2.0 * std::atan(0.5 * c.width_px / *c.fx_px);  // kept consistent
-    Vec2 pp;
-    if (cam.vec2("principal_point_px", pp)) {
-      if (pp.x() < 0 || pp.x() > c.width_px || pp.y() < 0 || pp.y() > c.height_px)
-        d.error(cam.loc_of("principal_point_px"),
-                "'camera.principal_point_px' must lie in the image (0..width, 0..height)");
-      c.principal_point_px = pp;
-    }
-
-    const MapView ptz = cam.map("ptz", keys_at("camera.ptz"));
-    std::string mode;
-    if (ptz.string("mode", mode)) {
-      if (mode == "position")
-        c.ptz.mode = model::PtzMode::position;
-      else if (mode == "velocity")
-        c.ptz.mode = model::PtzMode::velocity;
-      else
-        d.error(ptz.loc_of("mode"),
-                "unknown ptz mode " + yaml::quote(mode) + " (expected one of: position, velocity)");
-    }
-    read_fields(ptz, schema::ptz_fields(), c.ptz);
-
-    const MapView fx_map = cam.map("effects", keys_at("camera.effects"));
-    read_fields(fx_map, schema::effects_fields(), c.effects);
-    read_fields(fx_map.map("distortion", keys_at("camera.effects.distortion")),
-                schema::distortion_fields(), c.effects.distortion);
-  }
-
-  void obstacles(const MapView& top, std::vector<model::Obstacle>& out) {
-    const Node* list = top.list("obstacles");
-    if (!list) return;
-    for (std::size_t i = 0; i < list->items.size(); ++i) {
-      const MapView e(list->items[i], idx_path("obstacles", i), keys_at("obstacles[]"), d);
-      if (!e.valid()) continue;
-      const int shapes = int(e.has("box")) + int(e.has("cylinder")) + int(e.has("mesh"));
-      if (shapes != 1) {
-        d.error(e.loc(), yaml::quote(e.path()) +
-                             " must have exactly one of the keys box, cylinder, mesh" +
-                             (shapes ? std::string(", found ") + std::to_string(shapes) : ""));
+      const MapView e(list->items[i], idx_path("robots.list", i), keys_at("robots.list[]"), d);
+      if (!e.valid()) {
+        ok = false;
         continue;
       }
-      model::Obstacle o;
-      if (e.has("box")) {
-        o.shape = model::ObstacleShape::box;
-        const MapView b = e.map("box", keys_at("obstacles[].box"));
-        b.vec3("size_m", o.box_size_m, Range::gt(0));
-        read_pose(b, "obstacles[].box", o.pose_W);
-        b.vec3("albedo", o.albedo, Range::closed(0, 1));
-      } else if (e.has("cylinder")) {
-        o.shape = model::ObstacleShape::cylinder;
-        const MapView c = e.map("cylinder", keys_at("obstacles[].cylinder"));
-        c.number("radius_m", o.cylinder_radius_m, Range::gt(0));
-        c.number("height_m", o.cylinder_height_m, Range::gt(0));
-        read_pose(c, "obstacles[].cylinder", o.pose_W);
-        c.vec3("albedo", o.albedo, Range::closed(0, 1));
-      } else {
-        o.shape = model::ObstacleShape::mesh;
-        const MapView m = e.map("mesh", keys_at("obstacles[].mesh"));
-        read_pose(m, "obstacles[].mesh", o.pose_W);
-        m.vec3("albedo", o.albedo, Range::closed(0, 1));
-        std::string file;
-        if (m.require("file") && m.string("file", file)) {
-          const std::filesystem::path resolved = resolve(file);
-          std::error_code ec;
-          if (file.empty()) {
-            d.error(m.loc_of("file"), yaml::quote(m.path_of("file")) + " must not be empty");
-          } else if (!std::filesystem::exists(resolved, ec)) {
-            d.error(m.loc_of("file"),
-                    "mesh file '" + file + "' not found (resolved to '" + resolved.string() + "')");
-          } else {
-            o.mesh_path = std::filesystem::absolute(resolved, ec).lexically_normal().string();
-            if (auto mesh = load_mesh(resolved, d)) o.mesh = std::move(*mesh);
-          }
-        }
+      model::RobotStart s;
+      const bool have_id = robot_start(e, "robots.list[]", s);
+      if (!have_id || !add_id(s.id, e.loc_of("id"))) {
+        ok = false;
+        continue;
       }
-      out.push_back(std::move(o));
+      out.push_back(s);
     }
-  }
-
-  void robot_model(const MapView& top, model::RobotModel& out) {
-    std::string file;
-    if (!top.require("robot_model") || !top.string("robot_model", file)) return;
-    const SourceLocation at = top.loc_of("robot_model");
-    if (file.empty()) {
-      d.error(at, "'robot_model' must not be empty");
-      return;
-    }
-    const std::filesystem::path resolved = resolve(file);
-    std::error_code ec;
-    if (!std::filesystem::exists(resolved, ec)) {
-      d.error(at, "robot model file '" + file + "' not found (resolved to '" + resolved.string() +
-                      "')");
-      return;
-    }
-    if (auto m = load_robot_model(resolved, d)) out = std::move(*m);
-  }
-
-  // Records `id` as given at `at`; a repeat is reported there ("duplicate robot id 2 (first at
-  // 4:12)") and returns false.
-  bool claim_id(std::map<int, SourceLocation>& ids, int id, const SourceLocation& at) {
-    const auto [it, inserted] = ids.emplace(id, at);
-    if (!inserted) {
-      std::string msg = "duplicate robot id " + std::to_string(id);
-      if (it->second.line > 0)
-        msg += " (first at " + yaml::location_text(it->second, at.file) + ")";
-      d.error(at, msg);
-    }
-    return inserted;
-  }
-
-  // One robot with its own start: {id, pose, heading_random_deg} (robots.list, events' add).
-  // Returns whether a valid id was read.
-  // schema_path: "robots.list[]" or "events[].add".
-  bool robot_start(const MapView& e, const std::string& schema_path, model::RobotStart& s) {
-    const bool have_id = e.require("id") && e.integer("id", s.id, Range::gt(0));
-    e.require("pose");
-    read_pose(e, schema_path, s.pose_W);
-    double half_deg = 0.0;
-    if (e.number("heading_random_deg", half_deg, Range::closed(0, 180)) && half_deg > 0)
-      s.yaw_random_half_range_rad = deg_to_rad(half_deg);
-    return have_id;
-  }
-
-  void robots(const MapView& top, std::vector<model::RobotStart>& out) {
-    if (!top.require("robots")) return;
-    const MapView r = top.map("robots", keys_at("robots"));
-    if (!r.valid()) return;
-    const bool has_ids = r.has("ids"), has_start = r.has("start"), has_list = r.has("list");
-    bool ok = true;
-    auto add_id = [&](int id, const SourceLocation& at) {
-      const bool inserted = claim_id(robot_ids, id, at);
-      ok = ok && inserted;
-      return inserted;
-    };
-
-    if (has_list && (has_ids || has_start)) {
-      d.error(r.loc(), "'robots' takes either 'ids' with 'start' or 'list', not both");
-      return;
-    }
-    if (has_list) {
-      const Node* list = r.list("list");
-      if (!list) return;
+    if (ok && out.empty()) d.error(r.loc_of("list"), "'robots.list' must hold at least one robot");
+  } else if (has_ids || has_start) {
+    r.require("ids");
+    r.require("start");
+    std::vector<int> ids;
+    if (const Node* list = r.list("ids")) {
       for (std::size_t i = 0; i < list->items.size(); ++i) {
-        const MapView e(list->items[i], idx_path("robots.list", i), keys_at("robots.list[]"), d);
-        if (!e.valid()) {
-          ok = false;
-          continue;
-        }
-        model::RobotStart s;
-        const bool have_id = robot_start(e, "robots.list[]", s);
-        if (!have_id || !add_id(s.id, e.loc_of("id"))) {
-          ok = false;
-          continue;
-        }
-        out.push_back(s);
-      }
-      if (ok && out.empty())
-        d.error(r.loc_of("list"), "'robots.list' must hold at least one robot");
-    } else if (has_ids || has_start) {
-      r.require("ids");
-      r.require("start");
-      std::vector<int> ids;
-      if (const Node* list = r.list("ids")) {
-        for (std::size_t i = 0; i < list->items.size(); ++i) {
-          const Node& item = list->items[i];
-          const auto id = yaml::read_int(item, idx_path("robots.ids", i), Range::gt(0), d);
-          if (id && add_id(*id, item.loc))
-            ids.push_back(*id);
-          else
-            ok = false;
-        }
-        if (ok && list->items.empty())
-          d.error(list->loc, "'robots.ids' must hold at least one robot id");
-      }
-      const MapView s = r.map("start", keys_at("robots.start"));
-      std::string layout;
-      double spacing = 0.7, heading = 0.0, half_deg = 0.0;
-      Vec2 origin(0, 0);
-      if (s.require("layout") && s.string("layout", layout) && layout != "line" &&
-          layout != "column") {
-        d.error(s.loc_of("layout"),
-                "unknown layout '" + layout +
-                    "' for 'robots.start.layout' (expected one of: line, column)");
-        layout.clear();
-      }
-      s.number("spacing_m", spacing, Range::gt(0));
-      const MapView o = s.map("origin", keys_at("robots.start.origin"));
-      o.number("x", origin.x());
-      o.number("y", origin.y());
-      s.number("heading_deg", heading);
-      s.number("heading_random_deg", half_deg, Range::closed(0, 180));
-      std::sort(ids.begin(), ids.end());
-      const double n = static_cast<double>(ids.size());
-      for (std::size_t i = 0; i < ids.size(); ++i) {
-        model::RobotStart st;
-        st.id = ids[i];
-        const double k = static_cast<double>(i);
-        if (layout == "column") {
-          st.pose_W.x_m = origin.x() - k * spacing;
-          st.pose_W.y_m = origin.y();
-        } else {  // line: lowest id on the left (+y)
-          st.pose_W.x_m = origin.x();
-          st.pose_W.y_m = origin.y() + (0.5 * (n - 1.0) - k) * spacing;
-        }
-        st.pose_W.yaw_rad = wrap_angle_rad(deg_to_rad(heading));
-        if (half_deg > 0) st.yaw_random_half_range_rad = deg_to_rad(half_deg);
-        out.push_back(st);
-      }
-    } else {
-      d.error(r.loc(), "'robots' needs either 'ids' with 'start', or 'list'");
-    }
-    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
-  }
-
-  void formation(const MapView& top, model::FormationSpec& out) {
-    const MapView f = top.map("formation", keys_at("formation"));
-    f.number("d_desired_m", out.d_desired_m, Range::gt(0));
-    std::vector<std::string> names = formation::builtin_formation_names();
-    if (const Node* list = f.list("custom")) {
-      std::map<std::string, SourceLocation> seen;
-      for (std::size_t i = 0; i < list->items.size(); ++i) {
-        const std::size_t errors_before = d.items().size();
-        const MapView c(list->items[i], idx_path("formation.custom", i),
-                        keys_at("formation.custom[]"), d);
-        if (!c.valid()) continue;
-        model::FormationDef def;
-        if (c.require("name") && c.string("name", def.name)) {
-          const SourceLocation at = c.loc_of("name");
-          if (def.name.empty()) {
-            d.error(at, yaml::quote(c.path_of("name")) + " must not be empty");
-          } else if (const auto [it, inserted] = seen.emplace(def.name, at); !inserted) {
-            std::string msg = "duplicate custom formation '" + def.name + "'";
-            if (it->second.line > 0)
-              msg += " (first at " + yaml::location_text(it->second, at.file) + ")";
-            d.error(at, msg);
-          } else if (std::find(names.begin(), names.end(), def.name) == names.end()) {
-            names.push_back(def.name);
-          }
-        }
-        c.boolean("centred", def.centred);
-        auto camangles = [&](std::string_view key, std::vector<double>& dst) {
-          const Node* n = c.get(key);
-          if (!n) return;
-          if (auto v = yaml::read_number_list(*n, c.path_of(key), Range::open(-180, 180), d))
-            for (double deg : *v) dst.push_back(deg_to_rad(deg));
-        };
-        camangles("left_camangles_deg", def.left_camangle_rad);
-        camangles("right_camangles_deg", def.right_camangle_rad);
-        auto given = [&](std::string_view key) {  // a non-empty list
-          const Node* n = c.get(key);
-          return n && n->is_sequence() && !n->items.empty();
-        };
-        auto not_a_list = [&](std::string_view key) {  // reported already
-          const Node* n = c.get(key);
-          return n && !n->is_sequence();
-        };
-        const std::string left_path = c.path_of("left_camangles_deg");
-        const std::string right_path = c.path_of("right_camangles_deg");
-        if (!def.centred && given("left_camangles_deg"))
-          d.error(c.loc_of("left_camangles_deg"),
-                  yaml::quote(left_path) + " must be empty for a formation that is not centred");
-        if (def.centred && !given("left_camangles_deg") && !not_a_list("left_camangles_deg"))
-          d.error(
-              c.loc_of("left_camangles_deg"),
-              yaml::quote(left_path) + " must list at least one camangle for a centred formation");
-        if (!given("right_camangles_deg") && !not_a_list("right_camangles_deg"))
-          d.error(c.loc_of("right_camangles_deg"),
-                  yaml::quote(right_path) + " must list at least one camangle");
-        // The shared rule (the chain must fold forward), once the entry is otherwise sound.
-        if (d.items().size() == errors_before) {
-          if (const auto problem = formation::formation_def_problem(def))
-            d.error(c.loc(), "custom formation '" + def.name + "': " + *problem);
-        }
-        out.custom.push_back(std::move(def));
-      }
-    }
-    formation_names = names;
-    if (f.string("initial", out.initial) &&
-        std::find(names.begin(), names.end(), out.initial) == names.end()) {
-      d.error(f.loc_of("initial"),
-              "unknown formation '" + out.initial +
-                  "' for 'formation.initial' (expected one of: " + join(names) + ")");
-    }
-  }
-
-  // remove: an id, `conductor`, `peripheral:K`, or a list of those. `known` holds the ids that
-  // may be named (the world's robots and those added by earlier events).
-  void remove_targets(const Node& n, const std::string& path,
-                      const std::map<int, SourceLocation>& known,
-                      std::vector<model::RemoveTarget>& out) {
-    auto one = [&](const Node& item, const std::string& item_path) {
-      const std::string expected = "expected a robot id, 'conductor' or 'peripheral:K' for " +
-                                   yaml::quote(item_path) + ", got " + yaml::describe(item);
-      if (!item.is_scalar()) {
-        d.error(item.loc, expected);
-        return;
-      }
-      model::RemoveTarget t;
-      constexpr std::string_view kPeripheral = "peripheral:";
-      const std::string& text = item.text;
-      if (text == "conductor") {
-        t.kind = model::RemoveTarget::Kind::conductor;
-      } else if (text.rfind(kPeripheral, 0) == 0) {
-        t.kind = model::RemoveTarget::Kind::peripheral;
-        const std::optional<long long> k =
-            yaml::parse_integer(std::string_view(text).substr(kPeripheral.size()));
-        if (!k) {
-          d.error(item.loc, "expected an integer K in 'peripheral:K' for " +
-                                yaml::quote(item_path) + ", got " + yaml::quote(text));
-          return;
-        }
-        if (*k < 1) {
-          d.error(item.loc, "K in 'peripheral:K' for " + yaml::quote(item_path) +
-                                " must be >= 1, got " + yaml::quote(text));
-          return;
-        }
-        if (robots_ok && static_cast<unsigned long long>(*k) >= known.size()) {
-          d.error(item.loc, yaml::quote(text) + " for " + yaml::quote(item_path) +
-                                " would leave no robot: at most " + std::to_string(known.size()) +
-                                " exist (the world's and those added by earlier events)");
-          return;
-        }
-        t.value = static_cast<int>(*k);
-      } else if (const std::optional<long long> id = yaml::parse_integer(text)) {
-        if (*id <= 0 || *id > std::numeric_limits<int>::max()) {
-          d.error(item.loc, yaml::quote(item_path) + " must be a robot id > 0, got " + text);
-          return;
-        }
-        t.kind = model::RemoveTarget::Kind::id;
-        t.value = static_cast<int>(*id);
-        if (robots_ok && !known.count(t.value)) {
-          std::string ids;
-          for (const auto& entry : known)
-            ids += (ids.empty() ? "" : ", ") + std::to_string(entry.first);
-          d.error(item.loc, yaml::quote(item_path) + " names robot " + text +
-                                ", which is neither a robot of the world nor added by an "
-                                "earlier event (known ids: " +
-                                ids + ")");
-          return;
-        }
-      } else {
-        d.error(item.loc, expected);
-        return;
-      }
-      for (const auto& prev : out) {
-        if (prev.kind == t.kind && prev.value == t.value) {
-          d.error(item.loc, yaml::quote(item_path) + " repeats " + yaml::quote(item.text));
-          return;
-        }
-      }
-      out.push_back(t);
-    };
-    if (n.is_sequence()) {
-      if (n.items.empty()) d.error(n.loc, yaml::quote(path) + " must name at least one robot");
-      for (std::size_t i = 0; i < n.items.size(); ++i) one(n.items[i], idx_path(path, i));
-    } else {
-      one(n, path);
-    }
-  }
-
-  void events(const MapView& top, std::vector<model::WorldEvent>& out) {
-    const Node* list = top.list("events");
-    if (!list) return;
-    static constexpr std::string_view kTriggers[] = {"at_conductor_travel_m", "at_time_s"};
-    static constexpr std::string_view kActions[] = {"switch_to", "remove", "add",
-                                                    "conductor_speed_m_s"};
-    std::map<int, SourceLocation> known = robot_ids;  // grows with each add
-    for (std::size_t i = 0; i < list->items.size(); ++i) {
-      const std::string path = idx_path("events", i);
-      const MapView e(list->items[i], path, keys_at("events[]"), d);
-      if (!e.valid()) continue;
-      const std::string name = "event " + std::to_string(i);
-      auto count = [&](const auto& keys, std::string& present) {
-        int k = 0;
-        for (std::string_view key : keys) {
-          if (!e.has(key)) continue;
-          present += (k++ ? ", " : "") + std::string(key);
-        }
-        return k;
-      };
-      std::string triggers, actions;
-      const int n_triggers = count(kTriggers, triggers);
-      const int n_actions = count(kActions, actions);
-      if (n_triggers == 0)
-        d.error(e.loc(), name + " has no trigger (expected at_conductor_travel_m or at_time_s)");
-      else if (n_triggers > 1)
-        d.error(e.loc(), name + " has " + std::to_string(n_triggers) + " triggers (" + triggers +
-                             "); an event has exactly one");
-      if (n_actions == 0)
-        d.error(e.loc(), name +
-                             " has no action (expected one of: switch_to, remove, add, "
-                             "conductor_speed_m_s)");
-      else if (n_actions > 1)
-        d.error(e.loc(), name + " has " + std::to_string(n_actions) + " actions (" + actions +
-                             "); an event has exactly one");
-
-      model::WorldEvent ev;
-      double v = 0.0;
-      if (e.number("at_conductor_travel_m", v, Range::ge(0))) ev.at_conductor_travel_m = v;
-      if (e.number("at_time_s", v, Range::ge(0))) ev.at_time_s = v;
-      std::string f;
-      if (e.string("switch_to", f)) {
-        if (std::find(formation_names.begin(), formation_names.end(), f) == formation_names.end())
-          d.error(e.loc_of("switch_to"), "unknown formation '" + f + "' for " +
-                                             yaml::quote(e.path_of("switch_to")) +
-                                             " (expected one of: " + join(formation_names) + ")");
+        const Node& item = list->items[i];
+        const auto id = yaml::read_int(item, idx_path("robots.ids", i), Range::gt(0), d);
+        if (id && add_id(*id, item.loc))
+          ids.push_back(*id);
         else
-          ev.switch_to = f;
+          ok = false;
       }
-      if (const Node* r = e.get("remove"))
-        remove_targets(*r, e.path_of("remove"), known, ev.remove);
-      if (e.has("add")) {
-        const MapView a = e.map("add", keys_at("events[].add"));
-        model::RobotStart s;
-        if (a.valid() && robot_start(a, "events[].add", s) && claim_id(known, s.id, a.loc_of("id")))
-          ev.add = s;
-      }
-      if (e.number("conductor_speed_m_s", v, Range::ge(0))) ev.conductor_speed_m_s = v;
-      out.push_back(std::move(ev));
+      if (ok && list->items.empty())
+        d.error(list->loc, "'robots.ids' must hold at least one robot id");
     }
+    const MapView s = r.map("start", keys_at("robots.start"));
+    std::string layout;
+    double spacing = 0.7, heading = 0.0, half_deg = 0.0;
+    Vec2 origin(0, 0);
+    if (s.require("layout") && s.string("layout", layout) && layout != "line" &&
+        layout != "column") {
+      d.error(s.loc_of("layout"),
+              "unknown layout '" + layout +
+                  "' for 'robots.start.layout' (expected one of: line, column)");
+      layout.clear();
+    }
+    s.number("spacing_m", spacing, Range::gt(0));
+    const MapView o = s.map("origin", keys_at("robots.start.origin"));
+    o.number("x", origin.x());
+    o.number("y", origin.y());
+    s.number("heading_deg", heading);
+    s.number("heading_random_deg", half_deg, Range::closed(0, 180));
+    std::sort(ids.begin(), ids.end());
+    const double n = static_cast<double>(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      model::RobotStart st;
+      st.id = ids[i];
+      const double k = static_cast<double>(i);
+      if (layout == "column") {
+        st.pose_W.x_m = origin.x() - k * spacing;
+        st.pose_W.y_m = origin.y();
+      } else {  // line: lowest id on the left (+y)
+        st.pose_W.x_m = origin.x();
+        st.pose_W.y_m = origin.y() + (0.5 * (n - 1.0) - k) * spacing;
+      }
+      st.pose_W.yaw_rad = wrap_angle_rad(deg_to_rad(heading));
+      if (half_deg > 0) st.yaw_random_half_range_rad = deg_to_rad(half_deg);
+      out.push_back(st);
+    }
+  } else {
+    d.error(r.loc(), "'robots' needs either 'ids' with 'start', or 'list'");
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+}
+
+void WorldReader::read(const Node& root, model::World& w) {
+  const MapView top(root, "", keys_at(""), d);
+  if (!top.valid()) return;
+
+  if (top.require("name") && top.string("name", w.name) && w.name.empty())
+    d.error(top.loc_of("name"), "'name' must not be empty");
+
+  const MapView physics = top.map("physics", keys_at("physics"));
+  const bool step_ok = read_fields(physics, schema::physics_fields(), w.physics).ok("step_hz");
+  read_fields(top.map("duration", keys_at("duration")), schema::duration_fields(), w.duration);
+  read_fields(top.map("floor", keys_at("floor")), schema::floor_fields(), w.floor);
+
+  lights(top, w.lights);
+  obstacles(top, w.obstacles);
+  robot_model(top, w.robot);
+  const std::size_t errors_before_robots = d.items().size();
+  robots(top, w.robots);
+  robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
+
+  const MapView cam = top.map("camera", keys_at("camera"));
+  const auto cam_read = read_fields(cam, schema::camera_fields(), w.camera);
+  const bool cam_rate_ok = cam_read.ok("rate_hz");
+  const bool near_ok = cam_read.ok("near_m"), far_ok = cam_read.ok("far_m");
+  if (near_ok && far_ok && !(w.camera.far_m > w.camera.near_m)) {
+    d.error(loc_in(cam, cam.has("far_m") ? "far_m" : "near_m", top.loc()),
+            "'camera.far_m' (" + yaml::format_number(w.camera.far_m) +
+                ") must be greater than 'camera.near_m' (" + yaml::format_number(w.camera.near_m) +
+                ")");
   }
 
-  void read(const Node& root, model::World& w) {
-    const MapView top(root, "", keys_at(""), d);
-    if (!top.valid()) return;
+  camera_optics(cam, w.camera);
 
-    if (top.require("name") && top.string("name", w.name) && w.name.empty())
-      d.error(top.loc_of("name"), "'name' must not be empty");
+  const MapView laser = top.map("laser", keys_at("laser"));
+  const bool laser_rate_ok = read_fields(laser, schema::laser_fields(), w.laser).ok("rate_hz");
 
-    const MapView physics = top.map("physics", keys_at("physics"));
-    const bool step_ok = read_fields(physics, schema::physics_fields(), w.physics).ok("step_hz");
-    read_fields(top.map("duration", keys_at("duration")), schema::duration_fields(), w.duration);
-    read_fields(top.map("floor", keys_at("floor")), schema::floor_fields(), w.floor);
+  const MapView ctl = top.map("controller", keys_at("controller"));
+  auto& c = w.controller;
+  const bool ctl_rate_ok = read_fields(ctl, schema::controller_fields(), c).ok("rate_hz");
 
-    lights(top, w.lights);
-    obstacles(top, w.obstacles);
-    robot_model(top, w.robot);
-    const std::size_t errors_before_robots = d.items().size();
-    robots(top, w.robots);
-    robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
+  const MapView radio = top.map("radio", keys_at("radio"));
+  auto& ra = w.radio;
+  const auto radio_read = read_fields(radio, schema::radio_fields(), ra);
+  const bool hb_ok = radio_read.ok("heartbeat_hz"), cm_ok = radio_read.ok("conductor_msg_hz");
+  const bool timeout_ok = radio_read.ok("timeout_s");
 
-    const MapView cam = top.map("camera", keys_at("camera"));
-    const auto cam_read = read_fields(cam, schema::camera_fields(), w.camera);
-    const bool cam_rate_ok = cam_read.ok("rate_hz");
-    const bool near_ok = cam_read.ok("near_m"), far_ok = cam_read.ok("far_m");
-    if (near_ok && far_ok && !(w.camera.far_m > w.camera.near_m)) {
-      d.error(loc_in(cam, cam.has("far_m") ? "far_m" : "near_m", top.loc()),
-              "'camera.far_m' (" + yaml::format_number(w.camera.far_m) +
-                  ") must be greater than 'camera.near_m' (" +
-                  yaml::format_number(w.camera.near_m) + ")");
-    }
+  formation(top, w.formation);
+  events(top, w.events);
 
-    camera_optics(cam, w.camera);
+  std::string removal;
+  if (top.string("removal", removal)) {
+    if (removal == "remove")
+      w.removal = model::RemovalMode::remove;
+    else if (removal == "inert")
+      w.removal = model::RemovalMode::inert;
+    else
+      d.error(top.loc_of("removal"),
+              "unknown removal mode '" + removal + "' (expected one of: remove, inert)");
+  }
 
-    const MapView laser = top.map("laser", keys_at("laser"));
-    const bool laser_rate_ok = read_fields(laser, schema::laser_fields(), w.laser).ok("rate_hz");
+  read_fields(top.map("evaluation", keys_at("evaluation")), schema::evaluation_fields(),
+              w.evaluation);
 
-    const MapView ctl = top.map("controller", keys_at("controller"));
-    auto& c = w.controller;
-    const bool ctl_rate_ok = read_fields(ctl, schema::controller_fields(), c).ok("rate_hz");
+  std::string perception;
+  if (top.string("perception", perception)) {
+    if (perception == "oracle")
+      w.perception = model::Perception::oracle;
+    else if (perception == "vision")
+      w.perception = model::Perception::vision;
+    else
+      d.error(top.loc_of("perception"),
+              "unknown perception '" + perception + "' (expected one of: vision, oracle)");
+  }
+  read_fields(top.map("oracle", keys_at("oracle")), schema::oracle_fields(), w.oracle);
 
-    const MapView radio = top.map("radio", keys_at("radio"));
-    auto& ra = w.radio;
-    const auto radio_read = read_fields(radio, schema::radio_fields(), ra);
-    const bool hb_ok = radio_read.ok("heartbeat_hz"), cm_ok = radio_read.ok("conductor_msg_hz");
-    const bool timeout_ok = radio_read.ok("timeout_s");
+  const MapView det = top.map("detector", keys_at("detector"));
+  const auto det_read = read_fields(det, schema::detector_fields(), w.detector);
+  if (det.has("median_px") && det_read.ok("median_px") && w.detector.median_px != 0 &&
+      (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
+    std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";
+    m += std::to_string(w.detector.median_px);
+    d.error(det.loc_of("median_px"), m);
+  }
 
-    formation(top, w.formation);
-    events(top, w.events);
-
-    std::string removal;
-    if (top.string("removal", removal)) {
-      if (removal == "remove")
-        w.removal = model::RemovalMode::remove;
-      else if (removal == "inert")
-        w.removal = model::RemovalMode::inert;
-      else
-        d.error(top.loc_of("removal"),
-                "unknown removal mode '" + removal + "' (expected one of: remove, inert)");
-    }
-
-    read_fields(top.map("evaluation", keys_at("evaluation")), schema::evaluation_fields(),
-                w.evaluation);
-
-    std::string perception;
-    if (top.string("perception", perception)) {
-      if (perception == "oracle")
-        w.perception = model::Perception::oracle;
-      else if (perception == "vision")
-        w.perception = model::Perception::vision;
-      else
-        d.error(top.loc_of("perception"),
-                "unknown perception '" + perception + "' (expected one of: vision, oracle)");
-    }
-    read_fields(top.map("oracle", keys_at("oracle")), schema::oracle_fields(), w.oracle);
-
-    const MapView det = top.map("detector", keys_at("detector"));
-    const auto det_read = read_fields(det, schema::detector_fields(), w.detector);
-    if (det.has("median_px") && det_read.ok("median_px") && w.detector.median_px != 0 &&
-        (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
-      std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";
-      m += std::to_string(w.detector.median_px);
-      d.error(det.loc_of("median_px"), m);
-    }
-
-    const MapView appearance = top.map("appearance", keys_at("appearance"));
-    const MapView marker = appearance.map("marker", keys_at("appearance.marker"));
-    auto& ma = w.appearance.marker;
-    read_fields(marker, schema::marker_fields(), ma);
-    if (const Node* hues = marker.get("hues_deg")) {
-      if (auto v =
-              yaml::read_number_list(*hues, marker.path_of("hues_deg"), Range::closed(0, 360), d)) {
-        ma.hues_deg = *v;
-        if (ma.hues_deg.empty())
-          d.error(marker.loc_of("hues_deg"),
-                  yaml::quote(marker.path_of("hues_deg")) + " must not be empty");
-      }
-    }
-    double specular = 0.0, shininess = 0.0;
-    if (marker.number("specular", specular, Range::closed(0, 1))) ma.specular = specular;
-    if (marker.number("shininess", shininess, Range::gt(0))) ma.shininess = shininess;
-
-    // Cross-field checks, each located at the key most likely to be wrong.
-    const SourceLocation ctl_rate_at =
-        ctl.has("rate_hz") ? ctl.loc_of("rate_hz") : loc_in(physics, "step_hz", top.loc());
-    if (step_ok && ctl_rate_ok) {
-      const double ratio = w.physics.step_hz / c.rate_hz;
-      const double k = std::round(ratio);
-      if (k < 1.0 || std::fabs(ratio - k) > 1e-9 * std::max(1.0, ratio)) {
-        d.error(ctl_rate_at, "'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
-                                 ") must divide 'physics.step_hz' (" +
-                                 yaml::format_number(w.physics.step_hz) +
-                                 ") into a whole number of physics steps");
-      }
-    }
-    // Each sensor runs on its own schedule on the physics clock: at most one update per step.
-    auto sensor_rate = [&](const MapView& v, const std::string& name, bool rate_ok, double rate) {
-      if (!rate_ok || !step_ok || rate <= w.physics.step_hz) return;
-      d.error(v.has("rate_hz") ? v.loc_of("rate_hz") : loc_in(physics, "step_hz", top.loc()),
-              yaml::quote(name + ".rate_hz") + " (" + yaml::format_number(rate) +
-                  ") must be <= 'physics.step_hz' (" + yaml::format_number(w.physics.step_hz) +
-                  "): a sensor updates at most once per physics step");
-    };
-    sensor_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
-    sensor_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
-    // Radio messages leave on control ticks: at most one per tick.
-    auto at_most_rate = [&](std::string_view key, bool ok, double hz) {
-      if (!ok || !ctl_rate_ok || hz <= c.rate_hz) return;
-      d.error(radio.has(key) ? radio.loc_of(key) : ctl_rate_at,
-              yaml::quote(radio.path_of(key)) + " (" + yaml::format_number(hz) +
-                  ") must be <= 'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
-                  "): messages are sent on control ticks");
-    };
-    at_most_rate("heartbeat_hz", hb_ok, ra.heartbeat_hz);
-    at_most_rate("conductor_msg_hz", cm_ok, ra.conductor_msg_hz);
-    if (hb_ok && timeout_ok && !(ra.timeout_s > 1.0 / ra.heartbeat_hz)) {
-      d.error(loc_in(radio, radio.has("timeout_s") ? "timeout_s" : "heartbeat_hz", top.loc()),
-              "'radio.timeout_s' (" + yaml::format_number(ra.timeout_s) +
-                  ") must be greater than the heartbeat period (1 / 'radio.heartbeat_hz' = " +
-                  yaml::format_number(1.0 / ra.heartbeat_hz) +
-                  " s), else every robot times out between heartbeats");
+  const MapView appearance = top.map("appearance", keys_at("appearance"));
+  const MapView marker = appearance.map("marker", keys_at("appearance.marker"));
+  auto& ma = w.appearance.marker;
+  read_fields(marker, schema::marker_fields(), ma);
+  if (const Node* hues = marker.get("hues_deg")) {
+    if (auto v =
+            yaml::read_number_list(*hues, marker.path_of("hues_deg"), Range::closed(0, 360), d)) {
+      ma.hues_deg = *v;
+      if (ma.hues_deg.empty())
+        d.error(marker.loc_of("hues_deg"),
+                yaml::quote(marker.path_of("hues_deg")) + " must not be empty");
     }
   }
-};
+  double specular = 0.0, shininess = 0.0;
+  if (marker.number("specular", specular, Range::closed(0, 1))) ma.specular = specular;
+  if (marker.number("shininess", shininess, Range::gt(0))) ma.shininess = shininess;
 
-}  // namespace
+  // Cross-field checks, each located at the key most likely to be wrong.
+  const SourceLocation ctl_rate_at =
+      ctl.has("rate_hz") ? ctl.loc_of("rate_hz") : loc_in(physics, "step_hz", top.loc());
+  if (step_ok && ctl_rate_ok) {
+    const double ratio = w.physics.step_hz / c.rate_hz;
+    const double k = std::round(ratio);
+    if (k < 1.0 || std::fabs(ratio - k) > 1e-9 * std::max(1.0, ratio)) {
+      d.error(ctl_rate_at, "'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
+                               ") must divide 'physics.step_hz' (" +
+                               yaml::format_number(w.physics.step_hz) +
+                               ") into a whole number of physics steps");
+    }
+  }
+  // Each sensor runs on its own schedule on the physics clock: at most one update per step.
+  auto sensor_rate = [&](const MapView& v, const std::string& name, bool rate_ok, double rate) {
+    if (!rate_ok || !step_ok || rate <= w.physics.step_hz) return;
+    d.error(v.has("rate_hz") ? v.loc_of("rate_hz") : loc_in(physics, "step_hz", top.loc()),
+            yaml::quote(name + ".rate_hz") + " (" + yaml::format_number(rate) +
+                ") must be <= 'physics.step_hz' (" + yaml::format_number(w.physics.step_hz) +
+                "): a sensor updates at most once per physics step");
+  };
+  sensor_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
+  sensor_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
+  // Radio messages leave on control ticks: at most one per tick.
+  auto at_most_rate = [&](std::string_view key, bool ok, double hz) {
+    if (!ok || !ctl_rate_ok || hz <= c.rate_hz) return;
+    d.error(radio.has(key) ? radio.loc_of(key) : ctl_rate_at,
+            yaml::quote(radio.path_of(key)) + " (" + yaml::format_number(hz) +
+                ") must be <= 'controller.rate_hz' (" + yaml::format_number(c.rate_hz) +
+                "): messages are sent on control ticks");
+  };
+  at_most_rate("heartbeat_hz", hb_ok, ra.heartbeat_hz);
+  at_most_rate("conductor_msg_hz", cm_ok, ra.conductor_msg_hz);
+  if (hb_ok && timeout_ok && !(ra.timeout_s > 1.0 / ra.heartbeat_hz)) {
+    d.error(loc_in(radio, radio.has("timeout_s") ? "timeout_s" : "heartbeat_hz", top.loc()),
+            "'radio.timeout_s' (" + yaml::format_number(ra.timeout_s) +
+                ") must be greater than the heartbeat period (1 / 'radio.heartbeat_hz' = " +
+                yaml::format_number(1.0 / ra.heartbeat_hz) +
+                " s), else every robot times out between heartbeats");
+  }
+}
+
+}  // namespace formsim::io::detail
+
+namespace formsim::io {
+
+using detail::WorldReader;
+using yaml::Node;
 
 std::optional<model::World> load_world(const std::filesystem::path& path,
                                        const std::vector<std::string>& overrides,
