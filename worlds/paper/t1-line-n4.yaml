@@ -1,7 +1,7 @@
 # Paper Table 1 (stability, N = 4), row "line": ft2 0.7 m, 88.4 % (4.9) in formation after ft2.
 # 4 robots form a line and hold it for the 19 m course.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t1-line-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

@@ -1,7 +1,7 @@
 # Paper Table 2 (stability, N = 6), row "column": ft2 5.8 m, 100.0 % (0.0) in formation after ft2.
 # 6 robots form a column and hold it for the 19 m course.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t2-column-n6
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

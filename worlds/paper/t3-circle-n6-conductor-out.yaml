@@ -2,7 +2,7 @@
 # 6 robots form a circle; at 6 m the conductor is removed and the other 5 promote a new
 # conductor and re-form a 5-circle (a pentagon).
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t3-circle-n6-conductor-out
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

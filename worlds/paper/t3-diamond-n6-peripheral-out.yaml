@@ -2,7 +2,7 @@
 # 6 robots form an (incomplete) 6-diamond; at 6 m the two peripheral robots (the chain's ends)
 # are removed and the remaining 4 (the conductor still in the middle) re-form a 4-diamond.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t3-diamond-n6-peripheral-out
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

@@ -2,7 +2,7 @@
 # 4 robots form a diamond; at 6 m the conductor switches the formation to a wedge (the diamond
 # opens up at the back and unfolds).
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t4-diamond-to-wedge-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

@@ -1,7 +1,7 @@
 # Paper Table 4 (switching, N = 4), row "line -> diamond": ft2(1) 1.1 m, ft2(2) 9.7 m (9 runs).
 # 4 robots form a line; at 6 m the conductor switches to a diamond (the line folds back).
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t4-line-to-diamond-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

@@ -1,7 +1,7 @@
 # Paper Table 5 (obstacle avoidance, N = 4), row "column, wall1": ft2(1) 3.8 m, ft2(2) 13.1 m.
 # 4 robots in a column meet wall1, a wall across the path, and re-form after it.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t5-column-wall1-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

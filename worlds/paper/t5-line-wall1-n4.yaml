@@ -1,7 +1,7 @@
 # Paper Table 5 (obstacle avoidance, N = 4), row "line, wall1": ft2(1) 1.2 m, ft2(2) 10.5 m (9 runs).
 # 4 robots in a line meet wall1, a wall across the path, and re-form after it.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t5-line-wall1-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}

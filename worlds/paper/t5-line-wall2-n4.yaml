@@ -2,7 +2,7 @@
 # 4 robots in a line are split by wall2, a long flat wall parallel to the heading, and re-form
 # after it.
 # Fredslund & Mataric, "Robot Formations Using Only Local Sensing and Control", section 4.1
-# (Player/Stage); the reference numbers are in shared/reference/paper-tables.json.
+# (Player/Stage); the reference numbers are in data/paper-tables.json.
 name: t5-line-wall2-n4
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 19.0, max_sim_s: 150}
