@@ -1,6 +1,7 @@
 // The formsim command line.
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -221,8 +222,22 @@ int main(int argc, char** argv) {
   cmd->add_option(flags::kOut, run.out,
                   "Output directory: trajectory.csv, formation.csv, perception.csv, summary.json")
       ->required();
+  // A seed is a decimal whole number that fits 64 bits; left to CLI11, "-1" wraps round and
+  // 2^64 saturates, so two different arguments would give the same run.
+  const CLI::Validator seed_check(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || at != end)
+          return "the seed must be a whole number from 0 to 18446744073709551615, not '" + text +
+                 "'";
+        return "";
+      },
+      "SEED");
   cmd->add_option(flags::kSeed, run.seed, "Master seed (start headings, noise streams)")
-      ->default_val(1);
+      ->default_val(1)
+      ->check(seed_check);
   cmd->add_option(flags::kSet, run.sets,
                   "Override a scalar of the world: dotted.key=value (repeatable), e.g. "
                   "--set camera.width=320 --set formation.initial=line")

@@ -55,6 +55,17 @@ TEST(App, BadOverrideIsAnError) {
   EXPECT_NE(r.output.find("widht"), std::string::npos) << r.output;
 }
 
+TEST(App, SeedOutsideSixtyFourBitsIsAnError) {
+  const fs::path d = scratch("badseed");
+  for (const char* seed : {"-1", "18446744073709551616", "3x", "1.5", "+2"}) {
+    const ShellResult r = sh(kBin + " run " + kSrc + "/worlds/demo-diamond-n4.yaml --out " +
+                             (d / "out").string() + " --seed " + seed);
+    EXPECT_EQ(r.status, 2) << seed << ": " << r.output;
+    EXPECT_NE(r.output.find("the seed must be a whole number"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "out")) << seed;
+  }
+}
+
 TEST(App, SetTakesOneValueSoTheWorldMayFollow) {
   const fs::path d = scratch("setfirst");
   const ShellResult r = sh(kBin + " run --set duration.max_sim_s=1 " + kSrc +
