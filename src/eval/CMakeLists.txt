@@ -1,13 +1,12 @@
 add_library(formsim_eval
   radio.cc
+  range_sensor.cc
   trial.cc
   trial_params.cc
   trial_events.cc
   control_robots.cc
   trial_video.cc
   camera_pipeline.cc
-  laser_sensor.cc
-  sonar_sensor.cc
   odometry_sensor.cc
   formation_scoring.cc
   marker_geometry.cc

@@ -1,7 +1,8 @@
 #include "eval/odometry_sensor.h"
 
-#include <chrono>
 #include <cmath>
+
+#include "eval/stage_clock.h"
 
 namespace formsim::eval {
 namespace {
@@ -29,7 +30,7 @@ void OdometrySensor::add_robot(const sim::PhysicsWorld& physics, int index) {
 }
 
 void OdometrySensor::update(const SensorContext& c) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = StageClock::now();
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     if (!c.robots[i].alive) continue;
     const int k = static_cast<int>(i);
@@ -39,8 +40,7 @@ void OdometrySensor::update(const SensorContext& c) {
                        wrap_angle_rad(yaw - last_[i].gyro_yaw_rad), wheel_radius_m_);
     last_[i] = {wheels, yaw};
   }
-  c.record.summary.stage_times.physics_s +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.record.summary.stage_times.physics_s += seconds_since(t0);
 }
 
 }  // namespace formsim::eval

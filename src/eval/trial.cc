@@ -7,9 +7,8 @@
 #include "eval/camera_pipeline.h"
 #include "eval/control_robots.h"
 #include "eval/formation_scoring.h"
-#include "eval/laser_sensor.h"
 #include "eval/odometry_sensor.h"
-#include "eval/sonar_sensor.h"
+#include "eval/range_sensor.h"
 #include "eval/stage_clock.h"
 #include "eval/trial_events.h"
 #include "eval/trial_video.h"
@@ -29,8 +28,8 @@ struct Trial::Impl {
   std::vector<RobotRuntime> robots;  // index = physics robot index
   // The sensors, in the order they update when several are due at one physics step.
   std::unique_ptr<CameraPipeline> camera;
-  std::unique_ptr<LaserSensor> laser;
-  std::unique_ptr<SonarSensor> sonar;
+  std::unique_ptr<RangeSensor> laser;
+  std::unique_ptr<RangeSensor> sonar;
   std::unique_ptr<OdometrySensor> odometry;
   std::vector<Sensor*> sensors;
   RadioChannel radio;  // messages leave and arrive on control ticks
@@ -129,9 +128,12 @@ void Trial::Impl::build() {
   renderer = std::make_unique<render::Renderer>(gl, world);
   const double step_hz = world.physics.step_hz;
   camera = std::make_unique<CameraPipeline>(world, config.seed, step_hz, *renderer);
-  laser = std::make_unique<LaserSensor>(world.laser.rate_hz, step_hz);
+  laser = std::make_unique<RangeSensor>(
+      world.laser.rate_hz, step_hz, &sim::PhysicsWorld::laser_scan, &RobotRuntime::laser_ranges_m);
   // The sonar ring and the odometry report with every control cycle (P2OS).
-  sonar = std::make_unique<SonarSensor>(world.controller.rate_hz, step_hz);
+  sonar =
+      std::make_unique<RangeSensor>(world.controller.rate_hz, step_hz,
+                                    &sim::PhysicsWorld::sonar_scan, &RobotRuntime::sonar_ranges_m);
   odometry = std::make_unique<OdometrySensor>(world, world.controller.rate_hz, step_hz);
   sensors = {camera.get(), laser.get(), sonar.get(), odometry.get()};
   for (const auto& r : world.robots) add_runtime(r.id, 0.0);
