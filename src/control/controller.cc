@@ -203,7 +203,7 @@ void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const
 double sweep_pan(const ControllerParams& p, ControllerState& s, const Observation& obs,
                  double camangle_rad) {
   if (std::abs(s.search_pan_target_rad) < 1e-9)
-    s.search_pan_target_rad = camangle_rad >= 0 ? p.pan_max_rad : -p.pan_max_rad;
+    s.search_pan_target_rad = camangle_rad >= 0 ? p.ptz.pan_max_rad : -p.ptz.pan_max_rad;
   if (std::abs(obs.pan_rad - s.search_pan_target_rad) < p.def.search_pan_reached_rad) {
     s.search_pan_target_rad = -s.search_pan_target_rad;
     // The turn keeps the direction the camera sweeps at the end of the first sweep (so it does
@@ -371,7 +371,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
 
   // 4. Keep the friend's marker in view: point the camera at the tracked position.
   const Vec2 rel = friend_B + p.body.marker_B_m - p.body.camera_mount_B_m;
-  cmd.pan_target_rad = std::clamp(std::atan2(rel.y(), rel.x()), -p.pan_max_rad, p.pan_max_rad);
+  cmd.pan_target_rad = std::clamp(std::atan2(rel.y(), rel.x()), -p.ptz.pan_max_rad, p.ptz.pan_max_rad);
   return friend_B;
 }
 
@@ -449,10 +449,10 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
 Command control_step(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   Command cmd = decide(p, s, obs);
   // A pan unit in velocity mode gets a rate: proportional to the angle error the encoder shows.
-  if (p.pan_velocity_mode)
+  if (p.ptz.mode == PtzMode::velocity)
     cmd.pan_rate_rad_s =
-        std::clamp(p.k_pan_velocity_rad_s_per_rad * (cmd.pan_target_rad - obs.pan_rad),
-                   -p.pan_speed_max_rad_s, p.pan_speed_max_rad_s);
+        std::clamp(p.ptz.k_velocity_rad_s_per_rad * (cmd.pan_target_rad - obs.pan_rad),
+                   -p.ptz.pan_speed_max_rad_s, p.ptz.pan_speed_max_rad_s);
   return cmd;
 }
 

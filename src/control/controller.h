@@ -14,6 +14,7 @@
 #include "core/body_geometry.h"
 #include "core/controller_def.h"
 #include "core/math.h"
+#include "core/ptz_def.h"
 #include "core/radio_params.h"
 #include "formation/library.h"
 
@@ -23,16 +24,12 @@ namespace formsim::control {
 // the robot knows of the rest of the world. eval::controller_params_for derives it from the world
 // in one place; the members below `def` are copies of other sections or values derived from them.
 struct ControllerParams {
-  ControllerDef def;         // the world's `controller` section
-  double d_desired_m = 0.7;  // formation.d_desired_m
+  ControllerDef def;                                          // the world's `controller` section
+  double d_desired_m = formation::kDefaultDesiredDistance_m;  // formation.d_desired_m
   // The controller's speed limits capped by the robot's (derived).
   double speed_max_m_s = ControllerDef{}.follower_speed_max_m_s;
   double rspeed_max_rad_s = ControllerDef{}.rspeed_max_rad_s;
-  // The pan unit (camera.pan_max_deg, camera.pan_speed_max_deg_s, camera.ptz).
-  double pan_max_rad = deg_to_rad(100.0);
-  double pan_speed_max_rad_s = deg_to_rad(80.0);
-  bool pan_velocity_mode = false;  // the pan unit takes rates (Player ptz velocity mode)
-  double k_pan_velocity_rad_s_per_rad = 4.0;
+  PtzDef ptz;                              // the camera's pan unit, which the controller commands
   BodyGeometry body;                       // derived from the robot model (model::body_geometry)
   RadioParams radio;                       // the world's `radio` section
   formation::FormationLibrary formations;  // the world's custom formations, then the built-ins

@@ -1,7 +1,8 @@
 #pragma once
 // The few figures of the robot type a controller may know (all robots are the same model): where
 // its sensors sit and the shape the laser sees on a friend. Positions in the body frame B.
-// Derived from the robot model by model::body_geometry(); the defaults are the Pioneer 2-DX's.
+// Derived from the robot model by model::body_geometry() and from nowhere else, so it has no
+// defaults of its own (the robot file's are the only ones).
 #include <vector>
 
 #include "core/math.h"
@@ -9,13 +10,13 @@
 namespace formsim {
 
 struct BodyGeometry {
-  Vec2 camera_mount_B_m{0.13, 0.0};
-  Vec2 laser_mount_B_m{0.16, 0.0};
-  Vec2 marker_B_m{-0.04, 0.0};          // marker axis
-  Vec2 chassis_center_B_m{-0.04, 0.0};  // laser-height outline: an axis-aligned box
-  Vec2 chassis_half_size_m{0.22, 0.19};
-  double marker_radius_m = 0.05;
-  double robot_size_m = 0.44;  // the paper's robot-size: the larger chassis extent
+  Vec2 camera_mount_B_m = Vec2::Zero();
+  Vec2 laser_mount_B_m = Vec2::Zero();
+  Vec2 marker_B_m = Vec2::Zero();          // marker axis
+  Vec2 chassis_center_B_m = Vec2::Zero();  // laser-height outline: an axis-aligned box
+  Vec2 chassis_half_size_m = Vec2::Zero();
+  double marker_radius_m = 0.0;
+  double robot_size_m = 0.0;  // the paper's robot-size: the larger chassis extent
   std::vector<double> sonar_yaw_rad;
 };
 

@@ -38,7 +38,7 @@ void control_robots(const model::World& world, const control::ControllerParams& 
     r.camera_fresh = false;  // used: fresh again only with the camera's next delivered frame
     physics.set_drive(idx, r.command.tspeed_m_s, r.command.rspeed_rad_s);
     if (r.command.pan_rate_rad_s)
-      physics.set_pan_command(idx, {model::PtzMode::velocity, *r.command.pan_rate_rad_s});
+      physics.set_pan_command(idx, {PtzMode::velocity, *r.command.pan_rate_rad_s});
     else
       physics.set_pan_target(idx, r.command.pan_target_rad);
     radio.send(r.id, physics.robot_pose_W(idx).position(), r.command.outbox, t);

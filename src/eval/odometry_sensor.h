@@ -2,8 +2,8 @@
 // Dead reckoning as a Pioneer with the gyro kit does it: distance from the wheel encoders
 // (midpoint integration; slip shows up as odometry error), heading change from the gyro, so that
 // a bump that slides the wheels sideways does not corrupt the heading. The gyro is ideal for now
-// (the chassis' true yaw change). Updates RobotRuntime::odometry at the controller's rate (the
-// robot reports its pose with every control cycle).
+// (the chassis' true yaw change). Updates RobotRuntime::odometry at odometry.rate_hz (10 Hz, like
+// the P2OS pose report that comes with every control cycle, by default).
 #include <vector>
 
 #include "eval/sensor.h"

@@ -130,11 +130,9 @@ void Trial::Impl::build() {
   camera = std::make_unique<CameraPipeline>(world, config.seed, step_hz, *renderer);
   laser = std::make_unique<RangeSensor>(
       world.laser.rate_hz, step_hz, &sim::PhysicsWorld::laser_scan, &RobotRuntime::laser_ranges_m);
-  // The sonar ring and the odometry report with every control cycle (P2OS).
-  sonar =
-      std::make_unique<RangeSensor>(world.controller.rate_hz, step_hz,
-                                    &sim::PhysicsWorld::sonar_scan, &RobotRuntime::sonar_ranges_m);
-  odometry = std::make_unique<OdometrySensor>(world, world.controller.rate_hz, step_hz);
+  sonar = std::make_unique<RangeSensor>(
+      world.sonar.rate_hz, step_hz, &sim::PhysicsWorld::sonar_scan, &RobotRuntime::sonar_ranges_m);
+  odometry = std::make_unique<OdometrySensor>(world, world.odometry.rate_hz, step_hz);
   sensors = {camera.get(), laser.get(), sonar.get(), odometry.get()};
   for (const auto& r : world.robots) add_runtime(r.id, 0.0);
   update_true_chain();
@@ -347,6 +345,9 @@ const sim::PhysicsWorld& Trial::physics() const { return *impl_->physics; }
 const std::vector<RobotRuntime>& Trial::robots() const { return impl_->robots; }
 const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->camera->images(); }
 std::int64_t Trial::camera_frames() const { return impl_->camera->schedule().updates(); }
+std::int64_t Trial::laser_scans() const { return impl_->laser->schedule().updates(); }
+std::int64_t Trial::sonar_scans() const { return impl_->sonar->schedule().updates(); }
+std::int64_t Trial::odometry_updates() const { return impl_->odometry->schedule().updates(); }
 const control::ControllerParams& Trial::controller_params() const { return impl_->params; }
 bool Trial::failed() const { return impl_->failed; }
 const std::vector<formation::ChainSlot>& Trial::true_chain() const { return impl_->chain; }

@@ -53,6 +53,10 @@ class Trial {
   const std::vector<ImageRgba>& camera_images() const;
   // Camera frames taken so far (by the camera's own schedule).
   std::int64_t camera_frames() const;
+  // Updates of the other sensors so far (each on its own schedule).
+  std::int64_t laser_scans() const;
+  std::int64_t sonar_scans() const;
+  std::int64_t odometry_updates() const;
   const control::ControllerParams& controller_params() const;
   bool failed() const;
   // The chain of friendships by ground truth (live robots, the conductor's formation): what the

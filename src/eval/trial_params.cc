@@ -13,10 +13,7 @@ control::ControllerParams controller_params_for(const model::World& w) {
   p.d_desired_m = w.formation.d_desired_m;
   p.speed_max_m_s = std::min(w.controller.follower_speed_max_m_s, w.robot.max_speed_m_s);
   p.rspeed_max_rad_s = std::min(w.controller.rspeed_max_rad_s, w.robot.max_rspeed_rad_s);
-  p.pan_max_rad = w.camera.pan_max_rad;
-  p.pan_speed_max_rad_s = w.camera.pan_speed_max_rad_s;
-  p.pan_velocity_mode = w.camera.ptz.mode == model::PtzMode::velocity;
-  p.k_pan_velocity_rad_s_per_rad = w.camera.ptz.k_velocity_rad_s_per_rad;
+  p.ptz = w.camera.ptz;
   p.body = model::body_geometry(w.robot);
   p.radio = w.radio;
   p.formations.custom = w.formation.custom;

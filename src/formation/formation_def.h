@@ -11,6 +11,10 @@
 
 namespace formsim::formation {
 
+// The distance a robot keeps to its friend unless the world sets formation.d_desired_m (the
+// paper's robots kept 0.7 m).
+inline constexpr double kDefaultDesiredDistance_m = 0.7;
+
 struct FormationDef {
   std::string name;
   bool centred = true;

@@ -7,6 +7,7 @@ add_library(formsim_io STATIC
   world_events_reader.cc
   world_loader.cc
   world_schema.cc
+  robot_schema.cc
   yaml_schema.cc
 )
 target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "io/mesh_loader.h"
+#include "io/robot_schema.h"
 #include "io/world_loader.h"
 #include "io/yaml_schema.h"
 
@@ -37,49 +38,26 @@ bool derive_marker(model::RobotModel& m) {
 
 void read_robot(const yaml::Node& root, const std::filesystem::path& path, model::RobotModel& m,
                 Diagnostics& d) {
-  const MapView top(
-      root, "",
-      {"name", "visual_mesh", "chassis", "wheels", "caster", "limits", "sensors", "sonar"}, d);
+  using schema::read_fields;
+  using schema::robot_keys_at;
+  const MapView top(root, "", robot_keys_at(""), d);
   if (!top.valid()) return;
 
   if (top.require("name") && top.string("name", m.name) && m.name.empty())
     d.error(top.loc_of("name"), "'name' must not be empty");
 
-  const MapView chassis = top.map("chassis", {"size_m", "center_m", "mass_kg"});
-  chassis.vec3("size_m", m.chassis_size_m, Range::gt(0));
-  chassis.vec3("center_m", m.chassis_center_B_m);
-  chassis.number("mass_kg", m.chassis_mass_kg, Range::gt(0));
-
-  const MapView wheels =
-      top.map("wheels", {"radius_m", "width_m", "mass_kg", "track_m", "friction", "max_torque_nm"});
-  wheels.number("radius_m", m.wheel_radius_m, Range::gt(0));
-  wheels.number("width_m", m.wheel_width_m, Range::gt(0));
-  wheels.number("mass_kg", m.wheel_mass_kg, Range::gt(0));
-  wheels.number("track_m", m.track_m, Range::gt(0));
-  wheels.number("friction", m.wheel_friction, Range::ge(0));
-  wheels.number("max_torque_nm", m.wheel_max_torque_nm, Range::gt(0));
-
-  const MapView caster = top.map("caster", {"radius_m", "center_m", "mass_kg"});
-  caster.number("radius_m", m.caster_radius_m, Range::gt(0));
-  caster.vec3("center_m", m.caster_center_B_m);
-  caster.number("mass_kg", m.caster_mass_kg, Range::gt(0));
-
-  const MapView limits = top.map("limits", {"max_speed_m_s", "max_rspeed_deg_s"});
-  limits.number("max_speed_m_s", m.max_speed_m_s, Range::gt(0));
-  limits.degrees("max_rspeed_deg_s", m.max_rspeed_rad_s, Range::gt(0));
-
-  const MapView sensors = top.map("sensors", {"camera_mount_m", "laser_mount_m"});
-  sensors.vec3("camera_mount_m", m.camera_mount_B_m);
-  sensors.vec3("laser_mount_m", m.laser_mount_B_m);
+  read_fields(top.map("chassis", robot_keys_at("chassis")), schema::robot_chassis_fields(), m);
+  read_fields(top.map("wheels", robot_keys_at("wheels")), schema::robot_wheels_fields(), m);
+  read_fields(top.map("caster", robot_keys_at("caster")), schema::robot_caster_fields(), m);
+  read_fields(top.map("limits", robot_keys_at("limits")), schema::robot_limits_fields(), m);
+  read_fields(top.map("sensors", robot_keys_at("sensors")), schema::robot_sensors_fields(), m);
 
   // Optional: absent means no sonar.
-  const MapView sonar = top.map("sonar", {"range_min_m", "range_max_m", "ring"});
+  const MapView sonar = top.map("sonar", robot_keys_at("sonar"));
   if (sonar.valid()) {
-    const bool min_ok =
-        sonar.number("range_min_m", m.sonar_range_min_m, Range::gt(0)) || !sonar.has("range_min_m");
-    const bool max_ok =
-        sonar.number("range_max_m", m.sonar_range_max_m, Range::gt(0)) || !sonar.has("range_max_m");
-    if (min_ok && max_ok && !(m.sonar_range_max_m > m.sonar_range_min_m)) {
+    const auto read = read_fields(sonar, schema::robot_sonar_fields(), m);
+    if (read.ok("range_min_m") && read.ok("range_max_m") &&
+        !(m.sonar_range_max_m > m.sonar_range_min_m)) {
       d.error(sonar.loc_of(sonar.has("range_max_m") ? "range_max_m" : "range_min_m"),
               "'sonar.range_max_m' (" + yaml::format_number(m.sonar_range_max_m) +
                   ") must be greater than 'sonar.range_min_m' (" +
@@ -89,12 +67,12 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
       if (const yaml::Node* ring = sonar.list("ring")) {
         for (std::size_t i = 0; i < ring->items.size(); ++i) {
           const MapView t(ring->items[i], yaml::join_path("sonar.ring", std::to_string(i)),
-                          {"position_m", "yaw_deg"}, d);
+                          robot_keys_at("sonar.ring[]"), d);
           if (!t.valid()) continue;
           model::RobotModel::Sonar s{Vec3::Zero(), 0.0};
-          const bool pos_ok = t.require("position_m") && t.vec3("position_m", s.position_B_m);
-          const bool yaw_ok = t.require("yaw_deg") && t.degrees("yaw_deg", s.yaw_rad);
-          if (pos_ok && yaw_ok) {
+          const bool present = t.require("position_m") & t.require("yaw_deg");
+          const auto element = read_fields(t, schema::robot_sonar_ring_fields(), s);
+          if (present && element.ok("position_m") && element.ok("yaw_deg")) {
             s.yaw_rad = wrap_angle_rad(s.yaw_rad);
             m.sonars.push_back(s);
           }

@@ -75,9 +75,9 @@ void WorldReader::camera_optics(const MapView& cam, model::CameraSpec& c) {
   std::string mode;
   if (ptz.string("mode", mode)) {
     if (mode == "position")
-      c.ptz.mode = model::PtzMode::position;
+      c.ptz.mode = PtzMode::position;
     else if (mode == "velocity")
-      c.ptz.mode = model::PtzMode::velocity;
+      c.ptz.mode = PtzMode::velocity;
     else
       d.error(ptz.loc_of("mode"),
               "unknown ptz mode " + yaml::quote(mode) + " (expected one of: position, velocity)");
@@ -291,6 +291,7 @@ void WorldReader::read(const Node& root, model::World& w) {
 
   const MapView cam = top.map("camera", keys_at("camera"));
   const auto cam_read = read_fields(cam, schema::camera_fields(), w.camera);
+  read_fields(cam, schema::pan_limit_fields(), w.camera.ptz);
   const bool cam_rate_ok = cam_read.ok("rate_hz");
   const bool near_ok = cam_read.ok("near_m"), far_ok = cam_read.ok("far_m");
   if (near_ok && far_ok && !(w.camera.far_m > w.camera.near_m)) {
@@ -304,6 +305,11 @@ void WorldReader::read(const Node& root, model::World& w) {
 
   const MapView laser = top.map("laser", keys_at("laser"));
   const bool laser_rate_ok = read_fields(laser, schema::laser_fields(), w.laser).ok("rate_hz");
+  const MapView sonar = top.map("sonar", keys_at("sonar"));
+  const bool sonar_rate_ok = read_fields(sonar, schema::sonar_fields(), w.sonar).ok("rate_hz");
+  const MapView odometry = top.map("odometry", keys_at("odometry"));
+  const bool odometry_rate_ok =
+      read_fields(odometry, schema::odometry_fields(), w.odometry).ok("rate_hz");
 
   const MapView ctl = top.map("controller", keys_at("controller"));
   auto& c = w.controller;
@@ -393,6 +399,8 @@ void WorldReader::read(const Node& root, model::World& w) {
   };
   sensor_rate(cam, "camera", cam_rate_ok, w.camera.rate_hz);
   sensor_rate(laser, "laser", laser_rate_ok, w.laser.rate_hz);
+  sensor_rate(sonar, "sonar", sonar_rate_ok, w.sonar.rate_hz);
+  sensor_rate(odometry, "odometry", odometry_rate_ok, w.odometry.rate_hz);
   // Radio messages leave on control ticks: at most one per tick.
   auto at_most_rate = [&](std::string_view key, bool ok, double hz) {
     if (!ok || !ctl_rate_ok || hz <= c.rate_hz) return;

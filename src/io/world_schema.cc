@@ -80,8 +80,6 @@ const std::vector<Field<model::CameraSpec>>& camera_fields() {
       by_hand<S>("fy_px"),
       by_hand<S>("principal_point_px"),
       number("rate_hz", &S::rate_hz, Range::gt(0)),
-      degrees("pan_max_deg", &S::pan_max_rad, Range::closed(0, 180)),
-      degrees("pan_speed_max_deg_s", &S::pan_speed_max_rad_s, Range::gt(0)),
       number("near_m", &S::near_m, Range::gt(0)),
       number("far_m", &S::far_m, Range::gt(0)),
       by_hand<S>("ptz"),
@@ -90,8 +88,17 @@ const std::vector<Field<model::CameraSpec>>& camera_fields() {
   return f;
 }
 
-const std::vector<Field<model::PtzSpec>>& ptz_fields() {
-  using S = model::PtzSpec;
+const std::vector<Field<PtzDef>>& pan_limit_fields() {
+  using S = PtzDef;
+  static const std::vector<Field<S>> f = {
+      degrees("pan_max_deg", &S::pan_max_rad, Range::closed(0, 180)),
+      degrees("pan_speed_max_deg_s", &S::pan_speed_max_rad_s, Range::gt(0)),
+  };
+  return f;
+}
+
+const std::vector<Field<PtzDef>>& ptz_fields() {
+  using S = PtzDef;
   static const std::vector<Field<S>> f = {
       by_hand<S>("mode"),
       degrees("accel_max_deg_s2", &S::accel_max_rad_s2, Range::ge(0)),
@@ -144,6 +151,18 @@ const std::vector<Field<model::LaserSpec>>& laser_fields() {
       number("range_m", &S::range_m, Range::gt(0)),
       number("rate_hz", &S::rate_hz, Range::gt(0)),
   };
+  return f;
+}
+
+const std::vector<Field<model::SonarSpec>>& sonar_fields() {
+  using S = model::SonarSpec;
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::gt(0))};
+  return f;
+}
+
+const std::vector<Field<model::OdometrySpec>>& odometry_fields() {
+  using S = model::OdometrySpec;
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::gt(0))};
   return f;
 }
 
@@ -273,18 +292,13 @@ const std::vector<Field<model::MarkerAppearance>>& marker_fields() {
 
 namespace {
 
-struct Section {
-  std::string path;
-  std::vector<std::string_view> keys;
-};
-
 const std::vector<Section>& sections() {
   static const std::vector<std::string_view> pose = {"x", "y", "yaw_deg"};
   static const std::vector<Section> s = {
-      {"",
-       {"name",   "physics", "duration",   "floor",      "lights",     "obstacles", "robot_model",
-        "robots", "camera",  "laser",      "controller", "radio",      "formation", "evaluation",
-        "events", "removal", "perception", "oracle",     "appearance", "detector"}},
+      {"", {"name",        "physics", "duration",   "floor",      "lights", "obstacles",
+            "robot_model", "robots",  "camera",     "laser",      "sonar",  "odometry",
+            "controller",  "radio",   "formation",  "evaluation", "events", "removal",
+            "perception",  "oracle",  "appearance", "detector"}},
       {"physics", keys_of(physics_fields())},
       {"duration", keys_of(duration_fields())},
       {"floor", keys_of(floor_fields())},
@@ -304,11 +318,13 @@ const std::vector<Section>& sections() {
       {"robots.start.origin", {"x", "y"}},
       {"robots.list[]", {"id", "pose", "heading_random_deg"}},
       {"robots.list[].pose", pose},
-      {"camera", keys_of(camera_fields())},
+      {"camera", concat(keys_of(camera_fields()), keys_of(pan_limit_fields()))},
       {"camera.ptz", keys_of(ptz_fields())},
       {"camera.effects", keys_of(effects_fields())},
       {"camera.effects.distortion", keys_of(distortion_fields())},
       {"laser", keys_of(laser_fields())},
+      {"sonar", keys_of(sonar_fields())},
+      {"odometry", keys_of(odometry_fields())},
       {"controller", keys_of(controller_fields())},
       {"radio", keys_of(radio_fields())},
       {"formation", {"initial", "d_desired_m", "custom"}},
@@ -328,23 +344,30 @@ const std::vector<Section>& sections() {
 
 }  // namespace
 
-const std::vector<std::string_view>& keys_at(std::string_view path) {
+const std::vector<std::string_view>& keys_in(const std::vector<Section>& sections,
+                                             std::string_view path) {
   static const std::vector<std::string_view> none;
-  for (const auto& s : sections())
+  for (const auto& s : sections)
     if (s.path == path) return s.keys;
   return none;
+}
+
+std::vector<std::string> dotted_keys(const std::vector<Section>& sections) {
+  std::vector<std::string> out;
+  for (const auto& s : sections)
+    for (std::string_view k : s.keys)
+      out.push_back(s.path.empty() ? std::string(k) : s.path + "." + std::string(k));
+  return out;
+}
+
+const std::vector<std::string_view>& keys_at(std::string_view path) {
+  return keys_in(sections(), path);
 }
 
 }  // namespace formsim::io::schema
 
 namespace formsim::io {
 
-std::vector<std::string> world_keys() {
-  std::vector<std::string> out;
-  for (const auto& s : schema::sections())
-    for (std::string_view k : s.keys)
-      out.push_back(s.path.empty() ? std::string(k) : s.path + "." + std::string(k));
-  return out;
-}
+std::vector<std::string> world_keys() { return schema::dotted_keys(schema::sections()); }
 
 }  // namespace formsim::io

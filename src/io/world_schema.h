@@ -59,6 +59,24 @@ std::vector<std::string_view> keys_of(const std::vector<Field<S>>& fields) {
   return keys;
 }
 
+inline std::vector<std::string_view> concat(std::vector<std::string_view> a,
+                                            const std::vector<std::string_view>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// One map of a file: its dotted path ("" for the top level, "[]" for the elements of a list) and
+// every key it may hold, in the order of an unknown-key error's "expected one of" list.
+struct Section {
+  std::string path;
+  std::vector<std::string_view> keys;
+};
+// The keys of the section at `path` (none for a path named nowhere).
+const std::vector<std::string_view>& keys_in(const std::vector<Section>& sections,
+                                             std::string_view path);
+// Every key of `sections` as a dotted path from the top level, in order.
+std::vector<std::string> dotted_keys(const std::vector<Section>& sections);
+
 // The keys of `fields` that are present in `v` but invalid (reported already).
 class ReadResult {
  public:
@@ -99,10 +117,14 @@ const std::vector<Field<model::AmbientLight>>& ambient_fields();
 const std::vector<Field<model::PointLight>>& point_light_fields();
 const std::vector<Field<model::DirectionalLight>>& directional_light_fields();
 const std::vector<Field<model::CameraSpec>>& camera_fields();
-const std::vector<Field<model::PtzSpec>>& ptz_fields();
+// The camera's pan unit: its limits are keys of `camera`, its servo keys of `camera.ptz`.
+const std::vector<Field<PtzDef>>& pan_limit_fields();
+const std::vector<Field<PtzDef>>& ptz_fields();
 const std::vector<Field<CameraEffects>>& effects_fields();
 const std::vector<Field<LensDistortion>>& distortion_fields();
 const std::vector<Field<model::LaserSpec>>& laser_fields();
+const std::vector<Field<model::SonarSpec>>& sonar_fields();
+const std::vector<Field<model::OdometrySpec>>& odometry_fields();
 const std::vector<Field<ControllerDef>>& controller_fields();
 const std::vector<Field<RadioParams>>& radio_fields();
 const std::vector<Field<model::EvaluationSpec>>& evaluation_fields();

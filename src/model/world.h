@@ -15,6 +15,7 @@
 #include "core/oracle_params.h"
 #include "core/pinhole.h"
 #include "core/pose2.h"
+#include "core/ptz_def.h"
 #include "core/radio_params.h"
 #include "formation/formation_def.h"
 #include "model/mesh.h"
@@ -102,22 +103,6 @@ struct RobotStart {
   std::optional<double> yaw_random_half_range_rad;
 };
 
-// The pan unit (Player's ptz interface): the controller commands a pan position or a pan
-// velocity; the head slews with limited speed and acceleration after a command latency; the
-// controller reads a quantised encoder on the motor side. With backlash b the head sits within
-// +-b/2 of the motor and moves only when pushed, so encoder - head swings by b on a reversal
-// (sim/ptz_unit.h).
-enum class PtzMode { position, velocity };
-
-struct PtzSpec {
-  PtzMode mode = PtzMode::position;
-  double accel_max_rad_s2 = 0.0;          // 0: the speed changes instantly
-  double command_latency_s = 0.0;         // a command takes effect this long after it is sent
-  double encoder_resolution_rad = 0.0;    // 0: exact encoder
-  double backlash_rad = 0.0;              // dead band between the encoder and the head on reversal
-  double k_velocity_rad_s_per_rad = 4.0;  // velocity mode: the controller's pan-rate gain
-};
-
 struct CameraSpec {
   int width_px = 160;
   int height_px = 120;
@@ -125,11 +110,9 @@ struct CameraSpec {
   std::optional<double> fx_px, fy_px;      // override hfov_rad (fy defaults to fx)
   std::optional<Vec2> principal_point_px;  // default: the image centre
   double rate_hz = 10.0;
-  double pan_max_rad = deg_to_rad(100.0);
-  double pan_speed_max_rad_s = deg_to_rad(80.0);
   double near_m = 0.05;
   double far_m = 30.0;
-  PtzSpec ptz;
+  PtzDef ptz;  // the pan unit: its limits (camera.pan_*) and servo (camera.ptz)
   CameraEffects effects;
 
   Intrinsics intrinsics() const {
@@ -148,6 +131,17 @@ struct LaserSpec {
   double fov_rad = kPi;
   int beams = 181;
   double range_m = 8.0;
+  double rate_hz = 10.0;
+};
+
+// The sonar ring's hardware (transducers, ranges) is the robot type's (the robot file); the world
+// sets how often it reports.
+struct SonarSpec {
+  double rate_hz = 10.0;
+};
+
+// Wheel odometry and the gyro.
+struct OdometrySpec {
   double rate_hz = 10.0;
 };
 
@@ -178,7 +172,7 @@ using FormationDef = formation::FormationDef;
 
 struct FormationSpec {
   std::string initial = "diamond";
-  double d_desired_m = 0.7;
+  double d_desired_m = formation::kDefaultDesiredDistance_m;
   std::vector<FormationDef> custom;  // user formations, looked up by name before built-ins
 };
 
@@ -204,6 +198,8 @@ struct World {
   std::vector<RobotStart> robots;  // sorted by id, ids unique
   CameraSpec camera;
   LaserSpec laser;
+  SonarSpec sonar;
+  OdometrySpec odometry;
   ControllerDef controller;
   FormationSpec formation;
   EvaluationSpec evaluation;

@@ -60,14 +60,16 @@ struct SceneState {
   std::vector<RobotDrawState> robots;
 };
 
-// A pinhole camera: C frame as model::X_W_C places it (x forward, y left, z up).
+// A pinhole camera: C frame as model::X_W_C places it (x forward, y left, z up). The renderer's
+// input for robot cameras (camera_view() below), the video's overhead view and tests; unset
+// members take the world's camera defaults.
 struct CameraView {
   Isometry3 X_W_C = Isometry3::Identity();
-  double hfov_rad = deg_to_rad(48.8);
-  int width_px = 160;
-  int height_px = 120;
-  double near_m = 0.05;
-  double far_m = 30.0;
+  double hfov_rad = model::CameraSpec{}.hfov_rad;
+  int width_px = model::CameraSpec{}.width_px;
+  int height_px = model::CameraSpec{}.height_px;
+  double near_m = model::CameraSpec{}.near_m;
+  double far_m = model::CameraSpec{}.far_m;
   std::optional<Intrinsics> intrinsics;  // overrides hfov_rad (focal lengths, principal point)
 };
 

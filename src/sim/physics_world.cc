@@ -195,7 +195,7 @@ void PhysicsWorld::Impl::update_motors(Robot& r) {
 }
 
 void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
-  set_pan_command(robot, PanCommand{model::PtzMode::position, pan_rad});
+  set_pan_command(robot, PanCommand{PtzMode::position, pan_rad});
 }
 
 void PhysicsWorld::set_pan_command(int robot, const PanCommand& c) {

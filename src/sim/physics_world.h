@@ -45,7 +45,7 @@ class PhysicsWorld {
   // Pan commands to the robot's PtzUnit (sim/ptz_unit.h: latency, speed and acceleration limits,
   // +-pan_max, backlash, encoder quantisation per world.camera), stamped with time_s(); they take
   // effect from the next step on (plus the command latency). set_pan_target is a position command
-  // (rad, relative to B's x axis, CCW positive). With the PtzSpec defaults the head slews toward
+  // (rad, relative to B's x axis, CCW positive). With the PtzDef defaults the head slews toward
   // the target at most at the camera's max pan speed.
   void set_pan_target(int robot, double pan_rad);
   void set_pan_command(int robot, const PanCommand& command);

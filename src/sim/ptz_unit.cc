@@ -25,16 +25,16 @@ double ramp(double v_des, double v0, double dv) {
 }  // namespace
 
 PtzUnit::PtzUnit(const model::CameraSpec& camera, double initial_pan_rad)
-    : pan_max_rad_(std::max(0.0, camera.pan_max_rad)),
-      speed_max_rad_s_(std::max(0.0, camera.pan_speed_max_rad_s)),
+    : pan_max_rad_(std::max(0.0, camera.ptz.pan_max_rad)),
+      speed_max_rad_s_(std::max(0.0, camera.ptz.pan_speed_max_rad_s)),
       spec_(camera.ptz) {
   motor_rad_ = head_rad_ = std::clamp(initial_pan_rad, -pan_max_rad_, pan_max_rad_);
-  active_ = {model::PtzMode::position, motor_rad_};
+  active_ = {PtzMode::position, motor_rad_};
 }
 
 void PtzUnit::command(const PanCommand& c, double t_s) {
   PanCommand k = c;
-  if (k.mode == model::PtzMode::position)
+  if (k.mode == PtzMode::position)
     k.value = std::clamp(k.value, -pan_max_rad_, pan_max_rad_);
   else
     k.value = std::clamp(k.value, -speed_max_rad_s_, speed_max_rad_s_);
@@ -80,7 +80,7 @@ void PtzUnit::step(double t_s, double dt_s) {
   double x = x0;
   double v = 0.0;  // the motor's speed over this step
 
-  if (active_.mode == model::PtzMode::position) {
+  if (active_.mode == PtzMode::position) {
     const double target = active_.value;
     if (!(a > 0.0)) {
       // The plain slew, arithmetic unchanged from the original PhysicsWorld PTZ.
@@ -138,7 +138,7 @@ void PtzUnit::step(double t_s, double dt_s) {
 
 void PtzUnit::halt() {
   pending_.clear();
-  active_ = {model::PtzMode::position, motor_rad_};
+  active_ = {PtzMode::position, motor_rad_};
   motor_rate_rad_s_ = 0.0;
   head_rate_rad_s_ = 0.0;
 }

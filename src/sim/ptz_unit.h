@@ -27,7 +27,7 @@
 namespace formsim::sim {
 
 struct PanCommand {
-  model::PtzMode mode = model::PtzMode::position;
+  PtzMode mode = PtzMode::position;
   // position: target pan (rad, relative to B's x axis, CCW positive; clamped to +-pan_max);
   // velocity: pan rate (rad/s, clamped to +-pan_speed_max).
   double value = 0.0;
@@ -66,7 +66,7 @@ class PtzUnit {
 
   double pan_max_rad_;
   double speed_max_rad_s_;
-  model::PtzSpec spec_;
+  PtzDef spec_;
 
   std::vector<Pending> pending_;  // sorted by due time, stable
   PanCommand active_;

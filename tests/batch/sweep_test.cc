@@ -239,8 +239,8 @@ factors:
       f + ":5:7: error: 'duration.max_sim_s' must be > 0, got -1",
       // A misspelt key fails at every level: reported once, at the key.
       f + ":7:3: error: unknown key 'widht' in 'camera' (expected one of: width, height, hfov_deg, "
-          "fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, pan_speed_max_deg_s, near_m, "
-          "far_m, ptz, effects)",
+          "fx_px, fy_px, principal_point_px, rate_hz, near_m, far_m, ptz, effects, pan_max_deg, "
+          "pan_speed_max_deg_s)",
       // A bad value fails at its level.
       f + ":8:18: error: 'camera.width' must be >= 16, got 4",
       f + ":8:26: error: expected an integer for 'camera.width', got 'abc'",

@@ -2,8 +2,24 @@
 
 #include <gtest/gtest.h>
 
+#include "core/diagnostics.h"
+#include "io/world_loader.h"
+#include "model/robot_model.h"
+
 namespace formsim::control {
 namespace {
+
+// The defaults of every section, on the Pioneer 2-DX of models/ (the body geometry has no
+// defaults of its own).
+ControllerParams pioneer_params() {
+  Diagnostics diags;
+  const auto robot =
+      io::load_robot_model(FORMSIM_SOURCE_DIR "/models/pioneer2dx/pioneer2dx.yaml", diags);
+  if (!robot) ADD_FAILURE() << diags.format_all();
+  ControllerParams p;
+  if (robot) p.body = model::body_geometry(*robot);
+  return p;
+}
 
 // A camera/laser observation of a friend straight ahead at `range_m` of laser range.
 Observation friend_ahead(int friend_id, double laser_range_m, double blob_cx_px) {
@@ -28,7 +44,7 @@ Observation friend_ahead(int friend_id, double laser_range_m, double blob_cx_px)
 }
 
 TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
-  ControllerParams p;
+  const ControllerParams p = pioneer_params();
   ControllerState s = initial_controller_state(p, 7, "line", 0.0);
   Observation o;
   o.t_s = 0.0;
@@ -42,25 +58,25 @@ TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
 }
 
 TEST(Controller, LocatesFriendFromLaserAndBlob) {
-  ControllerParams p;
+  const ControllerParams p = pioneer_params();
   // Laser surface hit at 0.5 m straight ahead: friend's box centre is half a length further,
-  // the B origin 4 cm ahead of the box centre.
+  // the B origin 4 cm ahead of the box centre (the marker axis comes from the float mesh).
   const auto fix = locate_friend(p, friend_ahead(1, 0.5, 80.0), 1);
   ASSERT_TRUE(fix.has_value());
   EXPECT_TRUE(fix->from_laser);
-  EXPECT_NEAR(fix->p_B_m.x(), 0.16 + 0.5 + 0.22 + 0.04, 1e-9);
+  EXPECT_NEAR(fix->p_B_m.x(), 0.16 + 0.5 + 0.22 + 0.04, 1e-6);
   EXPECT_NEAR(fix->p_B_m.y(), 0.0, 1e-9);
 }
 
 TEST(Controller, BlobLeftOfCentreIsPositiveBearing) {
-  ControllerParams p;
+  const ControllerParams p = pioneer_params();
   const auto fix = locate_friend(p, friend_ahead(1, 0.5, 40.0), 1);
   ASSERT_TRUE(fix.has_value());
   EXPECT_GT(fix->p_B_m.y(), 0.0);
 }
 
 TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
-  ControllerParams p;
+  const ControllerParams p = pioneer_params();
   ControllerState s;
   s.know.slot = {2, false, 1, 1, 0.0};
   const Command far = control_step(p, s, friend_ahead(1, 1.5, 80.0));
@@ -75,7 +91,7 @@ TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
 }
 
 TEST(Controller, SearchesByPanningWhenFriendUnseen) {
-  ControllerParams p;
+  const ControllerParams p = pioneer_params();
   ControllerState s;
   s.know.slot = {2, false, 1, 1, deg_to_rad(45)};
   Observation o;
@@ -83,10 +99,10 @@ TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   o.camera = {177.0, 80.0, 160};
   const Command c = control_step(p, s, o);
   EXPECT_DOUBLE_EQ(c.tspeed_m_s, 0.0);
-  EXPECT_NEAR(c.pan_target_rad, p.pan_max_rad, 1e-12);  // toward the camangle side first
-  o.pan_rad = p.pan_max_rad;
+  EXPECT_NEAR(c.pan_target_rad, p.ptz.pan_max_rad, 1e-12);  // toward the camangle side first
+  o.pan_rad = p.ptz.pan_max_rad;
   const Command c2 = control_step(p, s, o);
-  EXPECT_NEAR(c2.pan_target_rad, -p.pan_max_rad, 1e-12);  // then sweeps back
+  EXPECT_NEAR(c2.pan_target_rad, -p.ptz.pan_max_rad, 1e-12);  // then sweeps back
 }
 
 }  // namespace

@@ -71,11 +71,13 @@ TEST(SensorRates, Camera15HzBesideController10Hz) {
   EXPECT_EQ(rec.trajectory.size(), 2u * static_cast<std::size_t>(ticks));
 }
 
-// A camera slower than the controller (5 Hz) and a laser faster (20 Hz): each keeps its own rate,
-// and the controller, told which ticks bring no new frame, keeps running.
+// A camera slower than the controller (5 Hz) and a laser faster (20 Hz), the sonar at 4 Hz and
+// the odometry at 30 Hz: each keeps its own rate, and the controller, told which ticks bring no
+// new frame, keeps running.
 TEST(SensorRates, SlowCameraFastLaser) {
   const model::World world = testing::load_project_world(
-      "worlds/follow-n2.yaml", {"camera.rate_hz=5", "laser.rate_hz=20", "duration.max_sim_s=10"});
+      "worlds/follow-n2.yaml", {"camera.rate_hz=5", "laser.rate_hz=20", "sonar.rate_hz=4",
+                                "odometry.rate_hz=30", "duration.max_sim_s=10"});
   Trial trial(world, TrialConfig{}, testing::gl_context());
   int ticks = 0;
   while (!trial.done()) {
@@ -84,7 +86,11 @@ TEST(SensorRates, SlowCameraFastLaser) {
   }
   const io::TrialRecord rec = trial.finish();
   EXPECT_FALSE(trial.failed()) << rec.summary.failure_reason;
-  EXPECT_EQ(trial.camera_frames(), (24LL * ticks + 47) / 48);
+  const std::int64_t steps = 24LL * ticks;  // 240 Hz physics, 10 Hz controller
+  EXPECT_EQ(trial.camera_frames(), (steps + 47) / 48);
+  EXPECT_EQ(trial.laser_scans(), (steps + 11) / 12);
+  EXPECT_EQ(trial.sonar_scans(), (steps + 59) / 60);
+  EXPECT_EQ(trial.odometry_updates(), (steps + 7) / 8);
   ASSERT_GT(rec.perception.size(), 40u);
   for (std::size_t i = 1; i < rec.perception.size(); ++i)
     ASSERT_NEAR(rec.perception[i].t_s - rec.perception[i - 1].t_s, 0.2, 1e-9) << i;

@@ -90,13 +90,13 @@ TEST(Overrides, FlowListValue) {
 TEST(Overrides, UnknownKey) {
   EXPECT_EQ(load_errors({"camera.widht=3"}),
             "--set camera.widht=3: error: unknown key 'widht' in 'camera' (expected one of: "
-            "width, height, hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, "
-            "pan_speed_max_deg_s, near_m, far_m, ptz, effects)\n");
+            "width, height, hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, near_m, far_m, "
+            "ptz, effects, pan_max_deg, pan_speed_max_deg_s)\n");
   EXPECT_EQ(load_errors({"cmaera.width=3"}),
             "--set cmaera.width=3: error: unknown key 'cmaera' at top level (expected one of: "
             "name, physics, duration, floor, lights, obstacles, robot_model, robots, camera, "
-            "laser, controller, radio, formation, evaluation, events, removal, perception, oracle, "
-            "appearance, detector)\n");
+            "laser, sonar, odometry, controller, radio, formation, evaluation, events, removal, "
+            "perception, oracle, appearance, detector)\n");
 }
 
 TEST(Overrides, NotAScalarOfTheSchema) {

@@ -118,8 +118,8 @@ TEST(PaperWorlds, EveryFileLoadsAndSetsUpItsRow) {
     EXPECT_EQ(w->camera.width_px, 160);
     EXPECT_EQ(w->camera.height_px, 120);
     EXPECT_NEAR(w->camera.hfov_rad, deg_to_rad(48.8), kTol);
-    EXPECT_NEAR(w->camera.pan_max_rad, deg_to_rad(100), kTol);
-    EXPECT_NEAR(w->camera.pan_speed_max_rad_s, deg_to_rad(80), kTol);
+    EXPECT_NEAR(w->camera.ptz.pan_max_rad, deg_to_rad(100), kTol);
+    EXPECT_NEAR(w->camera.ptz.pan_speed_max_rad_s, deg_to_rad(80), kTol);
     EXPECT_NEAR(w->laser.fov_rad, kPi, kTol);
     EXPECT_EQ(w->laser.beams, 181);
     EXPECT_EQ(w->laser.range_m, 8.0);

@@ -10,20 +10,35 @@
 namespace formsim::io {
 namespace {
 
-// The keys docs/world-format.md documents for world files: the first cell of every table row
-// between "## World file" and "## Robot file", when it is one backticked dotted key.
-std::set<std::string> documented_world_keys() {
+// The keys docs/world-format.md documents under the level-2 heading `section` ("## World file",
+// "## Robot file"): the first cell of every table row there that is one backticked dotted key.
+std::set<std::string> documented_keys(const std::string& section) {
   std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/docs/world-format.md");
   EXPECT_TRUE(in.good());
   const std::regex row(R"(^\| `([a-z0-9_.\[\]]+)` \|)");
   std::set<std::string> keys;
-  bool in_world = false;
+  bool inside = false;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("## ", 0) == 0) in_world = line == "## World file";
+    if (line.rfind("## ", 0) == 0) inside = line == section;
     std::smatch m;
-    if (in_world && std::regex_search(line, m, row)) keys.insert(m[1]);
+    if (inside && std::regex_search(line, m, row)) keys.insert(m[1]);
   }
   return keys;
+}
+
+// "" when `documented` is exactly `accepted`, else what is missing and what is extra.
+std::string mismatch(const std::vector<std::string>& accepted_list,
+                     const std::set<std::string>& documented) {
+  const std::set<std::string> accepted(accepted_list.begin(), accepted_list.end());
+  std::string missing, extra;
+  for (const auto& k : accepted)
+    if (!documented.count(k)) missing += " " + k;
+  for (const auto& k : documented)
+    if (!accepted.count(k)) extra += " " + k;
+  std::string out;
+  if (!missing.empty()) out += "accepted by the loader but not documented:" + missing + "\n";
+  if (!extra.empty()) out += "documented but rejected by the loader:" + extra + "\n";
+  return out;
 }
 
 TEST(WorldKeys, AreUniqueDottedPaths) {
@@ -36,16 +51,19 @@ TEST(WorldKeys, AreUniqueDottedPaths) {
 }
 
 TEST(WorldKeys, DocumentedExactly) {
-  const auto loader = world_keys();
-  const std::set<std::string> accepted(loader.begin(), loader.end());
-  const std::set<std::string> documented = documented_world_keys();
-  std::string missing, extra;
-  for (const auto& k : accepted)
-    if (!documented.count(k)) missing += " " + k;
-  for (const auto& k : documented)
-    if (!accepted.count(k)) extra += " " + k;
-  EXPECT_EQ(missing, "") << "keys the loader accepts but docs/world-format.md lacks";
-  EXPECT_EQ(extra, "") << "keys docs/world-format.md lists but the loader rejects";
+  EXPECT_EQ(mismatch(world_keys(), documented_keys("## World file")), "");
+}
+
+TEST(RobotKeys, AreUniqueDottedPaths) {
+  const auto keys = robot_keys();
+  const std::set<std::string> unique(keys.begin(), keys.end());
+  EXPECT_EQ(unique.size(), keys.size());
+  EXPECT_TRUE(unique.count("wheels.radius_m"));
+  EXPECT_TRUE(unique.count("sonar.ring[].yaw_deg"));
+}
+
+TEST(RobotKeys, DocumentedExactly) {
+  EXPECT_EQ(mismatch(robot_keys(), documented_keys("## Robot file")), "");
 }
 
 }  // namespace

@@ -92,8 +92,8 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_EQ(w->camera.height_px, 240);
   EXPECT_NEAR(w->camera.hfov_rad, kPi / 3, kTol);
   EXPECT_EQ(w->camera.rate_hz, 20.0);
-  EXPECT_NEAR(w->camera.pan_max_rad, kPi / 2, kTol);
-  EXPECT_NEAR(w->camera.pan_speed_max_rad_s, kPi / 4, kTol);
+  EXPECT_NEAR(w->camera.ptz.pan_max_rad, kPi / 2, kTol);
+  EXPECT_NEAR(w->camera.ptz.pan_speed_max_rad_s, kPi / 4, kTol);
   EXPECT_EQ(w->camera.near_m, 0.1);
   EXPECT_EQ(w->camera.far_m, 25.0);
 
@@ -295,8 +295,8 @@ TEST(WorldLoaderErrors, UnknownKey) {
   EXPECT_EQ(errors_of("worlds/bad/unknown_key.yaml"),
             data("worlds/bad/unknown_key.yaml") +
                 ":6:3: error: unknown key 'widht' in 'camera' (expected one of: width, height, "
-                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, "
-                "pan_speed_max_deg_s, near_m, far_m, ptz, effects)\n");
+                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, near_m, far_m, ptz, "
+                "effects, pan_max_deg, pan_speed_max_deg_s)\n");
 }
 
 TEST(WorldLoaderErrors, WrongType) {
@@ -351,8 +351,8 @@ TEST(WorldLoaderErrors, AllErrorsInOnePassInFileOrder) {
                 f + ":8:10: error: 'camera.width' must be >= 16, got 8\n" +              //
                 f +
                 ":9:3: error: unknown key 'colour' in 'camera' (expected one of: width, height, "
-                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, pan_max_deg, "
-                "pan_speed_max_deg_s, near_m, far_m, ptz, effects)\n" +
+                "hfov_deg, fx_px, fy_px, principal_point_px, rate_hz, near_m, far_m, ptz, "
+                "effects, pan_max_deg, pan_speed_max_deg_s)\n" +
                 f +
                 ":10:22: error: unknown formation 'blob' for 'formation.initial' (expected one "
                 "of: line, column, diamond, wedge, circle)\n" +
@@ -564,7 +564,7 @@ TEST(WorldLoader, CameraOpticsPtzEffectsLightsAppearanceAndOracle) {
   EXPECT_EQ(k.cx_px, 81.5);
   EXPECT_EQ(k.cy_px, 58.0);
   EXPECT_NEAR(c.hfov_rad, 2.0 * std::atan(80.0 / 200.0), kTol);  // consistent with fx
-  EXPECT_EQ(c.ptz.mode, model::PtzMode::velocity);
+  EXPECT_EQ(c.ptz.mode, PtzMode::velocity);
   EXPECT_NEAR(c.ptz.accel_max_rad_s2, deg_to_rad(200), kTol);
   EXPECT_EQ(c.ptz.command_latency_s, 0.05);
   EXPECT_NEAR(c.ptz.encoder_resolution_rad, deg_to_rad(0.1), kTol);
@@ -623,7 +623,7 @@ TEST(WorldLoader, CameraDefaultsAreTheIdealCamera) {
   EXPECT_FALSE(w->camera.effects.any_pixel_operator());
   EXPECT_EQ(w->camera.effects.frame_drop_prob, 0.0);
   EXPECT_EQ(w->camera.effects.latency_frames, 0);
-  EXPECT_EQ(w->camera.ptz.mode, model::PtzMode::position);
+  EXPECT_EQ(w->camera.ptz.mode, PtzMode::position);
   EXPECT_EQ(w->camera.ptz.backlash_rad, 0.0);
   const Intrinsics k = w->camera.intrinsics();
   EXPECT_EQ(k.cx_px, 80.0);

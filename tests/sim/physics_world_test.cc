@@ -187,17 +187,17 @@ TEST(PhysicsWorld, PanSlewsAtMaxSpeedAndIsClamped) {
   pw.set_pan_target(0, deg_to_rad(90.0));
   run(pw, 0.5);
   EXPECT_NEAR(rad_to_deg(pw.pan_rad(0)), 40.0, 1.0);
-  EXPECT_NEAR(pw.pan_rate_rad_s(0), w.camera.pan_speed_max_rad_s, 1e-9);
+  EXPECT_NEAR(pw.pan_rate_rad_s(0), w.camera.ptz.pan_speed_max_rad_s, 1e-9);
   run(pw, 1.5);
   EXPECT_NEAR(rad_to_deg(pw.pan_rad(0)), 90.0, 1e-9);
   EXPECT_EQ(pw.pan_rate_rad_s(0), 0.0);
 
   pw.set_pan_target(0, deg_to_rad(150.0));
   run(pw, 1.0);
-  EXPECT_NEAR(pw.pan_rad(0), w.camera.pan_max_rad, 1e-9);
+  EXPECT_NEAR(pw.pan_rad(0), w.camera.ptz.pan_max_rad, 1e-9);
   pw.set_pan_target(0, deg_to_rad(-150.0));
   run(pw, 4.0);
-  EXPECT_NEAR(pw.pan_rad(0), -w.camera.pan_max_rad, 1e-9);
+  EXPECT_NEAR(pw.pan_rad(0), -w.camera.ptz.pan_max_rad, 1e-9);
 }
 
 TEST(PhysicsWorld, CameraFrameFollowsMountAndPan) {
@@ -908,7 +908,7 @@ TEST(PhysicsWorldPtz, CommandsReachThePtzUnit) {
   w.camera.ptz.backlash_rad = deg_to_rad(2.0);
   PhysicsWorld pw(w, {{1, {0, 0, 0}}, {2, {2, 0, 0}}});
   run(pw, 0.25);
-  pw.set_pan_command(0, {model::PtzMode::velocity, 0.5});
+  pw.set_pan_command(0, {PtzMode::velocity, 0.5});
   pw.set_pan_target(1, 0.5);
   for (int i = 0; i < 24; ++i) {
     pw.step();
@@ -933,7 +933,7 @@ TEST(PhysicsWorldPtz, CommandsReachThePtzUnit) {
   // Inert: velocity commands are ignored too, and the head stops where it is.
   pw.make_inert(0);
   const double held = pw.pan_rad(0);
-  pw.set_pan_command(0, {model::PtzMode::velocity, -0.5});
+  pw.set_pan_command(0, {PtzMode::velocity, -0.5});
   run(pw, 1.0);
   EXPECT_EQ(pw.pan_rad(0), held);
   EXPECT_EQ(pw.pan_rate_rad_s(0), 0.0);

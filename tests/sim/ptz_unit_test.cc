@@ -16,8 +16,8 @@ constexpr double kDt = 1.0 / 240.0;
 
 model::CameraSpec camera() { return model::CameraSpec{}; }
 
-PanCommand position(double pan_rad) { return {model::PtzMode::position, pan_rad}; }
-PanCommand velocity(double rate_rad_s) { return {model::PtzMode::velocity, rate_rad_s}; }
+PanCommand position(double pan_rad) { return {PtzMode::position, pan_rad}; }
+PanCommand velocity(double rate_rad_s) { return {PtzMode::velocity, rate_rad_s}; }
 
 // Steps the unit from step k on; t = k * dt as PhysicsWorld stamps it.
 struct Clock {
@@ -40,10 +40,10 @@ TEST(PtzUnit, DefaultsAreTheOldSlewToTheBit) {
       // Smooth tracking mixed with jumps beyond the limits.
       const double want = i % 700 == 0 ? (i % 1400 == 0 ? 3.0 : -2.5) : 1.2 * std::sin(0.01 * i);
       u.command(position(want), c.t());
-      target = std::clamp(want, -cam.pan_max_rad, cam.pan_max_rad);
+      target = std::clamp(want, -cam.ptz.pan_max_rad, cam.ptz.pan_max_rad);
     }
     c.step(u);
-    const double max_step = cam.pan_speed_max_rad_s * kDt;
+    const double max_step = cam.ptz.pan_speed_max_rad_s * kDt;
     const double d = std::clamp(target - pan, -max_step, max_step);
     pan += d;
     rate = d / kDt;
@@ -64,13 +64,13 @@ TEST(PtzUnit, PositionStepWithoutAccelLimit) {
   double last = u.pan_rad();
   for (int i = 1; i <= 1000; ++i) {
     c.step(u);
-    EXPECT_LE(std::abs(u.pan_rate_rad_s()), cam.pan_speed_max_rad_s + 1e-12);
-    EXPECT_LE(std::abs(u.pan_rad() - last), cam.pan_speed_max_rad_s * kDt + 1e-12);
+    EXPECT_LE(std::abs(u.pan_rate_rad_s()), cam.ptz.pan_speed_max_rad_s + 1e-12);
+    EXPECT_LE(std::abs(u.pan_rad() - last), cam.ptz.pan_speed_max_rad_s * kDt + 1e-12);
     EXPECT_LE(u.pan_rad(), target);
     last = u.pan_rad();
     if (arrived < 0 && u.pan_rad() == target) arrived = i;
   }
-  const double expected_steps = target / (cam.pan_speed_max_rad_s * kDt);
+  const double expected_steps = target / (cam.ptz.pan_speed_max_rad_s * kDt);
   ASSERT_GT(arrived, 0);
   EXPECT_LE(std::abs(arrived - expected_steps), 1.0) << arrived << " vs " << expected_steps;
   EXPECT_EQ(u.pan_rate_rad_s(), 0.0);
@@ -110,7 +110,7 @@ void expect_accel_limited(const Trace& tr, double accel_rad_s2, double speed_rad
 TEST(PtzUnit, PositionStepWithAccelLimitRampsAndDoesNotOvershoot) {
   model::CameraSpec cam = camera();
   cam.ptz.accel_max_rad_s2 = 2.0;
-  const double a = cam.ptz.accel_max_rad_s2, v = cam.pan_speed_max_rad_s;
+  const double a = cam.ptz.accel_max_rad_s2, v = cam.ptz.pan_speed_max_rad_s;
   PtzUnit u(cam);
   const double target = 1.0;
   const Trace tr = run_position_step(u, target, 1200);
@@ -146,7 +146,7 @@ TEST(PtzUnit, TriangularProfileBelowTopSpeedBothWays) {
   for (const double target : {1.0, -1.0, 0.001}) {
     PtzUnit u(cam);
     const Trace tr = run_position_step(u, target, 2400);
-    expect_accel_limited(tr, a, cam.pan_speed_max_rad_s);
+    expect_accel_limited(tr, a, cam.ptz.pan_speed_max_rad_s);
     const int arrived = first_arrival(tr, target);
     ASSERT_GT(arrived, 0) << target;
     // Never reaches top speed: t = 2 sqrt(d / a).
@@ -186,10 +186,10 @@ TEST(PtzUnit, PositionTargetsAreClampedToTheLimits) {
     cam.ptz.accel_max_rad_s2 = accel;
     PtzUnit u(cam);
     Trace tr = run_position_step(u, 5.0, 1200);
-    EXPECT_EQ(tr.pan.back(), cam.pan_max_rad);
-    for (const double p : tr.pan) EXPECT_LE(p, cam.pan_max_rad);
+    EXPECT_EQ(tr.pan.back(), cam.ptz.pan_max_rad);
+    for (const double p : tr.pan) EXPECT_LE(p, cam.ptz.pan_max_rad);
     PtzUnit w(cam, -9.0);  // the initial pan is clamped too
-    EXPECT_EQ(w.pan_rad(), -cam.pan_max_rad);
+    EXPECT_EQ(w.pan_rad(), -cam.ptz.pan_max_rad);
   }
 }
 
@@ -205,17 +205,17 @@ TEST(PtzUnit, VelocityModeTracksTheRateAndStopsAtTheLimit) {
   EXPECT_NEAR(u.pan_rad(), 100 * 0.5 * kDt, 1e-12);
   for (int i = 0; i < 2000; ++i) {
     c.step(u);
-    EXPECT_LE(u.pan_rad(), cam.pan_max_rad);
+    EXPECT_LE(u.pan_rad(), cam.ptz.pan_max_rad);
   }
-  EXPECT_EQ(u.pan_rad(), cam.pan_max_rad);
+  EXPECT_EQ(u.pan_rad(), cam.ptz.pan_max_rad);
   EXPECT_EQ(u.pan_rate_rad_s(), 0.0);
 
   // Faster than the head can go: clamped to the top speed; down to the other limit.
   u.command(velocity(-10.0), c.t());
   c.step(u);
-  EXPECT_NEAR(u.pan_rate_rad_s(), -cam.pan_speed_max_rad_s, 1e-12);
+  EXPECT_NEAR(u.pan_rate_rad_s(), -cam.ptz.pan_speed_max_rad_s, 1e-12);
   for (int i = 0; i < 2000; ++i) c.step(u);
-  EXPECT_EQ(u.pan_rad(), -cam.pan_max_rad);
+  EXPECT_EQ(u.pan_rad(), -cam.ptz.pan_max_rad);
   EXPECT_EQ(u.pan_rate_rad_s(), 0.0);
   u.command(velocity(0.0), c.t());
   c.step(u);
@@ -238,9 +238,9 @@ TEST(PtzUnit, VelocityModeWithAccelLimitRampsAndBrakesForTheLimit) {
   for (int i = 0; i < 20; ++i)
     EXPECT_NEAR(tr.rate[static_cast<std::size_t>(i)], (i + 1) * a * kDt, 1e-12);
   EXPECT_NEAR(tr.rate[300], 1.0, 1e-12);  // ramp done after 1/1.5 s = 160 steps
-  expect_accel_limited(tr, a, cam.pan_speed_max_rad_s);
-  for (const double p : tr.pan) EXPECT_LE(p, cam.pan_max_rad + 1e-12);
-  EXPECT_NEAR(tr.pan.back(), cam.pan_max_rad, 1e-9);
+  expect_accel_limited(tr, a, cam.ptz.pan_speed_max_rad_s);
+  for (const double p : tr.pan) EXPECT_LE(p, cam.ptz.pan_max_rad + 1e-12);
+  EXPECT_NEAR(tr.pan.back(), cam.ptz.pan_max_rad, 1e-9);
   EXPECT_EQ(tr.rate.back(), 0.0);
 }
 
