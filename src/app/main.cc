@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,8 +18,10 @@
 #include "batch/spec.h"
 #include "core/diagnostics.h"
 #include "eval/trial.h"
+#include "io/atomic_file.h"
 #include "io/trial_record.h"
 #include "io/world_loader.h"
+#include "io/yaml_schema.h"
 #include "render/renderer.h"
 
 namespace {
@@ -45,6 +48,23 @@ render::EglPlatform parse_platform(const std::string& s) {
   return render::EglPlatform::automatic;
 }
 
+// The video's target must be a file (or nothing yet) in a directory we can write: the writer
+// renames its temporary onto it at the end, which would replace a device or fail on a directory.
+void check_video_target(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string head = "cannot write the video to '" + path.string() + "': ";
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw Error(head + "it is a directory");
+  if (fs::exists(st) && !fs::is_regular_file(st)) throw Error(head + "it is not a regular file");
+  if (!path.has_filename()) throw Error(head + "the path names no file");
+  try {
+    io::prepare_output_dir(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  } catch (const Error& e) {
+    throw Error(head + e.what());
+  }
+}
+
 int run_command(const RunArgs& a) {
   Diagnostics diags;
   std::vector<std::string> sets = a.sets;
@@ -52,6 +72,15 @@ int run_command(const RunArgs& a) {
   auto world = io::load_world(a.world, sets, diags);
   if (!world) {
     std::cerr << diags.format_all();
+    return kExitBadInput;
+  }
+  // Where the outputs go is checked before the trial, so that a bad --out or --video costs no
+  // simulation and exits as bad input.
+  try {
+    io::prepare_output_dir(a.out);
+    if (!a.video.empty()) check_video_target(a.video);
+  } catch (const Error& e) {
+    std::cerr << "formsim: error: " << io::yaml::escape(e.what()) << '\n';
     return kExitBadInput;
   }
   std::unique_ptr<render::GlContext> gl;
@@ -69,12 +98,14 @@ int run_command(const RunArgs& a) {
   cfg.seed = a.seed;
   if (!a.video.empty()) cfg.video_path = a.video;
   try {
-    std::filesystem::create_directories(a.out);
-    if (!a.video.empty() && std::filesystem::path(a.video).has_parent_path())
-      std::filesystem::create_directories(std::filesystem::path(a.video).parent_path());
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
+    if (!record.video_error.empty()) {
+      // The outputs record the failed trial; the missing video makes the command fail.
+      std::cerr << "formsim: error: " << record.video_error << '\n';
+      return kExitFailure;
+    }
     const auto& s = record.summary;
     if (!a.quiet) {
       std::fprintf(
@@ -205,6 +236,9 @@ int sweep_command(const SweepArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file size limit (ulimit -f) a write fails with EFBIG, which the writers report, rather
+  // than killing the process mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "formsim: multi-robot formation control (Fredslund & Mataric) with Bullet physics, EGL "
       "camera rendering and OpenCV blob detection in the loop."};

@@ -312,6 +312,7 @@ io::TrialRecord Trial::finish() {
     try {
       m.video->close();
     } catch (const std::exception& e) {
+      m.record.video_error = e.what();
       if (!m.failed) {
         m.failed = true;
         m.failure_reason = e.what();

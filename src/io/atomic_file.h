@@ -1,6 +1,10 @@
 #pragma once
 // Outputs are written to a temporary file beside the target and renamed into place, so a reader
-// never sees a half-written file and an interrupted run leaves the previous file intact.
+// never sees a half-written file and an interrupted run leaves the previous file intact. A
+// temporary is named after its target and the writer's pid: "<name>.tmp.<pid>" (a video keeps
+// its extension last, "<stem>.tmp.<pid>.mp4", for the muxer; video/video_writer.cc). A run
+// killed mid-write leaves its temporaries behind; the next run into the same directory removes
+// those whose pid no longer lives (remove_stale_temp_files).
 #include <filesystem>
 #include <string_view>
 
@@ -8,5 +12,15 @@ namespace formsim::io {
 
 // Throws formsim::Error with the path and errno text on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+// Removes the regular files of `dir` named as temporaries of a process that no longer exists
+// (not this process, not a live one; a pid of another pid namespace may look dead: do not share
+// an output directory between containers). Returns how many were removed; errors are ignored.
+int remove_stale_temp_files(const std::filesystem::path& dir);
+
+// Makes `dir` a usable output directory before any work is done: creates it (and its parents),
+// checks that it is a directory this process can create files in, and removes stale
+// temporaries. Throws formsim::Error ("cannot use 'DIR' as the output directory: ...").
+void prepare_output_dir(const std::filesystem::path& dir);
 
 }  // namespace formsim::io

@@ -124,6 +124,9 @@ struct TrialRecord {
   std::vector<FormationRow> formation;
   std::vector<PerceptionRow> perception;
   TrialSummary summary;
+  // Why a requested video could not be written (it is then absent; the summary's failure
+  // reason says so too unless the trial had failed already); empty otherwise.
+  std::string video_error;
 };
 
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);

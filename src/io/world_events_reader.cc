@@ -116,7 +116,8 @@ void WorldReader::remove_targets(const Node& n, const std::string& path,
         return;
       }
       t.value = static_cast<int>(*k);
-    } else if (const std::optional<long long> id = yaml::parse_integer(text)) {
+    } else if (const std::optional<long long> id =
+                   item.plain ? yaml::parse_integer(text) : std::nullopt) {
       if (*id <= 0 || *id > std::numeric_limits<int>::max()) {
         d.error(item.loc, yaml::quote(item_path) + " must be a robot id > 0, got " + text);
         return;

@@ -50,6 +50,10 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
     case YAML::NodeType::Scalar:
       n.kind = Node::Kind::scalar;
       n.text = y.Scalar();
+      // yaml-cpp tags a plain scalar "?", a quoted one "!", an explicit tag by its name.
+      n.plain = y.Tag() == "?";
+      if (const auto problem = text_problem(n.text))
+        diags.error(n.loc, "the value of " + quote(path) + " has " + *problem);
       break;
     case YAML::NodeType::Sequence: {
       n.kind = Node::Kind::sequence;
@@ -72,6 +76,10 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
         }
         key.kind = Node::Kind::scalar;
         key.text = kv.first.Scalar();
+        if (const auto problem = text_problem(key.text)) {
+          diags.error(key.loc, "a key " + where_in(path) + " has " + *problem);
+          continue;
+        }
         const auto dup = std::find_if(n.entries.begin(), n.entries.end(),
                                       [&](const auto& e) { return e.first.text == key.text; });
         if (dup != n.entries.end()) {
@@ -127,7 +135,7 @@ bool check_range(const Node& n, const std::string& path, double v, const Range& 
     bound.hi.reset();
   else
     bound.lo.reset();
-  diags.error(n.loc, quote(path) + " must be " + bound.describe() + ", got " + n.text);
+  diags.error(n.loc, quote(path) + " must be " + bound.describe() + ", got " + escape(n.text));
   return false;
 }
 
@@ -150,7 +158,9 @@ std::string describe(const Node& node) {
     case Node::Kind::null:
       return "an empty value";
     case Node::Kind::scalar:
-      return quote(node.text);
+      // A number in quotes or with a tag is a string: say so, since it looks like a number.
+      return node.plain ? quote(node.text)
+                        : "the string " + quote(node.text) + " (quoted or tagged)";
     case Node::Kind::sequence:
       return "a list";
     case Node::Kind::map:
@@ -163,9 +173,78 @@ std::string quote(std::string_view s) {
   std::string out;
   out.reserve(s.size() + 2);
   out += '\'';
-  out += s;
+  out += escape(s);
   out += '\'';
   return out;
+}
+
+namespace {
+
+// The length of the valid UTF-8 sequence at s[i] (1..4), or 0 when the bytes there are not one
+// (overlong forms, surrogates and code points past U+10FFFF are not valid).
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  std::size_t len = 0;
+  unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    len = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    len = 3;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    len = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + len > s.size()) return 0;
+  if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < len; ++k)
+    if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+  return len;
+}
+
+}  // namespace
+
+std::string escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t len = utf8_length(s, i);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (len == 0 || c < 0x20 || c == 0x7F) {
+      static const char* const kHex = "0123456789ABCDEF";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xF];
+    } else {
+      out.append(s.substr(i, len));
+      i += len;
+      continue;
+    }
+    ++i;
+  }
+  return out;
+}
+
+std::optional<std::string> text_problem(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    if (s[i] == '\0') return "a NUL byte at byte " + std::to_string(i + 1);
+    const std::size_t len = utf8_length(s, i);
+    if (len == 0) return "invalid UTF-8 at byte " + std::to_string(i + 1);
+    i += len;
+  }
+  return std::nullopt;
 }
 
 std::string location_text(const SourceLocation& loc, const std::string& relative_to_file) {
@@ -315,7 +394,7 @@ std::string format_number(double v) {
 std::optional<double> read_number(const Node& n, const std::string& path, const Range& r,
                                   Diagnostics& diags) {
   const std::optional<double> v = n.is_scalar() ? parse_double(n.text) : std::nullopt;
-  if (!v) {
+  if (!v || !n.plain) {
     diags.error(n.loc, "expected a number for '" + path + "', got " + describe(n));
     return std::nullopt;
   }
@@ -326,7 +405,7 @@ std::optional<double> read_number(const Node& n, const std::string& path, const 
 std::optional<int> read_int(const Node& n, const std::string& path, const Range& r,
                             Diagnostics& diags) {
   const std::optional<long long> v = n.is_scalar() ? parse_integer(n.text) : std::nullopt;
-  if (!v) {
+  if (!v || !n.plain) {
     diags.error(n.loc, "expected an integer for '" + path + "', got " + describe(n));
     return std::nullopt;
   }
@@ -338,7 +417,7 @@ std::optional<int> read_int(const Node& n, const std::string& path, const Range&
 }
 
 std::optional<bool> read_bool(const Node& n, const std::string& path, Diagnostics& diags) {
-  if (n.is_scalar()) {
+  if (n.is_scalar() && n.plain) {
     if (n.text == "true" || n.text == "True" || n.text == "TRUE") return true;
     if (n.text == "false" || n.text == "False" || n.text == "FALSE") return false;
   }
@@ -545,7 +624,12 @@ void append_sorted(const Diagnostics& local, const std::vector<std::string>& fil
     if (line(a) != line(b)) return line(a) < line(b);
     return a->where.col < b->where.col;
   });
-  for (const Diagnostic* d : sorted) out.error(d->where, d->message);
+  // Messages echo values from the files: escaped, each error stays one line.
+  for (const Diagnostic* d : sorted) {
+    SourceLocation where = d->where;
+    where.file = escape(where.file);
+    out.error(std::move(where), escape(d->message));
+  }
 }
 
 }  // namespace formsim::io::yaml

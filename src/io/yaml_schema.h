@@ -28,6 +28,9 @@ struct Node {
   std::vector<Node> items;                     // sequence
   std::vector<std::pair<Node, Node>> entries;  // map: (key scalar, value), file order, unique keys
   SourceLocation loc;                          // 1-based; an override's nodes: file "--set ..."
+  // scalar: written plainly. A quoted scalar ("7", '7') or one with a tag (!!str 7) is a string
+  // in YAML, so it is not read as a number, an integer or a bool.
+  bool plain = true;
 
   bool is_map() const { return kind == Kind::map; }
   bool is_sequence() const { return kind == Kind::sequence; }
@@ -41,14 +44,24 @@ struct Node {
 // "'abc'" for a scalar, else "an empty value", "a list", "a map".
 std::string describe(const Node& node);
 
-// "'text'" (built without the operator+(const char*, string&&) that trips GCC 12's -Wrestrict).
+// "'text'" (built without the operator+(const char*, string&&) that trips GCC 12's -Wrestrict),
+// the text escaped as by escape().
 std::string quote(std::string_view s);
+
+// `s` printable on one line: newline, tab and carriage return as \n, \t, \r; other control
+// bytes and bytes that are not valid UTF-8 as \xHH; valid UTF-8 as it is.
+std::string escape(std::string_view s);
+
+// Why `s` cannot be a string of the model ("a NUL byte at byte 3", "invalid UTF-8 at byte 5"),
+// or nullopt when it is valid UTF-8 without NUL bytes.
+std::optional<std::string> text_problem(std::string_view s);
 
 // "line:col" of a location in its own file, or "file:line:col" when it lies in another file.
 std::string location_text(const SourceLocation& loc, const std::string& relative_to_file);
 
 // Parses the text of one YAML document (`file` names it in locations). Syntax errors, duplicate
-// keys (the later one is dropped), non-scalar keys and multiple documents are reported.
+// keys (the later one is dropped), non-scalar keys, multiple documents and scalars that are not
+// valid UTF-8 or hold a NUL byte are reported.
 std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags);
 // As parse(), reading the file first; a file that cannot be read is an error located at it.
 std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags);

@@ -6,6 +6,8 @@
 #include <string>
 #include <system_error>
 
+#include <unistd.h>
+
 #include "core/diagnostics.h"
 
 namespace formsim::video {
@@ -23,10 +25,20 @@ struct VideoWriter::Impl {
 
 namespace {
 
+// "<stem>.tmp.<pid>.mp4": the temporary naming of io/atomic_file.h (whose stale-file sweep
+// removes it after a crash), with the extension last so that FFmpeg picks the MP4 muxer.
 std::filesystem::path partial_path_for(const std::filesystem::path& path) {
   std::filesystem::path p = path;
-  p.replace_filename(path.stem().string() + ".partial.mp4");
+  p.replace_filename(path.stem().string() + ".tmp." + std::to_string(::getpid()) + ".mp4");
   return p;
+}
+
+// OpenCV's writer does not report a failed write (a full disk, a file size limit): the file is
+// read back and must hold every frame written, else it is incomplete.
+bool complete(const std::filesystem::path& path, int frames) {
+  cv::VideoCapture cap;
+  if (!cap.open(path.string(), cv::CAP_FFMPEG) || !cap.isOpened()) return false;
+  return static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)) == frames;
 }
 
 }  // namespace
@@ -77,8 +89,17 @@ void VideoWriter::close() {
   impl_->closed = true;
   impl_->writer.release();
   std::error_code ec;
+  if (impl_->frames > 0 && !complete(impl_->partial_path, impl_->frames)) {
+    std::filesystem::remove(impl_->partial_path, ec);
+    throw Error("cannot write video '" + impl_->final_path.string() +
+                "': the file is incomplete (disk full or a file size limit?)");
+  }
   std::filesystem::rename(impl_->partial_path, impl_->final_path, ec);
-  if (ec) throw Error("cannot write '" + impl_->final_path.string() + "': " + ec.message());
+  if (ec) {
+    std::error_code rm_ec;
+    std::filesystem::remove(impl_->partial_path, rm_ec);
+    throw Error("cannot write '" + impl_->final_path.string() + "': " + ec.message());
+  }
 }
 
 int VideoWriter::frames_written() const { return impl_->frames; }

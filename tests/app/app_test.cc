@@ -4,12 +4,17 @@
 
 #include "shell.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -106,7 +111,7 @@ TEST(App, RunWritesContractOutputsAndVideo) {
   ASSERT_EQ(probe.status, 0) << probe.output;
   EXPECT_EQ(probe.output, "h264,640,480,40\n");
   for (const auto& e : fs::directory_iterator(d))  // no temporary files left behind
-    EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 TEST(App, PerceptionFlagPicksTheOracle) {
@@ -121,6 +126,122 @@ TEST(App, PerceptionFlagPicksTheOracle) {
                " --perception stage")
                 .status,
             2);
+}
+
+// follow-n2's world with `name_line` as its first line, written to dir/w.yaml.
+fs::path small_world(const fs::path& dir, const std::string& name_line) {
+  const fs::path p = dir / "w.yaml";
+  std::ofstream(p) << name_line << "\n"
+                   << "robot_model: " << kSrc << "/models/pioneer2dx/pioneer2dx.yaml\n"
+                   << "duration: {max_sim_s: 2}\n"
+                      "robots:\n"
+                      "  list:\n"
+                      "    - {id: 1, pose: {x: -4.0, y: 0.0, yaw_deg: 0}}\n"
+                      "    - {id: 2, pose: {x: -5.5, y: 0.0, yaw_deg: 0}}\n"
+                      "formation:\n"
+                      "  initial: pair\n"
+                      "  custom:\n"
+                      "    - {name: pair, centred: false, right_camangles_deg: [0]}\n";
+  return p;
+}
+
+// Bytes that are not UTF-8 used to pass the loader and throw while summary.json was written,
+// after the whole trial; they are bad input, located.
+TEST(App, InvalidUtf8InAStringIsALocatedBadInputError) {
+  const fs::path d = scratch("utf8");
+  const fs::path w = small_world(d, "name: caf\xe9");
+  const ShellResult r = sh(kBin + " run " + w.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("w.yaml:1:7: error: the value of 'name' has invalid UTF-8 at byte 4"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(App, QuotedNumberIsAnError) {
+  const fs::path d = scratch("quoted");
+  const ShellResult r = sh(kBin + " run " + small_world(d, "name: q").string() + " --out " +
+                           (d / "out").string() + " --set 'duration.max_sim_s=\"7\"'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("expected a number for 'duration.max_sim_s', got the string '7'"),
+            std::string::npos)
+      << r.output;
+}
+
+// An --out that cannot be an output directory is bad input (exit 2), found before the trial.
+TEST(App, UnusableOutIsBadInput) {
+  const fs::path d = scratch("badout");
+  const fs::path w = small_world(d, "name: o");
+  std::ofstream(d / "file") << "x";
+  const std::string too_long = (d / std::string(300, 'a')).string();
+  for (const std::string& out :
+       std::vector<std::string>{(d / "file").string(), (d / "file" / "sub").string(), "/proc",
+                                "/proc/formsim", "", too_long}) {
+    const ShellResult r = sh(kBin + " run " + w.string() + " --out '" + out + "' -q");
+    EXPECT_EQ(r.status, 2) << out << ": " << r.output;
+    EXPECT_NE(r.output.find("error: "), std::string::npos) << out << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+  EXPECT_EQ(slurp(d / "file"), "x");
+}
+
+TEST(App, VideoThatCannotBeWrittenIsBadInput) {
+  const fs::path d = scratch("badvideo");
+  const fs::path w = small_world(d, "name: v");
+  fs::create_directories(d / "dir");
+  for (const std::string& video : std::vector<std::string>{
+           (d / "dir").string(), (d / "dir").string() + "/", "/proc/v.mp4", "/dev/null"}) {
+    const ShellResult r =
+        sh(kBin + " run " + w.string() + " --out " + (d / "out").string() + " -q --video " + video);
+    EXPECT_EQ(r.status, 2) << video << ": " << r.output;
+    EXPECT_NE(r.output.find("cannot write the video to"), std::string::npos) << r.output;
+  }
+  EXPECT_TRUE(fs::is_directory(d / "dir"));
+}
+
+// Past a file size limit the video is incomplete: no MP4 under its name, no temporary left, the
+// summary says why and the command fails.
+TEST(App, VideoPastAFileSizeLimitFailsTheRunAndLeavesNoFile) {
+  const fs::path d = scratch("fsize");
+  const fs::path w = small_world(d, "name: fsize");
+  const fs::path video = d / "v" / "v.mp4";
+  // sh's ulimit -f counts 512-byte blocks (dash) or KiB (bash): 16 KiB at most, enough for the
+  // CSVs and the summary but not for 40 frames of 640x480 H.264 (about 35 KB).
+  const ShellResult r =
+      sh("ulimit -f 16; " + kBin + " run " + w.string() + " --out " + (d / "out").string() +
+         " -q --set duration.max_sim_s=4 --video " + video.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("incomplete"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(video));
+  for (const auto& e : fs::directory_iterator(d / "v")) ADD_FAILURE() << "left: " << e.path();
+  const std::string summary = slurp(d / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"success\": false"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("incomplete"), std::string::npos) << summary;
+}
+
+// A run killed mid-write leaves "<file>.tmp.<pid>" behind; the next run into the directory
+// removes those of dead processes and keeps those of live ones.
+TEST(App, StaleTemporariesOfDeadRunsAreRemoved) {
+  const fs::path d = scratch("stale");
+  const fs::path out = d / "out";
+  fs::create_directories(out);
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // now a pid of no process
+  const std::string dead = std::to_string(child), live = std::to_string(::getpid());
+  for (const std::string& name :
+       std::vector<std::string>{"trajectory.csv.tmp." + dead, "v.tmp." + dead + ".mp4",
+                                "summary.json.tmp." + live, "notes.tmp.x"})
+    std::ofstream(out / name);
+  const ShellResult r = sh(kBin + " run " + small_world(d, "name: s").string() + " --out " +
+                           out.string() + " -q --set duration.max_sim_s=0.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out / ("trajectory.csv.tmp." + dead)));
+  EXPECT_FALSE(fs::exists(out / ("v.tmp." + dead + ".mp4")));
+  EXPECT_TRUE(fs::exists(out / ("summary.json.tmp." + live)));
+  EXPECT_TRUE(fs::exists(out / "notes.tmp.x"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
 }  // namespace

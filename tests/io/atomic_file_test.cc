@@ -1,12 +1,14 @@
 #include "io/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/diagnostics.h"
 
@@ -99,6 +101,45 @@ TEST_F(AtomicFile, TargetIsADirectory) {
   EXPECT_THROW(write_file_atomic(p, "x"), Error);
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(AtomicFile, StaleTemporariesOfDeadPidsAreRemoved) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);
+  const std::string dead = std::to_string(child), me = std::to_string(::getpid());
+  const std::vector<std::string> stale = {"a.csv.tmp." + dead, "v.tmp." + dead + ".mp4"};
+  const std::vector<std::string> kept = {"b.csv.tmp." + me, "c.csv.tmp.1",  // pid 1 lives
+                                         "d.tmp.x", ".tmp." + dead, "e.csv.tmp." + dead + "x"};
+  for (const auto& n : stale) std::ofstream(dir_ / n);
+  for (const auto& n : kept) std::ofstream(dir_ / n);
+  fs::create_directories(dir_ / ("f.tmp." + dead));  // not a regular file
+  EXPECT_EQ(remove_stale_temp_files(dir_), 2);
+  for (const auto& n : stale) EXPECT_FALSE(fs::exists(dir_ / n)) << n;
+  for (const auto& n : kept) EXPECT_TRUE(fs::exists(dir_ / n)) << n;
+  EXPECT_TRUE(fs::is_directory(dir_ / ("f.tmp." + dead)));
+  EXPECT_EQ(remove_stale_temp_files(dir_ / "missing"), 0);
+}
+
+TEST_F(AtomicFile, PrepareOutputDirCreatesOrRefuses) {
+  prepare_output_dir(dir_ / "new" / "deeper");
+  EXPECT_TRUE(fs::is_directory(dir_ / "new" / "deeper"));
+  EXPECT_TRUE(fs::is_empty(dir_ / "new" / "deeper"));  // the probe file is gone
+  std::ofstream(dir_ / "file") << "x";
+  auto message = [](const fs::path& p) {
+    try {
+      prepare_output_dir(p);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(dir_ / "file"), "cannot use '" + (dir_ / "file").string() +
+                                        "' as the output directory: Not a directory");
+  EXPECT_EQ(message(""), "cannot use '' as the output directory: the path is empty");
+  EXPECT_NE(message("/proc").find("cannot create files there"), std::string::npos);
+  EXPECT_NE(message(dir_ / std::string(300, 'n')).find("File name too long"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace formsim::io::yaml {
 namespace {
 
@@ -155,6 +157,71 @@ TEST(YamlSchema, DiagnosticsAreSortedPerFile) {
   std::string order;
   for (const auto& d : out.items()) order += d.message + " ";
   EXPECT_EQ(order, "s e2a e2b e5 e0 r2 ");
+}
+
+// A string that is not UTF-8 would reach summary.json and throw there, after the whole trial.
+TEST(YamlSchema, InvalidUtf8AndNulBytesAreLocatedErrors) {
+  Diagnostics d;
+  parse("a: ok\nname: caf\xe9\nb: \"x\\0y\"\n\xff: 1\nc: \xe2\x82\xac\n", "t.yaml", d);
+  Diagnostics sorted;
+  append_sorted(d, {"t.yaml"}, sorted);
+  const std::string all = sorted.format_all();
+  EXPECT_NE(all.find("t.yaml:2:7: error: the value of 'name' has invalid UTF-8 at byte 4"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("t.yaml:3:4: error: the value of 'b' has a NUL byte at byte 2"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("t.yaml:4:1: error: a key at top level has invalid UTF-8"), std::string::npos)
+      << all;
+  EXPECT_EQ(sorted.items().size(), 3u) << all;  // the euro sign is valid UTF-8
+  for (const auto& dg : sorted.items()) EXPECT_TRUE(!text_problem(dg.message)) << dg.message;
+}
+
+// A quoted scalar or one with a tag is a string in YAML: where a number, an integer or a bool is
+// expected it is an error, not silently converted.
+TEST(YamlSchema, QuotedOrTaggedScalarsAreNotNumbers) {
+  const Node root = parse_ok("n: \"7\"\ni: !!str 5\nb: 'true'\nok_n: 7\nok_s: \"7\"\nt: !!int 3\n");
+  Diagnostics d;
+  const MapView v(root, "", {"n", "i", "b", "ok_n", "ok_s", "t"}, d);
+  double n = 0;
+  int i = 0;
+  bool b = false;
+  std::string s;
+  EXPECT_FALSE(v.number("n", n));
+  EXPECT_FALSE(v.integer("i", i));
+  EXPECT_FALSE(v.boolean("b", b));
+  EXPECT_FALSE(v.integer("t", i));  // any explicit tag: numbers are written plainly
+  EXPECT_TRUE(v.number("ok_n", n));
+  EXPECT_TRUE(v.string("ok_s", s));
+  EXPECT_EQ(s, "7");
+  const std::string all = d.format_all();
+  EXPECT_NE(all.find("t.yaml:1:4: error: expected a number for 'n', got the string '7' (quoted "
+                     "or tagged)"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("t.yaml:2:4: error: expected an integer for 'i'"), std::string::npos) << all;
+  EXPECT_NE(all.find("t.yaml:3:4: error: expected true or false for 'b'"), std::string::npos)
+      << all;
+  EXPECT_EQ(d.items().size(), 4u) << all;
+}
+
+// An error is one line: a value holding a newline (or another control byte) is echoed escaped.
+TEST(YamlSchema, EchoedValuesAreEscapedOntoOneLine) {
+  const Node root = parse_ok("n: \"1\\n2\"\n\"k\\tx\": 1\nm: \"a\\r\\x01b\"\n");
+  Diagnostics d;
+  const MapView v(root, "", {"n", "m"}, d);
+  double n = 0;
+  v.number("n", n);
+  v.number("m", n);
+  Diagnostics sorted;
+  append_sorted(d, {"t.yaml"}, sorted);
+  const std::string all = sorted.format_all();
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 3) << all;
+  EXPECT_NE(all.find("got the string '1\\n2'"), std::string::npos) << all;
+  EXPECT_NE(all.find("unknown key 'k\\tx'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'a\\r\\x01b'"), std::string::npos) << all;
+  EXPECT_EQ(escape("caf\xc3\xa9 \xff"), "caf\xc3\xa9 \\xFF");
 }
 
 }  // namespace
