@@ -31,7 +31,10 @@ std::string csv_cell(const std::string& s) {
   return q;
 }
 
-std::string csv_num(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
+// Empty when absent or not finite: no inf or nan in an output.
+std::string csv_num(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? shortest(*v) : std::string();
+}
 
 std::string md_escape(const std::string& s) {
   std::string r;

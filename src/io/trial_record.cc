@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 #include "core/diagnostics.h"
@@ -29,9 +30,21 @@ void append(std::string& out, const char* fmt, auto... args) {
   out.resize(at + len);
 }
 
+// A number cell: its fixed format, or empty when it is not finite, so that no inf or nan
+// reaches an output (docs/architecture.md, the output contract).
+void num(std::string& out, const char* fmt, double v) {
+  if (std::isfinite(v)) append(out, fmt, v);
+}
+
+// ",<cell>".
+void next_num(std::string& out, const char* fmt, double v) {
+  out += ',';
+  num(out, fmt, v);
+}
+
 void append_optional(std::string& out, const std::optional<double>& v) {
   out += ',';
-  if (v) append(out, "%.6f", *v);
+  if (v) num(out, "%.6f", *v);
 }
 
 nlohmann::ordered_json detection_json(const DetectionStats& d) {
@@ -56,9 +69,12 @@ std::string perception_csv(const std::vector<PerceptionRow>& rows) {
       "vision_correct,oracle_correct,frame_delivered\n";
   out.reserve(rows.size() * 96);
   for (const auto& r : rows) {
-    append(out, "%.3f,%d,%d,%d,%d,%d,%.4f,%.6f,%.4f", r.t_s, r.id, r.friend_id,
-           r.seen_vision ? 1 : 0, r.seen_oracle ? 1 : 0, r.truly_visible ? 1 : 0,
-           r.visible_fraction, r.true_bearing_rad, r.true_range_m);
+    num(out, "%.3f", r.t_s);
+    append(out, ",%d,%d,%d,%d,%d", r.id, r.friend_id, r.seen_vision ? 1 : 0, r.seen_oracle ? 1 : 0,
+           r.truly_visible ? 1 : 0);
+    next_num(out, "%.4f", r.visible_fraction);
+    next_num(out, "%.6f", r.true_bearing_rad);
+    next_num(out, "%.4f", r.true_range_m);
     append_optional(out, r.centroid_error_px);
     append_optional(out, r.bearing_error_rad);
     append_optional(out, r.oracle_bearing_error_rad);
@@ -72,8 +88,11 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
   std::string out = "t,id,x,y,yaw,pan,role,friend,alive\n";
   out.reserve(rows.size() * 64);
   for (const auto& r : rows) {
-    append(out, "%.3f,%d,%.6f,%.6f,%.6f,%.6f,%s,%d,%d\n", r.t_s, r.id, r.x_m, r.y_m, r.yaw_rad,
-           r.pan_rad, r.conductor ? "conductor" : "follower", r.friend_id, r.alive ? 1 : 0);
+    num(out, "%.3f", r.t_s);
+    append(out, ",%d", r.id);
+    for (const double v : {r.x_m, r.y_m, r.yaw_rad, r.pan_rad}) next_num(out, "%.6f", v);
+    append(out, ",%s,%d,%d\n", r.conductor ? "conductor" : "follower", r.friend_id,
+           r.alive ? 1 : 0);
   }
   return out;
 }
@@ -84,11 +103,15 @@ std::string formation_csv(const std::vector<FormationRow>& rows) {
       "max_bearing_error_rad,dispersion_margin_m,shape_distance_margin_m,shape_angle_margin_rad,"
       "orientation_margin_rad\n";
   for (const auto& r : rows) {
-    append(out, "%.3f,%.4f,%s,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", r.t_s,
-           r.conductor_travel_m, r.formation.c_str(), r.n_alive, r.in_formation ? 1 : 0,
-           r.links_in_place ? 1 : 0, r.max_distance_error_m, r.max_bearing_error_rad,
-           r.dispersion_margin_m, r.shape_distance_margin_m, r.shape_angle_margin_rad,
-           r.orientation_margin_rad);
+    num(out, "%.3f", r.t_s);
+    next_num(out, "%.4f", r.conductor_travel_m);
+    append(out, ",%s,%d,%d,%d", r.formation.c_str(), r.n_alive, r.in_formation ? 1 : 0,
+           r.links_in_place ? 1 : 0);
+    for (const double v :
+         {r.max_distance_error_m, r.max_bearing_error_rad, r.dispersion_margin_m,
+          r.shape_distance_margin_m, r.shape_angle_margin_rad, r.orientation_margin_rad})
+      next_num(out, "%.4f", v);
+    out += '\n';
   }
   return out;
 }
@@ -142,7 +165,9 @@ std::string summary_json(const TrialSummary& s) {
   j["detection"] = detection_json(s.vision_detection);
   j["oracle_detection"] = detection_json(s.oracle_detection);
   j["camera_frames_dropped"] = s.camera_frames_dropped;
-  return j.dump(2) + "\n";
+  // A string that is not UTF-8 (none should get this far: the loader rejects them) is written
+  // with replacement characters rather than throwing after the trial.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& record) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 namespace formsim::io {
@@ -64,6 +65,52 @@ TEST(TrialRecordCsv, HugeNumbersKeepEveryColumn) {
   const std::string pc = perception_csv({p});
   EXPECT_EQ(pc.find('\0'), std::string::npos);
   EXPECT_EQ(commas(data_lines(pc)[0]), 14);
+}
+
+// No inf or nan reaches an output: a value that is not finite is an empty cell in the CSV files
+// and null in summary.json.
+TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double kNan = std::numeric_limits<double>::quiet_NaN();
+  auto no_inf_nan = [](const std::string& text) {
+    return text.find("inf") == std::string::npos && text.find("nan") == std::string::npos;
+  };
+  FormationRow f = formation_row("circle", 0.25);
+  f.shape_distance_margin_m = -kInf;
+  f.shape_angle_margin_rad = kNan;
+  const std::string fc = formation_csv({f});
+  EXPECT_EQ(data_lines(fc)[0], "1.000,2.0000,circle,4,1,0,0.2500,0.2500,0.2500,,,0.2500");
+  EXPECT_TRUE(no_inf_nan(fc)) << fc;
+
+  const std::string tc = trajectory_csv({{0.5, 3, kInf, -kInf, kNan, 0.25, false, 1, true}});
+  EXPECT_EQ(data_lines(tc)[0], "0.500,3,,,,0.250000,follower,1,1");
+
+  PerceptionRow p{};
+  p.t_s = kNan;
+  p.visible_fraction = kInf;
+  p.true_bearing_rad = kNan;
+  p.true_range_m = -kInf;
+  p.centroid_error_px = kInf;
+  p.bearing_error_rad = kNan;
+  const std::string pc = perception_csv({p});
+  EXPECT_EQ(data_lines(pc)[0], ",0,0,0,0,0,,,,,,,0,0,0");
+  EXPECT_TRUE(no_inf_nan(pc)) << pc;
+
+  TrialSummary s;
+  s.sim_seconds = kNan;
+  s.wall_seconds = kInf;
+  s.longest_out_spell_s = -kInf;
+  s.ft2_m = {kInf, std::nullopt};
+  s.time_to_form_s = kNan;
+  s.robot_errors = {{2, 10, kNan, kInf}};
+  s.vision_detection.precision = kNan;
+  s.world = "bad \xff name";  // never from the loader, which rejects it; must not throw
+  const std::string j = summary_json(s);
+  EXPECT_TRUE(no_inf_nan(j)) << j;
+  EXPECT_NE(j.find("\"sim_seconds\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"real_time_factor\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"longest_out_spell_s\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"rms_distance_error_m\": null"), std::string::npos) << j;
 }
 
 }  // namespace
