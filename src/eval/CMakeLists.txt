@@ -1,4 +1,5 @@
 add_library(formsim_eval
+  blow_up.cc
   radio.cc
   range_sensor.cc
   trial.cc

@@ -1,9 +1,11 @@
 #include "eval/trial.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/diagnostics.h"
+#include "eval/blow_up.h"
 #include "eval/camera_pipeline.h"
 #include "eval/control_robots.h"
 #include "eval/formation_scoring.h"
@@ -67,6 +69,7 @@ struct Trial::Impl {
   void step_physics();
   void record_tick();
   void write_video_frame();
+  std::optional<std::string> blow_up() const;  // the first live robot past a limit
   std::vector<int> live_ids() const;
   int index_of(int id) const;  // -1 if no such robot
 };
@@ -246,6 +249,23 @@ void Trial::Impl::record_tick() {
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 
+std::optional<std::string> Trial::Impl::blow_up() const {
+  const BlowUpLimits limits = blow_up_limits(world);
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (!robots[i].alive || !physics->robot_in_world(k)) continue;
+    const Isometry3 X = physics->X_W_B(k);
+    BodyState b;
+    b.id = robots[i].id;
+    b.position_W_m = X.translation().head<2>();
+    b.tilt_rad = std::acos(std::clamp(X.linear()(2, 2), -1.0, 1.0));
+    b.speed_m_s = physics->robot_velocity_W_m_s(k).norm();
+    b.yaw_rate_rad_s = physics->robot_angular_velocity_W_rad_s(k).z();
+    if (auto reason = blow_up_reason(b, limits, physics->time_s())) return reason;
+  }
+  return std::nullopt;
+}
+
 void Trial::Impl::write_video_frame() {
   if (!video) return;
   const auto t0 = StageClock::now();
@@ -281,6 +301,9 @@ void Trial::tick() {
       m.failed = true;
       m.failure_reason =
           "numerical blow-up in the physics at t=" + std::to_string(m.physics->time_s());
+    } else if (auto reason = m.blow_up()) {
+      m.failed = true;
+      m.failure_reason = std::move(*reason);
     }
     if (m.conductor_index >= 0) {
       const Vec2 p = m.physics->robot_pose_W(m.conductor_index).position();

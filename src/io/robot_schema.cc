@@ -9,21 +9,28 @@ namespace formsim::io::schema {
 using yaml::Range;
 using R = model::RobotModel;
 
+// Bounds on the body's geometry: wider than any small mobile robot, narrow enough to reject
+// nonsense such as a 100 m chassis or a 1e-6 m wheel, which the physics would turn into a blow-up
+// instead of an error.
+const Range kBody_m = Range::closed(0.01, 5);
+const Range kCentre_m = Range::closed(-5, 5);
+const Range kMass_kg = Range::open_closed(0, 1000);
+
 const std::vector<Field<R>>& robot_chassis_fields() {
   static const std::vector<Field<R>> f = {
-      vec3("size_m", &R::chassis_size_m, Range::gt(0)),
-      vec3("center_m", &R::chassis_center_B_m),
-      number("mass_kg", &R::chassis_mass_kg, Range::gt(0)),
+      vec3("size_m", &R::chassis_size_m, kBody_m),
+      vec3("center_m", &R::chassis_center_B_m, kCentre_m),
+      number("mass_kg", &R::chassis_mass_kg, kMass_kg),
   };
   return f;
 }
 
 const std::vector<Field<R>>& robot_wheels_fields() {
   static const std::vector<Field<R>> f = {
-      number("radius_m", &R::wheel_radius_m, Range::gt(0)),
-      number("width_m", &R::wheel_width_m, Range::gt(0)),
-      number("mass_kg", &R::wheel_mass_kg, Range::gt(0)),
-      number("track_m", &R::track_m, Range::gt(0)),
+      number("radius_m", &R::wheel_radius_m, Range::closed(0.01, 1)),
+      number("width_m", &R::wheel_width_m, Range::closed(0.005, 1)),
+      number("mass_kg", &R::wheel_mass_kg, kMass_kg),
+      number("track_m", &R::track_m, Range::closed(0.02, 5)),
       number("friction", &R::wheel_friction, Range::ge(0)),
       number("max_torque_nm", &R::wheel_max_torque_nm, Range::gt(0)),
   };
@@ -32,9 +39,9 @@ const std::vector<Field<R>>& robot_wheels_fields() {
 
 const std::vector<Field<R>>& robot_caster_fields() {
   static const std::vector<Field<R>> f = {
-      number("radius_m", &R::caster_radius_m, Range::gt(0)),
-      vec3("center_m", &R::caster_center_B_m),
-      number("mass_kg", &R::caster_mass_kg, Range::gt(0)),
+      number("radius_m", &R::caster_radius_m, Range::closed(0.005, 0.5)),
+      vec3("center_m", &R::caster_center_B_m, kCentre_m),
+      number("mass_kg", &R::caster_mass_kg, kMass_kg),
   };
   return f;
 }

@@ -17,6 +17,9 @@ const std::vector<Field<model::PhysicsSpec>>& physics_fields() {
   static const std::vector<Field<S>> f = {
       number("step_hz", &S::step_hz, Range::open_closed(0, 10000)),
       integer("solver_iterations", &S::solver_iterations, Range::ge(1)),
+      number("world_bound_m", &S::world_bound_m, Range::gt(0)),
+      degrees("tip_limit_deg", &S::tip_limit_rad, Range::open_closed(0, 180)),
+      number("speed_limit_factor", &S::speed_limit_factor, Range::ge(1)),
   };
   return f;
 }

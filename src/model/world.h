@@ -26,6 +26,10 @@ namespace formsim::model {
 struct PhysicsSpec {
   double step_hz = 240.0;
   int solver_iterations = 10;
+  // Blow-up detection (eval/blow_up.h): a live robot past these fails the trial.
+  double world_bound_m = 100.0;             // beyond the floor's edge
+  double tip_limit_rad = deg_to_rad(60.0);  // tilt of the body's z axis from the vertical
+  double speed_limit_factor = 10.0;         // x the robot's max_speed_m_s and max_rspeed_deg_s
 };
 
 struct DurationSpec {

@@ -248,6 +248,12 @@ WheelOdometry PhysicsWorld::wheel_odometry(int robot) const {
   return {r.odo_left_rad, r.odo_right_rad};
 }
 
+Vec3 PhysicsWorld::robot_angular_velocity_W_rad_s(int robot) const {
+  const Robot& r = impl_->robot(robot);
+  if (!r.in_world) return Vec3::Zero();
+  return from_bt(r.chassis->getAngularVelocity());
+}
+
 Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
   const Robot& r = impl_->robot(robot);
   if (!r.in_world) return Vec2::Zero();

@@ -60,6 +60,7 @@ class PhysicsWorld {
   double pan_encoder_rad(int robot) const;  // what the controller reads (motor side, quantised)
   WheelOdometry wheel_odometry(int robot) const;
   Vec2 robot_velocity_W_m_s(int robot) const;
+  Vec3 robot_angular_velocity_W_rad_s(int robot) const;  // of the chassis; zero when removed
 
   // Camera optical frame C in the world: origin at the camera mount, x along the optical axis
   // (B's x rotated by pan about B's z), y left, z up.

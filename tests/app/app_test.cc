@@ -244,4 +244,23 @@ TEST(App, StaleTemporariesOfDeadRunsAreRemoved) {
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
+// A robot far outside the world is a blow-up: the trial stops at once and fails with the reason;
+// the run still exits 0 with its outputs (a battery records the failure as a row).
+TEST(App, RobotOutsideTheWorldBoundsFailsTheTrialAsABlowUp) {
+  const fs::path d = scratch("bounds");
+  const ShellResult r = sh(kBin + " run " + small_world(d, "name: far").string() + " --out " +
+                           (d / "out").string() + " -q --set robots.list.0.pose.x=500");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = slurp(d / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"failure_reason\": \"blow-up: robot 1 left the world bounds (x=500.00 "
+                         "m, y="),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("m; bounds +-120.00 x +-106.00 m: the floor plus physics.world_bound_m) "
+                         "at t=0.10 s\""),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("\"control_ticks\": 1,"), std::string::npos) << summary;
+}
+
 }  // namespace

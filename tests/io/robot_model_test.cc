@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "io/world_loader.h"
@@ -157,6 +158,34 @@ TEST(RobotModel, Pioneer2dx) {
   bool has_ptz = false;
   for (const auto& p : m->visual.parts) has_ptz |= p.role == model::PartRole::ptz;
   EXPECT_TRUE(has_ptz);
+}
+
+// Geometry that no small robot has (a 100 m chassis, a 1 m caster, a 1e-6 m wheel) made the physics
+// blow up; it is a located error of the robot file.
+TEST(RobotModel, AbsurdBodyGeometryIsALocatedError) {
+  const auto dir = std::filesystem::temp_directory_path() / "formsim_io_absurd_robot";
+  std::filesystem::create_directories(dir);
+  const std::string f = (dir / "absurd.yaml").string();
+  std::ofstream(f) << "name: absurd\n"
+                      "visual_mesh: "
+                   << FORMSIM_SOURCE_DIR << "/models/pioneer2dx/pioneer2dx.obj"
+                   << "\n"
+                      "chassis: {size_m: [100, 0.4, 0.2], mass_kg: 1e6}\n"
+                      "wheels: {radius_m: 1e-6, track_m: 40}\n"
+                      "caster: {radius_m: 1, center_m: [-0.2, 0, 90]}\n";
+  Diagnostics diags;
+  EXPECT_FALSE(load_robot_model(f, diags).has_value());
+  const std::string all = diags.format_all();
+  for (const std::string& e : {
+           f + ":3:20: error: 'chassis.size_m.0' must be <= 5, got 100",
+           f + ":3:45: error: 'chassis.mass_kg' must be <= 1000, got 1e6",
+           f + ":4:20: error: 'wheels.radius_m' must be >= 0.01, got 1e-6",
+           f + ":4:35: error: 'wheels.track_m' must be <= 5, got 40",
+           f + ":5:20: error: 'caster.radius_m' must be <= 0.5, got 1",
+           f + ":5:43: error: 'caster.center_m.2' must be <= 5, got 90",
+       })
+    EXPECT_NE(all.find(e + "\n"), std::string::npos) << e << "\n" << all;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -547,7 +547,7 @@ TEST(WorldLoaderErrors, ErrorsInTheRobotFileNameThatFile) {
           ":4:11: error: expected a list of 3 numbers for 'chassis.size_m', got 2 "
           "elements\n" +
           robot + ":5:12: error: expected a number for 'chassis.mass_kg', got 'heavy'\n" + robot +
-          ":7:13: error: 'wheels.radius_m' must be > 0, got -0.08\n" + robot +
+          ":7:13: error: 'wheels.radius_m' must be >= 0.01, got -0.08\n" + robot +
           ":8:3: error: unknown key 'tyre' in 'wheels' (expected one of: radius_m, "
           "width_m, mass_kg, track_m, friction, max_torque_nm)\n" +
           robot + ":10:21: error: 'limits.max_rspeed_deg_s' must be > 0, got 0\n");
