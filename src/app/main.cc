@@ -40,6 +40,7 @@ struct RunArgs {
   std::string egl = "auto";
   std::string perception;  // empty: the world's
   bool quiet = false;
+  bool no_limits = false;
 };
 
 render::EglPlatform parse_platform(const std::string& s) {
@@ -69,7 +70,8 @@ int run_command(const RunArgs& a) {
   Diagnostics diags;
   std::vector<std::string> sets = a.sets;
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
-  auto world = io::load_world(a.world, sets, diags);
+  auto world = io::load_world(a.world, sets, diags,
+                              a.no_limits ? io::InputLimits::none() : io::InputLimits{});
   if (!world) {
     std::cerr << diags.format_all();
     return kExitBadInput;
@@ -289,6 +291,10 @@ int main(int argc, char** argv) {
                   "blobfinder); both are logged in perception.csv. Default: the world's")
       ->check(CLI::IsMember({"vision", "oracle"}));
   cmd->add_flag(std::string("--quiet,") + flags::kQuiet, run.quiet, "Print nothing but errors");
+  cmd->add_flag("--no-limits", run.no_limits,
+                "Lift the resource limits on inputs (file sizes, YAML nodes, mesh vertices and "
+                "triangles, laser beams, solver iterations, physics steps; "
+                "docs/world-format.md, Limits)");
 
   BatteryArgs battery;
   CLI::App* bat = app.add_subcommand(

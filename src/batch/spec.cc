@@ -265,14 +265,9 @@ std::optional<Plan> parse_sweep_spec(const std::string& text, const fs::path& fi
 
 std::optional<Plan> load_sweep_spec(const fs::path& file, Diagnostics& diags,
                                     bool check_overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    diags.error({file.string(), 0, 0}, "cannot read file");
-    return std::nullopt;
-  }
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_sweep_spec(s.str(), file, diags, check_overrides);
+  const auto text = yaml::read_text_file(file, io::InputLimits{}.yaml_file_bytes, diags);
+  if (!text) return std::nullopt;
+  return parse_sweep_spec(*text, file, diags, check_overrides);
 }
 
 bool validate_sweep_overrides(const Plan& spec, Diagnostics& diags) {

@@ -96,14 +96,32 @@ struct Walker {
   }
 };
 
+// Vertices and triangles the walk would copy, each mesh counted at every node that uses it.
+void count(const aiScene* scene, const aiNode* n, std::size_t& vertices, std::size_t& faces) {
+  for (unsigned i = 0; i < n->mNumMeshes; ++i) {
+    const aiMesh* m = scene->mMeshes[n->mMeshes[i]];
+    vertices += m->mNumVertices;
+    faces += m->mNumFaces;
+  }
+  for (unsigned i = 0; i < n->mNumChildren; ++i) count(scene, n->mChildren[i], vertices, faces);
+}
+
 }  // namespace
 
-std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags) {
+std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags,
+                                     const InputLimits& limits) {
   const SourceLocation where{path.string(), 0, 0};
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     diags.error(where, std::filesystem::exists(path, ec) ? "cannot load mesh: not a regular file"
                                                          : "cannot load mesh: file not found");
+    return std::nullopt;
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limits.mesh_file_bytes) {
+    diags.error(where, "cannot load mesh: the file has " + std::to_string(bytes) +
+                           " bytes, more than the limit of " +
+                           std::to_string(limits.mesh_file_bytes) + kLiftLimits);
     return std::nullopt;
   }
   Assimp::Importer importer;
@@ -115,6 +133,15 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
                                            aiProcess_GenSmoothNormals);
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
     diags.error(where, std::string("cannot load mesh: ") + importer.GetErrorString());
+    return std::nullopt;
+  }
+  std::size_t vertices = 0, faces = 0;
+  count(scene, scene->mRootNode, vertices, faces);
+  if (vertices > limits.mesh_vertices || faces > limits.mesh_triangles) {
+    diags.error(where, "cannot load mesh: " + std::to_string(vertices) + " vertices and " +
+                           std::to_string(faces) + " triangles, more than the limits of " +
+                           std::to_string(limits.mesh_vertices) + " and " +
+                           std::to_string(limits.mesh_triangles) + kLiftLimits);
     return std::nullopt;
   }
   Walker w{scene, {}};

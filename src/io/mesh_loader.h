@@ -5,11 +5,14 @@
 #include <optional>
 
 #include "core/diagnostics.h"
+#include "io/input_limits.h"
 #include "model/mesh.h"
 
 namespace formsim::io {
 
 // A part's role comes from its name: "marker*" -> marker, "ptz*" -> ptz, else body.
-std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags);
+// The file's size, vertices and triangles are held to `limits`.
+std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags,
+                                     const InputLimits& limits = {});
 
 }  // namespace formsim::io

@@ -37,7 +37,7 @@ bool derive_marker(model::RobotModel& m) {
 }
 
 void read_robot(const yaml::Node& root, const std::filesystem::path& path, model::RobotModel& m,
-                Diagnostics& d) {
+                Diagnostics& d, const InputLimits& input_limits) {
   using schema::read_fields;
   using schema::robot_keys_at;
   const MapView top(root, "", robot_keys_at(""), d);
@@ -91,7 +91,7 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
     } else if (!std::filesystem::exists(resolved, ec)) {
       d.error(at, "visual mesh '" + mesh_file + "' not found (resolved to '" + resolved.string() +
                       "')");
-    } else if (auto mesh = load_mesh(resolved, d)) {
+    } else if (auto mesh = load_mesh(resolved, d, input_limits)) {
       m.visual = std::move(*mesh);
       if (!derive_marker(m))
         d.error(at, "visual mesh '" + mesh_file +
@@ -103,11 +103,11 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
 }  // namespace
 
 std::optional<model::RobotModel> load_robot_model(const std::filesystem::path& path,
-                                                  Diagnostics& diags) {
+                                                  Diagnostics& diags, const InputLimits& limits) {
   Diagnostics local;
   model::RobotModel m;
   m.source_path = path.string();
-  if (auto root = yaml::parse_file(path, local)) read_robot(*root, path, m, local);
+  if (auto root = yaml::parse_file(path, local, limits)) read_robot(*root, path, m, local, limits);
   yaml::append_sorted(local, {path.string()}, diags);
   if (!local.ok()) return std::nullopt;
   return m;

@@ -133,7 +133,7 @@ void WorldReader::obstacles(const MapView& top, std::vector<model::Obstacle>& ou
                   "mesh file '" + file + "' not found (resolved to '" + resolved.string() + "')");
         } else {
           o.mesh_path = std::filesystem::absolute(resolved, ec).lexically_normal().string();
-          if (auto mesh = load_mesh(resolved, d)) o.mesh = std::move(*mesh);
+          if (auto mesh = load_mesh(resolved, d, limits)) o.mesh = std::move(*mesh);
         }
       }
     }
@@ -156,7 +156,7 @@ void WorldReader::robot_model(const MapView& top, model::RobotModel& out) {
             "robot model file '" + file + "' not found (resolved to '" + resolved.string() + "')");
     return;
   }
-  if (auto m = load_robot_model(resolved, d)) out = std::move(*m);
+  if (auto m = load_robot_model(resolved, d, limits)) out = std::move(*m);
 }
 
 bool WorldReader::claim_id(std::map<int, SourceLocation>& ids, int id, const SourceLocation& at) {
@@ -420,6 +420,26 @@ void WorldReader::read(const Node& root, model::World& w) {
   }
 }
 
+void WorldReader::check_limits(const Node& root, const model::World& w) {
+  // Located at the key when the file (or an override) gives it, else at the top of the file.
+  auto at = [&](std::string_view section, std::string_view key) {
+    const Node* s = root.is_map() ? root.find(section) : nullptr;
+    const Node* k = s && s->is_map() ? s->find(key) : nullptr;
+    return k ? k->loc : s ? s->loc : root.loc;
+  };
+  auto past = [&](const SourceLocation& loc, const std::string& what, double value, double limit) {
+    if (value > limit)
+      d.error(loc, what + " (" + std::to_string(static_cast<long long>(value)) +
+                       ") is more than the limit of " +
+                       std::to_string(static_cast<long long>(limit)) + kLiftLimits);
+  };
+  past(at("laser", "beams"), "'laser.beams'", w.laser.beams, limits.laser_beams);
+  past(at("physics", "solver_iterations"), "'physics.solver_iterations'",
+       w.physics.solver_iterations, limits.solver_iterations);
+  past(at("duration", "max_sim_s"), "'duration.max_sim_s' x 'physics.step_hz', the physics steps,",
+       std::ceil(w.duration.max_sim_s * w.physics.step_hz), limits.physics_steps);
+}
+
 }  // namespace formsim::io::detail
 
 namespace formsim::io {
@@ -429,7 +449,7 @@ using yaml::Node;
 
 std::optional<model::World> load_world(const std::filesystem::path& path,
                                        const std::vector<std::string>& overrides,
-                                       Diagnostics& diags) {
+                                       Diagnostics& diags, const InputLimits& limits) {
   Diagnostics local;
   std::vector<std::string> order;
   for (const auto& o : overrides) order.push_back(yaml::override_origin(o));
@@ -437,12 +457,13 @@ std::optional<model::World> load_world(const std::filesystem::path& path,
 
   model::World w;
   w.source_path = path.string();
-  if (std::optional<Node> root = yaml::parse_file(path, local)) {
+  if (std::optional<Node> root = yaml::parse_file(path, local, limits)) {
     if (root->is_map()) {
       for (const auto& o : overrides) yaml::apply_override(*root, o, local);
     }
-    WorldReader reader{path.parent_path(), local, {}, false, {}};
+    WorldReader reader{path.parent_path(), local, {}, false, {}, limits};
     reader.read(*root, w);
+    reader.check_limits(*root, w);
   } else {
     // Still report malformed overrides.
     Node scratch;

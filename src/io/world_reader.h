@@ -53,6 +53,7 @@ struct WorldReader {
   std::map<int, SourceLocation> robot_ids;   // id -> where it was given
   bool robots_ok = false;                    // the robots section had no error
   std::vector<std::string> formation_names;  // built-ins and valid custom names
+  InputLimits limits;
 
   std::filesystem::path resolve(const std::string& rel) const {
     return (dir / rel).lexically_normal();
@@ -89,6 +90,9 @@ struct WorldReader {
   void events(const MapView& top, std::vector<model::WorldEvent>& out);
 
   void read(const Node& root, model::World& w);
+
+  // The resource limits on the world's sizes (laser beams, solver iterations, physics steps).
+  void check_limits(const Node& root, const model::World& w);
 };
 
 }  // namespace formsim::io::detail

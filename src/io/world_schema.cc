@@ -82,7 +82,7 @@ const std::vector<Field<model::CameraSpec>>& camera_fields() {
       by_hand<S>("fx_px"),  // optional intrinsics, exclusive with hfov_deg
       by_hand<S>("fy_px"),
       by_hand<S>("principal_point_px"),
-      number("rate_hz", &S::rate_hz, Range::gt(0)),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),  // slower: a schedule of huge step counts
       number("near_m", &S::near_m, Range::gt(0)),
       number("far_m", &S::far_m, Range::gt(0)),
       by_hand<S>("ptz"),
@@ -152,20 +152,20 @@ const std::vector<Field<model::LaserSpec>>& laser_fields() {
       degrees("fov_deg", &S::fov_rad, Range::open_closed(0, 360)),
       integer("beams", &S::beams, Range::ge(2)),
       number("range_m", &S::range_m, Range::gt(0)),
-      number("rate_hz", &S::rate_hz, Range::gt(0)),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),
   };
   return f;
 }
 
 const std::vector<Field<model::SonarSpec>>& sonar_fields() {
   using S = model::SonarSpec;
-  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::gt(0))};
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::ge(0.1))};
   return f;
 }
 
 const std::vector<Field<model::OdometrySpec>>& odometry_fields() {
   using S = model::OdometrySpec;
-  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::gt(0))};
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::ge(0.1))};
   return f;
 }
 
@@ -173,7 +173,7 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
   using S = ControllerDef;
   const Range ge0 = Range::ge(0), gt0 = Range::gt(0), frac = Range::closed(0, 1);
   static const std::vector<Field<S>> f = {
-      number("rate_hz", &S::rate_hz, gt0),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),
       number("conductor_speed_m_s", &S::conductor_speed_m_s, ge0),
       number("follower_speed_max_m_s", &S::follower_speed_max_m_s, gt0),
       degrees("rspeed_max_deg_s", &S::rspeed_max_rad_s, gt0),

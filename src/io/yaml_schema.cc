@@ -1,5 +1,8 @@
 #include "io/yaml_schema.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -33,11 +36,28 @@ std::string key_list(const std::vector<std::string_view>& keys) {
   return s;
 }
 
+// The node budget of one conversion: yaml-cpp shares an aliased node, so a small document can
+// stand for billions of nodes once walked.
+struct Walk {
+  std::size_t limit;
+  std::size_t nodes_left = limit;
+  bool reported = false;
+};
+
 // Converts a yaml-cpp tree. `fixed` (when set) locates every node there (override values).
 Node convert(const YAML::Node& y, const std::string& file, const std::string& path,
-             const SourceLocation* fixed, int depth, Diagnostics& diags) {
+             const SourceLocation* fixed, int depth, Walk& walk, Diagnostics& diags) {
   Node n;
   n.loc = fixed ? *fixed : loc_from_mark(y.Mark(), file);
+  if (walk.nodes_left == 0) {
+    if (!walk.reported)
+      diags.error(n.loc, "the YAML document has more nodes than the limit of " +
+                             std::to_string(walk.limit) + " (aliases count at every use)" +
+                             kLiftLimits);
+    walk.reported = true;
+    return n;
+  }
+  --walk.nodes_left;
   if (depth > kMaxDepth) {
     diags.error(n.loc, "YAML nesting deeper than " + std::to_string(kMaxDepth) + " levels");
     return n;
@@ -60,7 +80,7 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
       std::size_t i = 0;
       for (const auto& item : y) {
         n.items.push_back(
-            convert(item, file, join_path(path, std::to_string(i)), fixed, depth + 1, diags));
+            convert(item, file, join_path(path, std::to_string(i)), fixed, depth + 1, walk, diags));
         ++i;
       }
       break;
@@ -89,7 +109,8 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
           diags.error(key.loc, std::move(msg));
           continue;
         }
-        Node value = convert(kv.second, file, join_path(path, key.text), fixed, depth + 1, diags);
+        Node value =
+            convert(kv.second, file, join_path(path, key.text), fixed, depth + 1, walk, diags);
         // yaml-cpp locates an empty value at the next token; the key is the better place.
         if (value.is_null()) value.loc = key.loc;
         n.entries.emplace_back(std::move(key), std::move(value));
@@ -257,7 +278,8 @@ std::string location_text(const SourceLocation& loc, const std::string& relative
   return s;
 }
 
-std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags) {
+std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags,
+                          const InputLimits& limits) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
@@ -270,24 +292,55 @@ std::optional<Node> parse(const std::string& text, const std::string& file, Diag
     diags.error(loc_from_mark(docs[1].Mark(), file),
                 "a file holds one YAML document, found " + std::to_string(docs.size()));
   }
-  return convert(docs[0], file, "", nullptr, 0, diags);
+  Walk walk{limits.yaml_nodes};
+  return convert(docs[0], file, "", nullptr, 0, walk, diags);
 }
 
-std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    diags.error({path.string(), 0, 0},
-                std::string("cannot read file: ") + (err ? std::strerror(err) : "open failed"));
+std::optional<std::string> read_text_file(const std::filesystem::path& path,
+                                          std::uintmax_t max_bytes, Diagnostics& diags) {
+  const SourceLocation at{path.string(), 0, 0};
+  auto fail = [&](const std::string& why) {
+    diags.error(at, why);
     return std::nullopt;
+  };
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return fail(std::string("cannot read file: ") + std::strerror(errno));
+  // Checked before opening: opening a FIFO for reading blocks until a writer comes.
+  if (!S_ISREG(st.st_mode)) return fail("not a regular file");
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+    return fail("the file has " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                std::to_string(max_bytes) + kLiftLimits);
+  // O_NONBLOCK: should the path be swapped for a FIFO after the check, open does not block.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(std::string("cannot read file: ") + std::strerror(errno));
+  std::string text;
+  char buf[65536];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      return fail(std::string("cannot read file: ") + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > max_bytes) {  // it grew after the check
+      ::close(fd);
+      return fail("the file has more bytes than the limit of " + std::to_string(max_bytes) +
+                  kLiftLimits);
+    }
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    diags.error({path.string(), 0, 0}, "cannot read file: read error");
-    return std::nullopt;
-  }
-  return parse(ss.str(), path.string(), diags);
+  ::close(fd);
+  return text;
+}
+
+std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags,
+                               const InputLimits& limits) {
+  const auto text = read_text_file(path, limits.yaml_file_bytes, diags);
+  if (!text) return std::nullopt;
+  return parse(*text, path.string(), diags, limits);
 }
 
 std::string override_origin(const std::string& override_text) { return "--set " + override_text; }
@@ -306,7 +359,8 @@ void apply_override(Node& root, const std::string& text, Diagnostics& diags) {
 
   Node value;
   try {
-    value = convert(YAML::Load(value_text), origin.file, key, &origin, 0, diags);
+    Walk walk{InputLimits{}.yaml_nodes};
+    value = convert(YAML::Load(value_text), origin.file, key, &origin, 0, walk, diags);
   } catch (const YAML::Exception& e) {
     diags.error(origin, "invalid value '" + value_text + "': " + e.msg);
     return;

@@ -17,6 +17,7 @@
 
 #include "core/diagnostics.h"
 #include "core/math.h"
+#include "io/input_limits.h"
 
 namespace formsim::io::yaml {
 
@@ -60,11 +61,19 @@ std::optional<std::string> text_problem(std::string_view s);
 std::string location_text(const SourceLocation& loc, const std::string& relative_to_file);
 
 // Parses the text of one YAML document (`file` names it in locations). Syntax errors, duplicate
-// keys (the later one is dropped), non-scalar keys, multiple documents and scalars that are not
-// valid UTF-8 or hold a NUL byte are reported.
-std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags);
-// As parse(), reading the file first; a file that cannot be read is an error located at it.
-std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags);
+// keys (the later one is dropped), non-scalar keys, multiple documents, scalars that are not
+// valid UTF-8 or hold a NUL byte, and a document of more than limits.yaml_nodes nodes (an alias
+// counted at every use) are reported.
+std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags,
+                          const InputLimits& limits = {});
+// The whole of a regular file of at most max_bytes. Anything else (missing, a directory, a FIFO
+// or device, which are never opened, so never block; too big; unreadable) is an error located at
+// the file ("f: error: not a regular file").
+std::optional<std::string> read_text_file(const std::filesystem::path& path,
+                                          std::uintmax_t max_bytes, Diagnostics& diags);
+// As parse(), reading the file first with read_text_file (limits.yaml_file_bytes).
+std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags,
+                               const InputLimits& limits = {});
 
 // The file slot of diagnostics about an override: "--set <override text>".
 std::string override_origin(const std::string& override_text);

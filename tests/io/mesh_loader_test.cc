@@ -124,5 +124,24 @@ TEST(MeshLoader, AValidPlyStillLoads) {
   EXPECT_EQ(mesh->triangle_count(), 1u);
 }
 
+TEST(MeshLoader, SizeVertexAndTriangleLimits) {
+  InputLimits few;
+  few.mesh_vertices = 3;
+  Diagnostics d;
+  EXPECT_FALSE(load_mesh(data("meshes/crate.obj"), d, few));
+  EXPECT_NE(d.format_all().find("more than the limits of 3 and 4000000 (formsim run --no-limits"),
+            std::string::npos)
+      << d.format_all();
+  InputLimits tiny_file;
+  tiny_file.mesh_file_bytes = 10;
+  Diagnostics f;
+  EXPECT_FALSE(load_mesh(data("meshes/crate.obj"), f, tiny_file));
+  EXPECT_NE(f.format_all().find("bytes, more than the limit of 10 (formsim run --no-limits"),
+            std::string::npos)
+      << f.format_all();
+  Diagnostics ok;
+  EXPECT_TRUE(load_mesh(data("meshes/crate.obj"), ok));
+}
+
 }  // namespace
 }  // namespace formsim::io

@@ -659,5 +659,25 @@ TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
                 ":19:35: error: 'detector.open_px' must be <= 15, got 16\n");
 }
 
+// Resource limits: each error names the limit and the flag that lifts them; without limits the
+// same world loads. Rates below 0.1 Hz are out of range (not a limit).
+TEST(WorldLoaderErrors, ResourceLimitsNameTheFlagThatLiftsThem) {
+  const std::vector<std::string> big = {"laser.beams=200000", "physics.solver_iterations=20000",
+                                        "duration.max_sim_s=1e6"};
+  EXPECT_EQ(errors_of("worlds/minimal.yaml", big),
+            "--set laser.beams=200000: error: 'laser.beams' (200000) is more than the limit of "
+            "100000 (formsim run --no-limits lifts the limits)\n"
+            "--set physics.solver_iterations=20000: error: 'physics.solver_iterations' (20000) is "
+            "more than the limit of 10000 (formsim run --no-limits lifts the limits)\n"
+            "--set duration.max_sim_s=1e6: error: 'duration.max_sim_s' x 'physics.step_hz', the "
+            "physics steps, (240000000) is more than the limit of 100000000 (formsim run "
+            "--no-limits lifts the limits)\n");
+  Diagnostics diags;
+  EXPECT_TRUE(load_world(data("worlds/minimal.yaml"), big, diags, InputLimits::none()))
+      << diags.format_all();
+  const std::string slow = errors_of("worlds/minimal.yaml", {"camera.rate_hz=0.01"});
+  EXPECT_NE(slow.find("'camera.rate_hz' must be >= 0.1, got 0.01"), std::string::npos) << slow;
+}
+
 }  // namespace
 }  // namespace formsim::io

@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 namespace formsim::io::yaml {
 namespace {
@@ -222,6 +227,60 @@ TEST(YamlSchema, EchoedValuesAreEscapedOntoOneLine) {
   EXPECT_NE(all.find("unknown key 'k\\tx'"), std::string::npos) << all;
   EXPECT_NE(all.find("'a\\r\\x01b'"), std::string::npos) << all;
   EXPECT_EQ(escape("caf\xc3\xa9 \xff"), "caf\xc3\xa9 \\xFF");
+}
+
+// Inputs must be regular files, checked before opening: opening a FIFO would block.
+TEST(YamlSchema, OnlyRegularFilesAreRead) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("formsim_yaml_files_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const std::filesystem::path& p : {fifo, dir, std::filesystem::path("/dev/null")}) {
+    Diagnostics d;
+    EXPECT_FALSE(parse_file(p, d));
+    EXPECT_EQ(d.format_all(), p.string() + ": error: not a regular file\n");
+  }
+  Diagnostics d;
+  EXPECT_FALSE(parse_file(dir / "missing.yaml", d));
+  EXPECT_EQ(d.format_all(), (dir / "missing.yaml").string() +
+                                ": error: cannot read file: No such file or directory\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(YamlSchema, FileSizeAndNodeLimits) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("formsim_yaml_limits_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto f = dir / "big.yaml";
+  std::ofstream(f) << "a: [" << std::string(2000, '1') << "]\n";
+  InputLimits small;
+  small.yaml_file_bytes = 1000;
+  Diagnostics d;
+  EXPECT_FALSE(parse_file(f, d, small));
+  EXPECT_EQ(d.format_all(), f.string() +
+                                ": error: the file has 2006 bytes, more than the limit of 1000 "
+                                "(formsim run --no-limits lifts the limits)\n");
+  Diagnostics ok;
+  EXPECT_TRUE(parse_file(f, ok));
+  EXPECT_TRUE(ok.ok()) << ok.format_all();
+  std::filesystem::remove_all(dir);
+
+  // A "billion laughs" document: 9 levels of 9 aliases each, 9^9 nodes once walked.
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    const char prev = static_cast<char>(c - 1);
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", *" : "*") + prev;
+    bomb += "]\n";
+  }
+  Diagnostics b;
+  parse(bomb, "bomb.yaml", b);
+  EXPECT_EQ(b.items().size(), 1u);
+  EXPECT_NE(b.format_all().find("more nodes than the limit of 1000000 (aliases count at every "
+                                "use) (formsim run --no-limits lifts the limits)"),
+            std::string::npos)
+      << b.format_all();
 }
 
 }  // namespace
