@@ -3,6 +3,7 @@ add_library(formsim_eval
   radio.cc
   range_sensor.cc
   trial.cc
+  trial_setup.cc
   trial_params.cc
   trial_events.cc
   control_robots.cc

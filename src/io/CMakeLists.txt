@@ -9,6 +9,7 @@ add_library(formsim_io STATIC
   world_schema.cc
   robot_schema.cc
   yaml_schema.cc
+  yaml_text.cc
 )
 target_include_directories(formsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_io
