@@ -1,6 +1,6 @@
 #pragma once
 // Running the formsim binary as a user would, from tests: a shell command's status and output,
-// whole files, and fresh scratch directories.
+// whole files, and fresh scratch directories (support/scratch_dir.h).
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "support/scratch_dir.h"
 
 namespace formsim::testing {
 
@@ -33,14 +35,6 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
-}
-
-// An empty directory of its own under the system temp dir (removed and re-made).
-inline std::filesystem::path scratch(const std::string& name) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("formsim_test_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
 }
 
 }  // namespace formsim::testing

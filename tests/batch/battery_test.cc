@@ -31,6 +31,7 @@
 #include "batch/summary_reader.h"
 #include "core/diagnostics.h"
 #include "script_worker.h"
+#include "support/scratch_dir.h"
 
 namespace {
 
@@ -49,12 +50,7 @@ PaperTables paper() {
   return parse_paper_tables(slurp(fs::path(FORMSIM_SOURCE_DIR) / "data" / "paper-tables.json"));
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formsim_battery_unit_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using formsim::testing::scratch;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;

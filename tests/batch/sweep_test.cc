@@ -23,6 +23,7 @@
 #include "batch/summary_reader.h"
 #include "core/diagnostics.h"
 #include "script_worker.h"
+#include "support/scratch_dir.h"
 
 namespace {
 
@@ -46,12 +47,7 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formsim_sweep_unit_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using formsim::testing::scratch;
 
 // A spec as if it lay in the source tree's sweeps/ (so that ../worlds/ resolves); the file
 // itself need not exist for parsing.

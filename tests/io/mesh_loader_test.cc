@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "support/scratch_dir.h"
+
 namespace formsim::io {
 namespace {
 
@@ -83,7 +85,7 @@ TEST(MeshLoader, AssimpErrorIsReported) {
 
 // Writes `text` to a fresh file under the test's temporary directory and returns its path.
 std::string temp_mesh(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "formsim_mesh_loader_test";
+  const auto dir = formsim::testing::scratch_root() / "mesh_loader_test";
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "io/world_loader.h"
+#include "support/scratch_dir.h"
 
 namespace formsim::io {
 namespace {
@@ -163,8 +164,7 @@ TEST(RobotModel, Pioneer2dx) {
 // Geometry that no small robot has (a 100 m chassis, a 1 m caster, a 1e-6 m wheel) made the physics
 // blow up; it is a located error of the robot file.
 TEST(RobotModel, AbsurdBodyGeometryIsALocatedError) {
-  const auto dir = std::filesystem::temp_directory_path() / "formsim_io_absurd_robot";
-  std::filesystem::create_directories(dir);
+  const auto dir = formsim::testing::scratch("absurd_robot");
   const std::string f = (dir / "absurd.yaml").string();
   std::ofstream(f) << "name: absurd\n"
                       "visual_mesh: "
