@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/batch_flags.h"
 #include "app/worker_command.h"
 #include "batch/paper_tables.h"
 #include "batch/plan.h"
@@ -137,6 +138,7 @@ struct BatteryArgs {
   std::string paper_tables;
   std::string perception;
   bool quiet = false;
+  app::BatchFlags batch;
 };
 
 int battery_command(const BatteryArgs& a) {
@@ -178,17 +180,11 @@ int battery_command(const BatteryArgs& a) {
   }
   batch::RunOptions o;
   try {
-    std::ifstream f(tables, std::ios::binary);
-    if (!f) throw Error("cannot read it");
-    std::stringstream text;
-    text << f.rdbuf();
-    o.paper = batch::parse_paper_tables(text.str());
+    o.paper = batch::load_paper_tables(tables);
   } catch (const std::exception& e) {
-    std::string m = tables.string();
-    m += ": ";
-    m += e.what();
-    return bad(m);
+    return bad(e.what());
   }
+  o.paper_tables = tables;
   std::vector<std::string> sets = a.sets;
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
   o.jobs = a.jobs;
@@ -196,12 +192,10 @@ int battery_command(const BatteryArgs& a) {
   o.command = app::run_worker_command();
   o.quiet = a.quiet;
   try {
-    return batch::run_plan(batch::battery_plan(std::move(worlds), a.seeds, std::move(sets)), o);
+    return app::run_batch(batch::battery_plan(std::move(worlds), a.seeds, std::move(sets)), a.batch,
+                          o);
   } catch (const batch::ArgError& e) {
     return bad(e.what());
-  } catch (const std::exception& e) {
-    std::cerr << "formsim battery: error: " << e.what() << '\n';
-    return kExitFailure;
   }
 }
 
@@ -210,6 +204,7 @@ struct SweepArgs {
   int jobs = 2;
   std::string out;
   bool quiet = false;
+  app::BatchFlags batch;
 };
 
 int sweep_command(const SweepArgs& a) {
@@ -224,15 +219,7 @@ int sweep_command(const SweepArgs& a) {
   o.out = a.out;
   o.command = app::run_worker_command();
   o.quiet = a.quiet;
-  try {
-    return batch::run_plan(*plan, o);
-  } catch (const batch::ArgError& e) {
-    std::cerr << "formsim sweep: error: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "formsim sweep: error: " << e.what() << '\n';
-    return kExitFailure;
-  }
+  return app::run_batch(*plan, a.batch, o);
 }
 
 }  // namespace
@@ -314,8 +301,8 @@ int main(int argc, char** argv) {
       ->default_val(2)
       ->check(CLI::Range(1, 1024));
   bat->add_option("--out", battery.out,
-                  "Output directory: runs/<world>/seed-<s>/, runs.csv, report.json, report.md")
-      ->required();
+                  "Output directory: runs/<world>/seed-<s>/, runs.csv, report.json, report.md "
+                  "(required but for --list-tasks)");
   bat->add_option("--set", battery.sets,
                   "Override a scalar of every world: dotted.key=value (repeatable), passed to "
                   "each run")
@@ -329,6 +316,7 @@ int main(int argc, char** argv) {
                   "world's)")
       ->check(CLI::IsMember({"vision", "oracle"}));
   bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
+  app::add_batch_flags(bat, battery.batch);
 
   SweepArgs sweep;
   CLI::App* swp = app.add_subcommand(
@@ -347,9 +335,30 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   swp->add_option("--out", sweep.out,
                   "Output directory: runs/<world>/<key=level,...>/seed-<s>/, runs.csv, "
-                  "report.json, report.md")
-      ->required();
+                  "report.json, report.md (required but for --list-tasks)");
   swp->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors (no progress)");
+  app::add_batch_flags(swp, sweep.batch);
+
+  app::RunTaskArgs task;
+  CLI::App* tsk = app.add_subcommand(
+      "run-task",
+      "Run some tasks of the battery or sweep whose --out is DIR (its plan.json), as `formsim "
+      "run` workers, without reports: what each array task of --backend slurm runs.");
+  tsk->add_option("dir", task.out, "The battery's or sweep's output directory")->required();
+  tsk->add_option("-j,--jobs", task.jobs, "Workers at once")
+      ->default_val(1)
+      ->check(CLI::Range(1, 1024));
+  tsk->add_flag("--quiet,-q", task.quiet, "Print nothing but errors (no progress)");
+  app::add_task_flags(tsk, task.tasks);
+
+  app::CollectArgs collect;
+  CLI::App* col = app.add_subcommand(
+      "collect",
+      "Rebuild runs.csv, report.json and report.md of a battery's or sweep's output directory "
+      "from whatever runs/ holds (the same bytes as the battery or sweep writes), and list the "
+      "missing and failed tasks on stdout.");
+  col->add_option("dir", collect.out, "The battery's or sweep's output directory")->required();
+  col->add_flag("--quiet,-q", collect.quiet, "No summary line");
 
   try {
     app.parse(argc, argv);
@@ -361,5 +370,7 @@ int main(int argc, char** argv) {
   if (cmd->parsed()) return run_command(run);
   if (bat->parsed()) return battery_command(battery);
   if (swp->parsed()) return sweep_command(sweep);
+  if (tsk->parsed()) return app::run_task_command(task);
+  if (col->parsed()) return app::collect_command(collect);
   return 0;
 }

@@ -6,15 +6,20 @@ add_library(formsim_batch STATIC
   json_read.cc
   paper_tables.cc
   plan.cc
+  plan_file.cc
+  process.cc
   pool.cc
+  progress.cc
   report_parts.cc
   report_text.cc
   reports.cc
   runner.cc
+  slurm_backend.cc
   spec.cc
   stats.cc
   summary_reader.cc
   sweep_report.cc
+  tasks.cc
 )
 target_include_directories(formsim_batch PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_batch

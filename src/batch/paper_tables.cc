@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "batch/json_read.h"
+#include "batch/report_text.h"
 #include "core/diagnostics.h"
 
 namespace formsim::batch {
@@ -164,6 +165,16 @@ std::optional<fs::path> find_paper_tables(const std::vector<fs::path>& world_fil
     if (fs::is_regular_file(c, ec)) return c;
   }
   return std::nullopt;
+}
+
+PaperTables load_paper_tables(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(file.string() + ": cannot read it");
+  try {
+    return parse_paper_tables(read_text(file));
+  } catch (const std::exception& e) {
+    throw Error(file.string() + ": " + e.what());
+  }
 }
 
 }  // namespace formsim::batch

@@ -28,6 +28,8 @@ struct PaperTables {
 
 // Throws formsim::Error when the text is not the expected JSON.
 PaperTables parse_paper_tables(std::string_view json_text);
+// The file's tables; throws formsim::Error "FILE: ...".
+PaperTables load_paper_tables(const std::filesystem::path& file);
 
 // The paper row a world stands for, by name: t1-line-n4 -> Table 1 line,
 // t3-circle-n6-conductor-out -> Table 3 circle, t4-diamond-to-wedge-n4 -> Table 4 diamond -> wedge,

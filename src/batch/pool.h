@@ -42,8 +42,8 @@ struct PoolOutcome {
 // a job that runs again loses its old record first). Progress goes to stderr: "[done/total] F
 // failed, ETA ..." (one line per finished run, or redrawn on a terminal). The first SIGINT or
 // SIGTERM stops launching and waits for the running workers; the second terminates them (their
-// runs are not done). Throws ArgError for jobs < 1, formsim::Error on I/O errors or without a
-// command.
+// runs are not done, nor are those of workers killed by a signal after the first). Throws ArgError
+// for jobs < 1, formsim::Error on I/O errors or without a command.
 PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& options);
 
 }  // namespace formsim::batch
