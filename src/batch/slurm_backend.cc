@@ -299,6 +299,7 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
       reason += "COMPLETED without summary.json";
     else
       reason += st->second;
+    fs::create_directories(jobs[i].dir, ec);  // a task cancelled before it started has none
     record_failure(jobs[i], reason);
     outcome.runs[i] = failed_row(jobs[i], reason);
     ++outcome.done;
