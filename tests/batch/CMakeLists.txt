@@ -2,6 +2,7 @@
 # shell scripts as the workers. Neither Bullet, EGL nor OpenCV is linked.
 formsim_add_test(batch_battery_test SOURCES battery_test.cc LIBS formsim_batch)
 formsim_add_test(batch_sweep_test SOURCES sweep_test.cc LIBS formsim_batch)
+formsim_add_test(batch_tasks_test SOURCES tasks_test.cc LIBS formsim_batch)
 # --backend slurm against a real one-node Slurm (installs slurm-wlm, starts its daemons: root
 # only; exit 77, a skip, otherwise). It runs the formsim binary, so it renders (label gl).
 add_test(NAME batch_slurm_test
