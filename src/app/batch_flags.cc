@@ -127,8 +127,13 @@ int run_batch(const batch::Plan& plan, const BatchFlags& f, batch::RunOptions o)
 }
 
 int run_task_command(const RunTaskArgs& a) {
+  batch::PlanFile pf;
   try {
-    const batch::PlanFile pf = batch::read_plan_file(a.out);
+    pf = batch::read_plan_file(a.out);
+  } catch (const std::exception& e) {
+    return bad("run-task", e.what());  // not the --out of a battery or sweep: bad input
+  }
+  try {
     const std::vector<batch::Job> jobs = batch::absolute_jobs(pf, a.out);
     const auto range = selected_tasks(a.tasks, jobs.size());
     if (!range) return bad("run-task", "give --task, --task-range or --task-from-env");

@@ -41,7 +41,10 @@ std::vector<std::string> cells(const std::string& line) {
 TEST(Sweep, HelpDocumentsEveryFlag) {
   const ShellResult r = sh(kBin + " sweep --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* flag : {"spec", "-j", "--out", "-q"})
+  for (const char* flag :
+       {"spec", "-j", "--out", "-q", "--list-tasks", "--task", "--task-range", "--task-from-env",
+        "--chunk", "--backend", "--slurm-partition", "--slurm-time", "--slurm-cpus-per-task",
+        "--slurm-mem", "--slurm-account", "--slurm-arg", "--slurm-max-running", "--formsim-bin"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_NE(sh(kBin + " --help").output.find("sweep"), std::string::npos);
 }
@@ -163,6 +166,51 @@ TEST(Sweep, BadSpecFailsBeforeRunningWithEveryError) {
       2);
   EXPECT_EQ(sh(kBin + " sweep " + spec.string()).status, 2);  // no --out
   EXPECT_EQ(sh(kBin + " sweep " + spec.string() + " -j 0 --out " + (d / "out").string()).status, 2);
+}
+
+// The task list and the cluster flags as a user meets them; the runs themselves are
+// tests/batch/tasks_test.cc's and, through a real Slurm, tests/batch/slurm_test.sh's.
+TEST(Sweep, TaskListAndClusterFlags) {
+  const fs::path d = scratch("sweep_tasks");
+  const fs::path spec = d / "tiny.yaml";
+  std::ofstream(spec) << "name: tiny\n"
+                      << "worlds: [" << kSrc << "/worlds/follow-n2.yaml]\n"
+                      << "seeds: 2\n"
+                      << "factors:\n"
+                      << "  duration.max_sim_s: [1, 2]\n";
+  const std::string sweep = kBin + " sweep " + spec.string();
+  ShellResult r = sh(sweep + " --list-tasks");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto tasks = lines(r.output);
+  ASSERT_EQ(tasks.size(), 4u) << r.output;
+  EXPECT_EQ(tasks[0],
+            "0\tfollow-n2\tduration.max_sim_s=1\t1\truns/follow-n2/duration.max_sim_s=1/seed-1");
+  EXPECT_EQ(tasks[3],
+            "3\tfollow-n2\tduration.max_sim_s=2\t2\truns/follow-n2/duration.max_sim_s=2/seed-2");
+  EXPECT_EQ(sh(sweep + " --list-tasks").output, r.output);  // stable
+
+  const std::string out = " --out " + (d / "out").string();
+  r = sh(sweep + out + " --task 4");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("formsim sweep: error: --task '4': the plan's tasks are 0-3"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(sh(sweep + out + " --task 1 --task-range 0-1").status, 2);
+  r = sh("env -u SLURM_ARRAY_TASK_ID -u JOB_COMPLETION_INDEX -u AWS_BATCH_JOB_ARRAY_INDEX " +
+         sweep + out + " --task-from-env");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("none of SLURM_ARRAY_TASK_ID"), std::string::npos) << r.output;
+  EXPECT_EQ(sh("SLURM_ARRAY_TASK_ID=2 " + sweep + out + " --task-from-env --chunk 2").status, 2);
+  // No Slurm in PATH: a clear error, exit 2.
+  r = sh("PATH=/nonexistent " + sweep + out + " --backend slurm");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--backend slurm needs sbatch"), std::string::npos) << r.output;
+  EXPECT_EQ(sh(sweep + out + " --backend pbs").status, 2);
+  // collect of a directory that no battery or sweep wrote.
+  r = sh(kBin + " collect " + (d / "nothing").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("formsim collect: error: "), std::string::npos) << r.output;
+  EXPECT_EQ(sh(kBin + " run-task " + (d / "nothing").string() + " --task 0").status, 2);
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 # and every run's CSV outputs byte for byte), collect against what the run wrote, then a task
 # scancel'ed while it runs, a failed row with Slurm's state, and a resume that submits only it.
 #   slurm_test.sh FORMSIM_BINARY SOURCE_DIR
-# Exit 77 (ctest's SKIP_RETURN_CODE) with "SKIP: ..." when it cannot be root, or inside a chroot
-# where the daemons cannot start; never a silent pass.
+# Exit 77 (ctest's SKIP_RETURN_CODE) with "SKIP: ..." when it cannot be root or runs inside a
+# chroot; never a silent pass.
 set -euo pipefail
 bin=$(realpath "$1")
 src=$(realpath "$2")
@@ -14,9 +14,11 @@ skip() { echo "SKIP: $*"; exit 77; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || skip "needs root (installs slurm-wlm, starts slurmctld and slurmd as root)"
-in_chroot=0
+# scripts/check-fresh-debian runs the tests in a chroot: installing slurm-wlm there would start
+# munged inside it (left running, holding the root's mounts) and add packages to a check of
+# what scripts/setup installs. The host's run is the real one.
 if [ -r /proc/1/root/. ] && [ "$(stat -c %d:%i /)" != "$(stat -c %d:%i /proc/1/root/.)" ]; then
-  in_chroot=1
+  skip "inside a chroot (scripts/check-fresh-debian); the Slurm test runs on the host"
 fi
 
 if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null ||
@@ -24,7 +26,6 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null ||
   echo "slurm_test: installing slurm-wlm"
   if ! { DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm >/dev/null 2>&1 ||
     { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm >/dev/null; }; }; then
-    [ "$in_chroot" -eq 1 ] && skip "cannot install slurm-wlm inside this chroot"
     fail "cannot install slurm-wlm"
   fi
 fi
@@ -104,7 +105,6 @@ PartitionName=debug Nodes=$node Default=YES MaxTime=INFINITE State=UP
 CONF
 
 if ! slurmctld -f "$SLURM_CONF" || ! slurmd -f "$SLURM_CONF"; then
-  [ "$in_chroot" -eq 1 ] && skip "slurmctld/slurmd do not start inside this chroot"
   fail "slurmctld or slurmd did not start"
 fi
 for i in $(seq 150); do
@@ -113,7 +113,6 @@ for i in $(seq 150); do
   sleep 0.2
 done
 if [ "$state" != idle ]; then
-  [ "$in_chroot" -eq 1 ] && skip "the Slurm node does not come up inside this chroot (state '$state')"
   fail "the Slurm node is '$state', not idle, after 30 s"
 fi
 echo "slurm_test: slurmctld and slurmd up (ports $ctld_port, $slurmd_port); node $node idle"
@@ -202,4 +201,24 @@ grep -q "submitted Slurm job [0-9]*: 1 runs in 1 array tasks (--array=$victim)" 
 diff <(drop_wall local/runs.csv) <(drop_wall cancel/runs.csv) ||
   fail "after the resume, runs.csv differs from the local one's"
 echo "slurm_test: scancel of task $victim gave 'slurm: CANCELLED'; the resume ran only it"
+# ^C on the follower cancels the array with scancel and exits 130.
+"$bin" sweep tiny.yaml --backend slurm --out interrupt 2>interrupt.err &
+follower=$!
+job=""
+for i in $(seq 300); do
+  job=$(sed -nE 's/.*submitted Slurm job ([0-9]+):.*/\1/p' interrupt.err)
+  [ -n "$job" ] && break
+  sleep 0.1
+done
+[ -n "$job" ] || fail "the interrupted Slurm sweep submitted nothing"
+kill -INT "$follower"
+status=0
+wait "$follower" || status=$?
+follower=""
+cat interrupt.err
+[ "$status" -eq 130 ] || fail "^C: expected exit 130, got $status"
+grep -q "interrupted; cancelled Slurm job $job" interrupt.err || fail "^C did not say what it cancelled"
+left=$(squeue -h -r -j "$job" -o %T 2>/dev/null | grep -vc '^COMPLETING$' || true)
+[ "$left" -eq 0 ] || fail "job $job still has $left tasks after ^C"
+echo "slurm_test: ^C cancelled job $job"
 echo "slurm_test: PASS"
