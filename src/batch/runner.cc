@@ -1,5 +1,6 @@
 #include "batch/runner.h"
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -83,7 +84,12 @@ int run_plan(const Plan& plan, const RunOptions& o) {
     SlurmRun run;
     run.tool = tool;
     run.quiet = o.quiet;
+    // The job's name in squeue: the sweep's name, with what sbatch or a shell could misread
+    // replaced.
     run.job_name = "formsim-" + (plan.is_battery() ? std::string("battery") : plan.name);
+    for (char& ch : run.job_name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.')
+        ch = '_';
     outcome = run_slurm(absolute_jobs(pf, out), out, o.slurm, run, &stored.inv.jobs);
   } else {
     PoolOptions po;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -186,6 +187,10 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
   const fs::path script_path = out / kScriptName;
   io::write_file_atomic(script_path, text);
 
+  // From here a ^C waits for the loop below, which cancels what was submitted (a ^C that killed
+  // formsim during sbatch would leave the array running unseen).
+  std::optional<BlockSignals> signals;
+  signals.emplace();
   const ProcessResult sub = run_process({"sbatch", "--parsable", script_path.string()});
   if (!sub.started) throw ArgError(sub.error);
   const std::string id = parse_job_id(sub.out);
@@ -219,10 +224,9 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
   int interrupts = 0;
   int most_running = 0;
   {
-    BlockSignals signals;
     auto last_answer = std::chrono::steady_clock::now();
     for (;;) {
-      if (signals.wait(o.poll_s)) {
+      if (signals->wait(o.poll_s)) {
         ++interrupts;
         break;
       }
@@ -262,10 +266,11 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
       for (int k = 0; k < 15; ++k) {
         const ProcessResult q = run_process({"squeue", "-h", "-r", "-j", id, "-o", "%T"});
         if (!q.started || q.status != 0 || q.out.empty()) break;
-        if (signals.wait(1)) break;
+        if (signals->wait(1)) break;
       }
     }
   }
+  signals.reset();
   scan();
   progress.end();
   if (jobs_at_once) *jobs_at_once = std::max(1, most_running);
