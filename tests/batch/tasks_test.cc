@@ -18,6 +18,7 @@
 #include "batch/tasks.h"
 #include "core/diagnostics.h"
 #include "script_worker.h"
+#include "support/scratch_dir.h"
 
 namespace {
 
@@ -32,12 +33,7 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("formsim_tasks_unit_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using formsim::testing::scratch;
 
 Plan two_by_two() {
   Plan p;
