@@ -41,6 +41,7 @@ find_package(Threads REQUIRED)
 set(FORMSIM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+add_subdirectory(python)
 
 if(FORMSIM_BUILD_TESTS)
   enable_testing()

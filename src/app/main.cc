@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/report_command.h"
 #include "app/worker_command.h"
 #include "batch/paper_tables.h"
 #include "batch/plan.h"
@@ -18,6 +19,7 @@
 #include "core/diagnostics.h"
 #include "eval/trial.h"
 #include "io/trial_record.h"
+#include "io/world_json.h"
 #include "io/world_loader.h"
 #include "render/renderer.h"
 
@@ -37,6 +39,7 @@ struct RunArgs {
   std::string egl = "auto";
   std::string perception;  // empty: the world's
   bool quiet = false;
+  bool report = false;  // --report: report.html and figures/ at the end
 };
 
 render::EglPlatform parse_platform(const std::string& s) {
@@ -72,6 +75,7 @@ int run_command(const RunArgs& a) {
     std::filesystem::create_directories(a.out);
     if (!a.video.empty() && std::filesystem::path(a.video).has_parent_path())
       std::filesystem::create_directories(std::filesystem::path(a.video).parent_path());
+    io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
@@ -104,6 +108,7 @@ struct BatteryArgs {
   std::string paper_tables;
   std::string perception;
   bool quiet = false;
+  bool no_report = false;
 };
 
 int battery_command(const BatteryArgs& a) {
@@ -177,6 +182,7 @@ struct SweepArgs {
   int jobs = 2;
   std::string out;
   bool quiet = false;
+  bool no_report = false;
 };
 
 int sweep_command(const SweepArgs& a) {
@@ -255,6 +261,8 @@ int main(int argc, char** argv) {
                   "blobfinder); both are logged in perception.csv. Default: the world's")
       ->check(CLI::IsMember({"vision", "oracle"}));
   cmd->add_flag(std::string("--quiet,") + flags::kQuiet, run.quiet, "Print nothing but errors");
+  cmd->add_flag("--report", run.report,
+                "Then write report.html and figures/ into the output directory (formsim report)");
 
   BatteryArgs battery;
   CLI::App* bat = app.add_subcommand(
@@ -289,6 +297,8 @@ int main(int argc, char** argv) {
                   "world's)")
       ->check(CLI::IsMember({"vision", "oracle"}));
   bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
+  bat->add_flag("--no-report", battery.no_report,
+                "Do not write report.html and figures/ at the end (formsim report)");
 
   SweepArgs sweep;
   CLI::App* swp = app.add_subcommand(
@@ -310,6 +320,19 @@ int main(int argc, char** argv) {
                   "report.json, report.md")
       ->required();
   swp->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors (no progress)");
+  swp->add_flag("--no-report", sweep.no_report,
+                "Do not write report.html and figures/ at the end (formsim report)");
+
+  std::string report_dir;
+  bool report_quiet = false;
+  CLI::App* rep = app.add_subcommand(
+      "report",
+      "Write DIR/report.html (self-contained, opens offline) and its figures in DIR/figures/ "
+      "(SVG, PNG, PDF) for a run, battery or sweep output directory, from its output files "
+      "alone. Needs python3 with matplotlib (./scripts/setup installs it).");
+  rep->add_option("dir", report_dir, "A formsim run, battery or sweep output directory")
+      ->required();
+  rep->add_flag("--quiet,-q", report_quiet, "Print nothing but errors");
 
   try {
     app.parse(argc, argv);
@@ -318,8 +341,15 @@ int main(int argc, char** argv) {
     // Bad arguments exit with 2, as bad input does elsewhere (--help and --version with 0).
     return rc != 0 ? kExitBadInput : rc;
   }
-  if (cmd->parsed()) return run_command(run);
-  if (bat->parsed()) return battery_command(battery);
-  if (swp->parsed()) return sweep_command(sweep);
+  using formsim::app::report_after;
+  if (cmd->parsed())
+    return report_after(run_command(run), run.report, run.out, run.quiet, "formsim run");
+  if (bat->parsed())
+    return report_after(battery_command(battery), !battery.no_report, battery.out, battery.quiet,
+                        "formsim battery");
+  if (swp->parsed())
+    return report_after(sweep_command(sweep), !sweep.no_report, sweep.out, sweep.quiet,
+                        "formsim sweep");
+  if (rep->parsed()) return formsim::app::make_report(report_dir, report_quiet, "formsim report");
   return 0;
 }

@@ -205,7 +205,16 @@ std::string battery_report_json(const Plan& plan, const std::vector<RunRow>& run
     else
       w["file"] = nullptr;
     if (const PaperRow* row = paper_row_for(paper, s.world))
-      w["paper"] = {{"table", row->table}, {"key", row->key}, {"row", row->label}};
+      w["paper"] = {{"table", row->table},
+                    {"key", row->key},
+                    {"row", row->label},
+                    {"ft2_m", json_num(row->ft2_m)},
+                    {"ft2_std", json_num(row->ft2_std)},
+                    {"ft2_2_m", json_num(row->ft2_2_m)},
+                    {"ft2_2_std", json_num(row->ft2_2_std)},
+                    {"pct", json_num(row->pct)},
+                    {"pct_std", json_num(row->pct_std)},
+                    {"runs", row->runs}};
     else
       w["paper"] = nullptr;
     w["runs"] = s.runs;

@@ -39,8 +39,11 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
     const Pose2 me = truth.pose_W(slot.id);
     const Pose2 shape_frame{me.x_m, me.y_m, heading};
     const Vec2 rel = shape_frame.to_local(truth.pose_W(slot.friend_id).position());
-    const double de = std::abs(rel.norm() - d);
-    const double be = std::abs(wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad));
+    const double de_signed = rel.norm() - d;
+    const double be_signed = wrap_angle_rad(std::atan2(rel.y(), rel.x()) - slot.camangle_rad);
+    record.links.push_back({t, slot.id, slot.friend_id, de_signed, be_signed});
+    const double de = std::abs(de_signed);
+    const double be = std::abs(be_signed);
     max_de = std::max(max_de, de);
     max_be = std::max(max_be, be);
     if (record.summary.time_to_form_s) {  // holding the formation, not forming it

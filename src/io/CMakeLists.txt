@@ -4,6 +4,7 @@ add_library(formsim_io STATIC
   mesh_loader.cc
   robot_loader.cc
   trial_record.cc
+  world_json.cc
   world_events_reader.cc
   world_loader.cc
   world_schema.cc

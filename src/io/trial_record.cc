@@ -49,6 +49,15 @@ nlohmann::ordered_json detection_json(const DetectionStats& d) {
 
 }  // namespace
 
+std::string links_csv(const std::vector<LinkRow>& rows) {
+  std::string out = "t,id,friend,distance_error_m,bearing_error_rad\n";
+  out.reserve(rows.size() * 40);
+  for (const auto& r : rows)
+    append(out, "%.3f,%d,%d,%.6f,%.6f\n", r.t_s, r.id, r.friend_id, r.distance_error_m,
+           r.bearing_error_rad);
+  return out;
+}
+
 std::string perception_csv(const std::vector<PerceptionRow>& rows) {
   std::string out =
       "t,id,friend,seen_vision,seen_oracle,truly_visible,visible_fraction,true_bearing_rad,"
@@ -151,6 +160,7 @@ void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& re
   if (ec) throw Error("cannot create '" + dir.string() + "': " + ec.message());
   write_file_atomic(dir / "trajectory.csv", trajectory_csv(record.trajectory));
   write_file_atomic(dir / "formation.csv", formation_csv(record.formation));
+  write_file_atomic(dir / "links.csv", links_csv(record.links));
   write_file_atomic(dir / "perception.csv", perception_csv(record.perception));
   // The summary goes last: its presence says the other files are complete.
   write_file_atomic(dir / "summary.json", summary_json(record.summary));

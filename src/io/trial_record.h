@@ -1,6 +1,7 @@
 #pragma once
 // What one trial produced, and the writers of the output contract (docs/architecture.md):
-// trajectory.csv, formation.csv, perception.csv and summary.json, each written atomically.
+// trajectory.csv, formation.csv, links.csv, perception.csv and summary.json, each written
+// atomically.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -32,6 +33,17 @@ struct FormationRow {
   double shape_distance_margin_m;
   double shape_angle_margin_rad;
   double orientation_margin_rad;
+};
+
+// One row per control tick and follower of the true chain: its distance and bearing to its friend
+// against the formation's desired distance and camangle, judged in the formation's heading like
+// Definition 1 (signed: positive is too far, or the friend counter-clockwise of its spot).
+struct LinkRow {
+  double t_s;
+  int id;
+  int friend_id;
+  double distance_error_m;
+  double bearing_error_rad;
 };
 
 // One row per camera tick and follower looking for its friend: what the pixel pipeline (vision)
@@ -122,16 +134,18 @@ struct TrialSummary {
 struct TrialRecord {
   std::vector<TrajectoryRow> trajectory;
   std::vector<FormationRow> formation;
+  std::vector<LinkRow> links;
   std::vector<PerceptionRow> perception;
   TrialSummary summary;
 };
 
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
 std::string formation_csv(const std::vector<FormationRow>& rows);
+std::string links_csv(const std::vector<LinkRow>& rows);
 std::string perception_csv(const std::vector<PerceptionRow>& rows);
 std::string summary_json(const TrialSummary& s);
 
-// Writes the four files into dir (created if needed). Throws formsim::Error.
+// Writes the five files into dir (created if needed). Throws formsim::Error.
 void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& record);
 
 }  // namespace formsim::io
