@@ -35,6 +35,8 @@ def _paper_vs_formsim(ax, worlds, formsim_of, paper_of, ylabel):
                     mfc="white", capsize=3, label="paper (mean ± std)")
     ax.set_xticks(x, [w["paper"]["row"] if w.get("paper") else w["world"] for w in worlds],
                   rotation=20, ha="right")
+    ax.set_xlim(-0.6, len(worlds) - 0.4)
+    ax.set_ylim(bottom=0)
     ax.set_ylabel(ylabel)
     ax.legend(loc="best")
 
@@ -75,7 +77,7 @@ def table_figure(name, title, worlds, figdir, relto):
         f, p = _ft2(1)
         _paper_vs_formsim(axes[1], worlds, f, p, "ft2, m (phase 2)")
     _paper_vs_formsim(axes[-1], worlds, _pct_formsim, _pct_paper, "% in formation after ft2")
-    axes[-1].set_ylim(top=105)
+    axes[-1].set_ylim(0, 105)
     counts = ", ".join(f"{w['successes']}/{w['runs']}" for w in worlds)
     fig.suptitle(f"{title}: formsim beside the paper (successful runs {counts})")
     fig.tight_layout()

@@ -51,7 +51,9 @@ def esc(text):
 
 def table(header, rows, numeric=()):
     """An HTML table; cells are escaped unless they are Raw."""
-    out = ["<table><tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>"]
+    out = ["<table>"]
+    if header:
+        out.append("<tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>")
     for row in rows:
         cells = []
         for i, c in enumerate(row):

@@ -188,7 +188,7 @@ def formation_keeping(run, figdir, relto):
     pairs = [("dispersion_margin_m", "dispersion"), ("shape_distance_margin_m", "shape distance")]
     _margins(axes[1], travel, f, pairs, 1.0, "margin, m (symlog)", 0.1)
     angles = [("shape_angle_margin_rad", "shape angle"), ("orientation_margin_rad", "orientation")]
-    _margins(axes[2], travel, f, angles, 180 / math.pi, "margin, deg (symlog)", 5.0)
+    _margins(axes[2], travel, f, angles, 180 / math.pi, "margin, deg (symlog)", 10.0)
     for a in axes:
         _phase_lines(a, run)
     axes[0].legend(loc="lower right")

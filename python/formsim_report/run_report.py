@@ -29,7 +29,7 @@ def summary_table(s):
          f"{_fmt(odet.get('precision'), 3)}, {_fmt(odet.get('recall'), 3)}, "
          f"{_fmt(odet.get('bearing_error_rad_rms'), 4)}"),
     ]
-    return page.table(("", ""), rows)
+    return page.table(None, rows)
 
 
 def events_table(s):
