@@ -36,7 +36,9 @@ def _paper_vs_formsim(ax, worlds, formsim_of, paper_of, ylabel):
     ax.set_xticks(x, [w["paper"]["row"] if w.get("paper") else w["world"] for w in worlds],
                   rotation=20, ha="right")
     ax.set_xlim(-0.6, len(worlds) - 0.4)
-    ax.set_ylim(bottom=0)
+    tops = np.concatenate([fm[:, 0] + np.nan_to_num(fm[:, 1]), pm[:, 0] + np.nan_to_num(pm[:, 1])])
+    top = np.nanmax(tops) if np.isfinite(tops).any() else 1.0
+    ax.set_ylim(0, 1.15 * top if top > 0 else 1.0)
     ax.set_ylabel(ylabel)
     ax.legend(loc="best")
 
@@ -97,18 +99,25 @@ def success_figure(worlds, figdir, relto):
     ax.barh(y, bad, left=ok, color="tab:red", label="failed")
     ax.set_yticks(y, names)
     ax.set_xlabel("runs")
-    ax.legend(loc="lower right")
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.grid(axis="y", visible=False)
     ax.set_title("Successful and failed runs per world")
     return style.save(fig, figdir, "success", "Runs per world: successful (every formation "
                       "phase formed, no error) and failed.", relto)
 
 
+def _mean_std(s):
+    mean, std = _stat(s, "mean"), _stat(s, "std")
+    if not np.isfinite(mean):
+        return "—"
+    return f"{mean:.2f}" + (f" ({std:.2f})" if np.isfinite(std) else "")
+
+
 def world_rows(worlds):
     rows = []
     for w in worlds:
-        ft2 = "; ".join(f"{_stat(s, 'mean'):.2f} ({_stat(s, 'std'):.2f})"
-                        for s in w.get("ft2_m", [])) or "—"
+        ft2 = "; ".join(_mean_std(s) for s in w.get("ft2_m", [])) or "—"
         pct = w.get("pct_in_formation_after_ft2") or {}
         paper = w.get("paper") or {}
         rows.append((w["world"], paper.get("row", "—"), f"{w['successes']}/{w['runs']}", ft2,

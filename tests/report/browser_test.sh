@@ -3,7 +3,9 @@
 # message (the page logs none; a script error, a broken figure or a blocked network load logs
 # one), every figure it promises (body data-figures) present in the DOM with a decoded image of
 # non-zero size (the page's own check: data-figures-ok, data-errors), and a screenshot written
-# (kept in the build tree for whoever changes the report to look at).
+# (kept in the build tree for whoever changes the report to look at). As root Chromium needs
+# --no-sandbox; --disable-dev-shm-usage because a chroot (scripts/check-fresh-debian) may lack
+# /dev/shm.
 #   browser_test.sh FORMSIM SRC_DIR OUT_DIR
 set -uo pipefail
 bin=$1 src=$2 out=$3
@@ -18,7 +20,7 @@ check() { # kind, minimum figures
   local kind=$1 min=$2 html="$out/$1/report.html"
   [ -s "$html" ] || fail "$kind: no report.html"
   local dom="$out/$kind.dom.html" log="$out/$kind.chromium.log" shot="$out/$kind.png"
-  "$chrome" --headless=new --no-sandbox --disable-gpu --virtual-time-budget=5000 \
+  "$chrome" --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 \
     --enable-logging=stderr --v=0 --dump-dom "file://$(realpath "$html")" >"$dom" 2>"$log" ||
     fail "$kind: chromium --dump-dom failed: $(tail -3 "$log")"
   if grep -q "CONSOLE" "$log"; then fail "$kind: console messages: $(grep CONSOLE "$log")"; fi
@@ -33,7 +35,7 @@ check() { # kind, minimum figures
   [ "$promised" -ge "$min" ] || fail "$kind: $promised figures, expected at least $min"
   [ "$in_dom" = "$promised" ] || fail "$kind: $in_dom figures in the DOM, $promised promised"
   [ "$ok" = "$promised" ] || fail "$kind: $ok of $promised figures decoded with non-zero size"
-  "$chrome" --headless=new --no-sandbox --disable-gpu --virtual-time-budget=5000 \
+  "$chrome" --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 \
     --hide-scrollbars --window-size=1280,2400 --screenshot="$shot" \
     "file://$(realpath "$html")" >>"$log" 2>&1 || fail "$kind: screenshot failed"
   local size
