@@ -2,9 +2,11 @@
 DIR/report.html and DIR/figures/. Exit status: 0 written, 2 DIR is none of the three (or does
 not exist), 1 any other failure."""
 import json
+import logging
 import os
 import sys
 import time
+import warnings
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILURE = 1
@@ -41,6 +43,9 @@ def main(argv):
         print(f"formsim report: error: {path} is not a formsim output directory: a run holds "
               "summary.json, a battery or sweep runs/ and report.json", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if quiet:  # nothing but errors: no font-cache notice, no numerical warnings
+        logging.getLogger("matplotlib").setLevel(logging.ERROR)
+        warnings.simplefilter("ignore")
     try:
         from . import style
     except ImportError as e:

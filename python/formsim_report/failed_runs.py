@@ -1,5 +1,6 @@
 """The failed runs of a battery or sweep directory, each with its own run report."""
 import os
+import sys
 
 from . import data, page, run_report
 
@@ -32,9 +33,7 @@ def section(out, quiet):
         run_dir = os.path.join(out, rel)
         has_outputs = os.path.exists(os.path.join(run_dir, "summary.json")) and os.path.exists(
             os.path.join(run_dir, "trajectory.csv"))
-        if has_outputs and i < MAX_RUN_REPORTS:
-            run_report.write(run_dir, quiet, backlink=os.path.relpath(
-                os.path.join(out, "report.html"), run_dir))
+        if has_outputs and i < MAX_RUN_REPORTS and _run_report(run_dir, out, quiet):
             target = page.link(os.path.join(rel, "report.html"), "run report")
         elif os.path.exists(os.path.join(run_dir, "failure.txt")):
             target = page.link(os.path.join(rel, "failure.txt"), "failure.txt")
@@ -42,3 +41,16 @@ def section(out, quiet):
             target = "—"
         rows.append((rel, reason, target))
     return page.table(("run", "reason", "report"), rows)
+
+
+def _run_report(run_dir, out, quiet):
+    """Writes a failed run's own report; False (and a message) when its files do not allow one,
+    so that one odd run does not cost the whole report."""
+    try:
+        run_report.write(run_dir, quiet, backlink=os.path.relpath(
+            os.path.join(out, "report.html"), run_dir))
+        return True
+    except (OSError, ValueError, KeyError, IndexError) as e:
+        print(f"formsim report: warning: {run_dir}: no run report: {type(e).__name__}: {e}",
+              file=sys.stderr)
+        return False

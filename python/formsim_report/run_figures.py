@@ -261,7 +261,7 @@ def perception_errors(run, figdir, relto):
         for rid in sorted({int(i) for i in p["id"]}):
             sel = p["id"] == rid
             ax.plot(p["t"][sel], np.degrees(p[col][sel]), color=robot_colour(ids, rid),
-                    linewidth=0.8, marker=".", markersize=2, label=f"robot {rid}")
+                    linewidth=0.8, label=f"robot {rid}")
         ax.set_ylabel(f"{name}\nbearing error, deg")
     axes[0].legend(loc="upper right", ncol=min(len(ids), 6))
     axes[1].set_xlabel("time, s")
