@@ -9,3 +9,5 @@ target_compile_definitions(sweep_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:form
 add_dependencies(sweep_test formsim)
 # The worker command line alone (no binary run, no GL).
 formsim_add_test(app_worker_command_test SOURCES worker_command_test.cc LIBS formsim_app_worker)
+# Finding and running the report script (no binary run, no GL; /bin/sh stands in for python).
+formsim_add_test(app_report_command_test SOURCES report_command_test.cc LIBS formsim_app_report)

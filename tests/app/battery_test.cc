@@ -49,7 +49,8 @@ const std::string kShort = " --set duration.conductor_travel_m=3 --set duration.
 TEST(Battery, HelpDocumentsEveryFlag) {
   const ShellResult r = sh(kBin + " battery --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* flag : {"--seeds", "-j", "--out", "--set", "--paper-tables", "-q"})
+  for (const char* flag :
+       {"--seeds", "-j", "--out", "--set", "--paper-tables", "-q", "--no-report"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_NE(sh(kBin + " --help").output.find("battery"), std::string::npos);
 }
@@ -85,13 +86,15 @@ TEST(Battery, SmokeBatteryThenResumeWithoutRerunning) {
   EXPECT_EQ(report["worlds"][1]["paper"]["table"], 4);  // (its switch at 6 m is past this course)
   EXPECT_GT(report["battery"]["real_time_factor"].get<double>(), 0.0);
   EXPECT_EQ(report["battery"]["runs_done"], 2);
+  EXPECT_GT(fs::file_size(d / "out" / "report.html"), 0u);  // formsim report at the end
 
-  // Again into the same directory: nothing is run again.
+  // Again into the same directory: nothing is run again (and, with --no-report, nothing made
+  // but the three reports).
   const fs::path s1 = d / "out" / "runs" / "t1-line-n4" / "seed-1" / "summary.json";
   const fs::path s2 = d / "out" / "runs" / "t4-diamond-to-wedge-n4" / "seed-1" / "summary.json";
   const auto m1 = fs::last_write_time(s1), m2 = fs::last_write_time(s2);
   const auto t0 = std::chrono::steady_clock::now();
-  const ShellResult again = sh(cmd);
+  const ShellResult again = sh(cmd + " --no-report");
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_LT(secs, 2.0);

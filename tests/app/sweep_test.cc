@@ -41,7 +41,7 @@ std::vector<std::string> cells(const std::string& line) {
 TEST(Sweep, HelpDocumentsEveryFlag) {
   const ShellResult r = sh(kBin + " sweep --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* flag : {"spec", "-j", "--out", "-q"})
+  for (const char* flag : {"spec", "-j", "--out", "-q", "--no-report"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_NE(sh(kBin + " --help").output.find("sweep"), std::string::npos);
 }

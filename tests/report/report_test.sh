@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # `formsim report` as a user runs it: the figures of a run, a battery and a sweep in SVG, PNG and
 # PDF, the same bytes when made again, a failed run linked to its own report, exit 2 for a
-# directory that is none of the three, exit 1 with the reason when python3 cannot be run, and a
-# batch whose report fails keeping its exit status and outputs.
+# directory that is none of the three, exit 1 with the reason when python3 cannot be run or has
+# no matplotlib, and a batch whose report fails keeping its exit status and outputs.
 #   report_test.sh FORMSIM SRC_DIR OUT_DIR
 set -uo pipefail
 bin=$1 src=$2 out=$3
@@ -45,6 +45,15 @@ msg=$("$bin" report "$out/empty" 2>&1); rc=$?
 grep -q "is not a formsim output directory" <<<"$msg" || fail "empty dir message: $msg"
 msg=$("$bin" report "$out/does-not-exist" 2>&1); rc=$?
 [ $rc = 2 ] || fail "missing dir: exit $rc, expected 2"
+
+# No matplotlib (a stand-in package that fails to import): exit 1 naming the packages.
+mkdir -p "$out/nompl/matplotlib"
+echo 'raise ImportError("No module named matplotlib (stand-in)")' >"$out/nompl/matplotlib/__init__.py"
+msg=$(PYTHONPATH="$out/nompl" "$bin" report "$out/run" 2>&1); rc=$?
+[ $rc = 1 ] || fail "no matplotlib: exit $rc, expected 1: $msg"
+grep -q "needs python3-matplotlib and python3-numpy" <<<"$msg" || fail "no matplotlib message: $msg"
+"$bin" --help | grep -q "report" || fail "formsim --help does not list report"
+"$bin" report --help | grep -q "DIR\|dir" || fail "formsim report --help"
 
 # No python: exit 1 with the packages to install; a battery keeps its exit status and outputs.
 msg=$(FORMSIM_PYTHON=/nonexistent/python3 "$bin" report "$out/run" 2>&1); rc=$?
