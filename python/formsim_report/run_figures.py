@@ -105,7 +105,8 @@ def overhead(run, figdir, relto):
     step = max(2.0, round(t_end / 10.0))
     snapshots = list(np.arange(0.0, t_end + 1e-9, step))
     formed = formed_moments(run)
-    moments = sorted({round(t, 3) for t, _, _ in formed} | {round(t_end, 3)})
+    events = {round(e["t_s"], 3) for e in run.summary.get("events", [])}
+    moments = sorted({round(t, 3) for t, _, _ in formed} | events | {round(t_end, 3)})
     for rid in ids:
         sel = traj["id"] == rid
         alive = traj["alive"][sel] > 0
@@ -131,13 +132,13 @@ def overhead(run, figdir, relto):
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")
     ax.set_title(f"{run.summary['world']}, seed {run.summary['seed']}: paths, robots every "
-                 f"{step:g} s, friend links (dashed) where a phase formed and at the end")
+                 f"{step:g} s; friend links (dashed) where a phase formed, at events, at the end")
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return style.save(fig, figdir, "trajectories",
                       "Overhead view (as the paper's Figures 4, 5 and 7): each robot's path, its "
                       f"body and heading every {step:g} s, obstacles in grey; filled robots and "
-                      "dashed friend links where each formation phase formed (star) and at the "
-                      "end; events as triangles.", relto)
+                      "dashed friend links where each formation phase formed (star), at each "
+                      "event (triangle, at the conductor) and at the end.", relto)
 
 
 def _conductor_xy(traj, t):

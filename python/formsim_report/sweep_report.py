@@ -9,13 +9,14 @@ import numpy as np
 
 from . import data, failed_runs, page, style
 
-# (report.json row key, axis label, scale): every metric gets its own panel.
+# (report.json row key, axis label, scale, y range): every metric gets its own panel; the range
+# clips intervals that reach past what the metric can be (a t-interval of a % above 100).
 METRICS = (
-    ("success_rate", "success rate", 1.0),
-    ("ft2_m", "ft2, m", 1.0),
-    ("pct_in_formation_after_ft2", "% in formation after ft2", 1.0),
-    ("detection_recall", "detection recall (vision)", 1.0),
-    ("bearing_error_rad_rms", "bearing RMS (vision), deg", 180.0 / math.pi),
+    ("success_rate", "success rate", 1.0, (-0.02, 1.02)),
+    ("ft2_m", "ft2, m", 1.0, (0, None)),
+    ("pct_in_formation_after_ft2", "% in formation after ft2", 1.0, (0, 102)),
+    ("detection_recall", "detection recall (vision)", 1.0, (0, 1.02)),
+    ("bearing_error_rad_rms", "bearing RMS (vision), deg", 180.0 / math.pi, (0, None)),
 )
 
 
@@ -50,7 +51,7 @@ def factor_figure(world, key, lines, figdir, relto, index):
     """lines: [(label, levels, rows)], one curve per line in every metric's panel."""
     fig, axes = plt.subplots(1, len(METRICS), figsize=(15, 3.3))
     colours = plt.get_cmap("tab10")
-    for ax, (metric, label, scale) in zip(axes, METRICS):
+    for ax, (metric, label, scale, ylim) in zip(axes, METRICS):
         drew = False
         for i, (name, levels, rows) in enumerate(lines):
             drew |= _curve(ax, levels, rows, metric, scale, name, colours(i))
@@ -58,7 +59,7 @@ def factor_figure(world, key, lines, figdir, relto, index):
             ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
         ax.set_title(label)
         ax.set_xlabel(key)
-    axes[0].set_ylim(-0.02, 1.02)
+        ax.set_ylim(*ylim)
     if len(lines) > 1:
         axes[0].legend(loc="best")
     fig.suptitle(f"{world}: {key} (95 % intervals as bands)")

@@ -14,14 +14,16 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 chrome=$(command -v chromium || command -v chromium-browser) ||
   fail "chromium is not installed (./scripts/setup installs it)"
+flags=(--headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage
+  --virtual-time-budget=5000)
 make_outputs "$bin" "$src" "$out" || fail "making the outputs"
 
 check() { # kind, minimum figures
   local kind=$1 min=$2 html="$out/$1/report.html"
   [ -s "$html" ] || fail "$kind: no report.html"
   local dom="$out/$kind.dom.html" log="$out/$kind.chromium.log" shot="$out/$kind.png"
-  "$chrome" --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 \
-    --enable-logging=stderr --v=0 --dump-dom "file://$(realpath "$html")" >"$dom" 2>"$log" ||
+  "$chrome" "${flags[@]}" --enable-logging=stderr --v=0 --dump-dom "file://$(realpath "$html")" \
+    >"$dom" 2>"$log" ||
     fail "$kind: chromium --dump-dom failed: $(tail -3 "$log")"
   if grep -q "CONSOLE" "$log"; then fail "$kind: console messages: $(grep CONSOLE "$log")"; fi
   local body promised ok errors in_dom
@@ -35,8 +37,7 @@ check() { # kind, minimum figures
   [ "$promised" -ge "$min" ] || fail "$kind: $promised figures, expected at least $min"
   [ "$in_dom" = "$promised" ] || fail "$kind: $in_dom figures in the DOM, $promised promised"
   [ "$ok" = "$promised" ] || fail "$kind: $ok of $promised figures decoded with non-zero size"
-  "$chrome" --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=5000 \
-    --hide-scrollbars --window-size=1280,2400 --screenshot="$shot" \
+  "$chrome" "${flags[@]}" --hide-scrollbars --window-size=1280,2400 --screenshot="$shot" \
     "file://$(realpath "$html")" >>"$log" 2>&1 || fail "$kind: screenshot failed"
   local size
   size=$(stat -c %s "$shot" 2>/dev/null || echo 0)

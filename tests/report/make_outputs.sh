@@ -6,8 +6,9 @@ make_outputs() {
   rm -rf "$dir" && mkdir -p "$dir"
   "$bin" run "$src/worlds/paper/t5-diamond-obstacles-n4.yaml" --out "$dir/run" --report -q \
     --set duration.max_sim_s=25 || return 1
-  "$bin" battery "$src/worlds/paper/t1-diamond-n4.yaml" "$src/worlds/paper/t4-line-to-diamond-n4.yaml" \
-    --seeds 1 -j 2 -q --out "$dir/battery" --set duration.max_sim_s=12 || return 1
+  local paper=$src/worlds/paper
+  "$bin" battery "$paper/t1-diamond-n4.yaml" "$paper/t4-line-to-diamond-n4.yaml" --seeds 1 \
+    -j 2 -q --out "$dir/battery" --set duration.max_sim_s=12 || return 1
   cat >"$dir/tiny.yaml" <<SPEC
 name: tiny
 worlds: [$src/worlds/follow-n2.yaml]

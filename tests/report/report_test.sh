@@ -31,8 +31,9 @@ for kind in run battery sweep; do
 done
 
 # The sweep's runs at 12 s of follow-n2 succeed; one cut to 1 s fails and gets its own report.
-"$bin" run "$src/worlds/follow-n2.yaml" --out "$out/short" -q --set duration.max_sim_s=1 || fail "short run"
-mkdir -p "$out/battery/runs/t1-diamond-n4/seed-9" && cp "$out/short"/* "$out/battery/runs/t1-diamond-n4/seed-9/"
+failed_dir=$out/battery/runs/t1-diamond-n4/seed-9
+"$bin" run "$src/worlds/follow-n2.yaml" --out "$failed_dir" -q --set duration.max_sim_s=1 ||
+  fail "short run"
 "$bin" report "$out/battery" -q || fail "battery report with a failed run"
 grep -q 'href="runs/t1-diamond-n4/seed-9/report.html"' "$out/battery/report.html" ||
   fail "battery: the failed run is not linked to its report"
@@ -48,10 +49,11 @@ msg=$("$bin" report "$out/does-not-exist" 2>&1); rc=$?
 
 # No matplotlib (a stand-in package that fails to import): exit 1 naming the packages.
 mkdir -p "$out/nompl/matplotlib"
-echo 'raise ImportError("No module named matplotlib (stand-in)")' >"$out/nompl/matplotlib/__init__.py"
+echo 'raise ImportError("no matplotlib (stand-in)")' >"$out/nompl/matplotlib/__init__.py"
 msg=$(PYTHONPATH="$out/nompl" "$bin" report "$out/run" 2>&1); rc=$?
 [ $rc = 1 ] || fail "no matplotlib: exit $rc, expected 1: $msg"
-grep -q "needs python3-matplotlib and python3-numpy" <<<"$msg" || fail "no matplotlib message: $msg"
+grep -q "needs python3-matplotlib and python3-numpy" <<<"$msg" ||
+  fail "no matplotlib message: $msg"
 "$bin" --help | grep -q "report" || fail "formsim --help does not list report"
 "$bin" report --help | grep -q "DIR\|dir" || fail "formsim report --help"
 
