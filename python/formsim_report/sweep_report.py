@@ -7,7 +7,7 @@ import os
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import data, failed_runs, page, style
+from . import data, failed_runs, page, stats, style
 
 # (report.json row key, axis label, scale, y range): every metric gets its own panel; the range
 # clips intervals that reach past what the metric can be (a t-interval of a % above 100).
@@ -64,7 +64,8 @@ def factor_figure(world, key, lines, figdir, relto, index):
         axes[0].legend(loc="best")
     fig.suptitle(f"{world}: {key} (95 % intervals as bands)")
     fig.tight_layout()
-    split = " Vision and oracle runs as separate lines." if len(lines) > 1 else ""
+    split = (" Vision-driven and oracle-driven runs as separate lines." if len(lines) > 1
+             else "")
     return style.save(fig, figdir, f"factor-{index}",
                       f"{world}, factor {key}: success rate with its Wilson 95 % interval; mean "
                       "ft2, % in formation after ft2 (successful runs), detection recall and "
@@ -108,21 +109,22 @@ def _sorted_rows(levels, key, rows):
     return [by[lv] for lv in levels if lv in by], [lv for lv in levels if lv in by]
 
 
-def factor_lines(key, levels, tables, world):
-    """The lines of one factor's figure: split by perception when it is the other factor of a
-    two-factor grid, else the factor's own (marginal) table."""
-    mine = [t for t in tables if t["world"] == world]
-    pair = [t for t in mine if sorted(t["factors"]) == sorted([key, "perception"])]
-    if key != "perception" and pair:
+def factor_lines(key, levels, tables, world, runs):
+    """The lines of one factor's figure: when perception is another factor, one line per
+    perception path (cells from runs.csv, stats.py); else the factor's own table (marginal over
+    the other factors) from report.json."""
+    keys = {t_key for t in tables for t_key in t["factors"]}
+    if key != "perception" and "perception" in keys:
         lines = []
         for p in ("vision", "oracle"):
-            rows = [r for r in pair[0]["rows"] if r["levels"]["perception"] == p]
-            rs, lv = _sorted_rows(levels, key, rows)
-            if rs:
-                lines.append((p, lv, rs))
+            mine = [r for r in runs if r["world"] == world and r.get("perception") == p]
+            rows = [(lv, [r for r in mine if r.get(key) == lv]) for lv in levels]
+            rows = [(lv, stats.cell(rs)) for lv, rs in rows if rs]
+            if rows:
+                lines.append((p, [lv for lv, _ in rows], [c for _, c in rows]))
         if lines:
             return lines
-    single = [t for t in mine if t["factors"] == [key]]
+    single = [t for t in tables if t["world"] == world and t["factors"] == [key]]
     if not single:
         return []
     rs, lv = _sorted_rows(levels, key, single[0]["rows"])
@@ -134,12 +136,13 @@ def write(out, quiet=False):
     sweep = report.get("sweep", {})
     spec_factors = sweep.get("factors", [])
     tables = report.get("tables", [])
+    runs = data.read_rows(os.path.join(out, "runs.csv"))
     worlds = sorted({t["world"] for t in tables}, key=[t["world"] for t in tables].index)
     figdir = os.path.join(out, "figures")
     figs, sections = [], []
     for world in worlds:
         for f in spec_factors:
-            lines = factor_lines(f["key"], f["levels"], tables, world)
+            lines = factor_lines(f["key"], f["levels"], tables, world, runs)
             if lines:
                 fig = factor_figure(world, f["key"], lines, figdir, out, len(figs) + 1)
                 figs.append(fig)

@@ -1,6 +1,6 @@
 # Sourced by the report tests: make_outputs FORMSIM SRC DIR writes a short run (DIR/run, with
 # --report), a tiny battery (DIR/battery: 2 paper worlds x 1 seed, short) and a tiny sweep
-# (DIR/sweep: 2 levels x both perception paths x 1 seed), each with its report.
+# (DIR/sweep: 2 levels x both perception paths x 2 seeds), each with its report.
 make_outputs() {
   local bin=$1 src=$2 dir=$3
   rm -rf "$dir" && mkdir -p "$dir"
@@ -12,7 +12,7 @@ make_outputs() {
   cat >"$dir/tiny.yaml" <<SPEC
 name: tiny
 worlds: [$src/worlds/follow-n2.yaml]
-seeds: 1
+seeds: 2
 set: {duration.conductor_travel_m: 4, duration.max_sim_s: 12}
 factors:
   camera.effects.read_noise_dn: [0, 30]

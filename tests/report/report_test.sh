@@ -22,6 +22,11 @@ grep -q '^t,id,friend,distance_error_m,bearing_error_rad$' "$out/run/links.csv" 
 grep -q 'http' <(grep -v 'xmlns' "$out/run/report.html" | grep -o 'src="http[^"]*"') &&
   fail "run: report.html loads from the network"
 
+# The sweep figures' own statistics (perception split by stats.py) agree with report.json's.
+python=${FORMSIM_PYTHON:-/usr/bin/python3}
+"$python" "$(dirname "$0")/stats_agree.py" "$(dirname "$bin")/../../python" "$out/sweep" ||
+  fail "stats.py and report.json disagree"
+
 # Deterministic: made again, every byte is the same.
 sums() { (cd "$out/$1" && md5sum report.html figures/*); }
 for kind in run battery sweep; do
