@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,9 +19,11 @@
 #include "batch/spec.h"
 #include "core/diagnostics.h"
 #include "eval/trial.h"
+#include "io/atomic_file.h"
 #include "io/trial_record.h"
 #include "io/world_json.h"
 #include "io/world_loader.h"
+#include "io/yaml_schema.h"
 #include "render/renderer.h"
 
 namespace {
@@ -39,6 +42,7 @@ struct RunArgs {
   std::string egl = "auto";
   std::string perception;  // empty: the world's
   bool quiet = false;
+  bool no_limits = false;
   bool report = false;  // --report: report.html and figures/ at the end
 };
 
@@ -48,13 +52,40 @@ render::EglPlatform parse_platform(const std::string& s) {
   return render::EglPlatform::automatic;
 }
 
+// The video's target must be a file (or nothing yet) in a directory we can write: the writer
+// renames its temporary onto it at the end, which would replace a device or fail on a directory.
+void check_video_target(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string head = "cannot write the video to '" + path.string() + "': ";
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw Error(head + "it is a directory");
+  if (fs::exists(st) && !fs::is_regular_file(st)) throw Error(head + "it is not a regular file");
+  if (!path.has_filename()) throw Error(head + "the path names no file");
+  try {
+    io::prepare_output_dir(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  } catch (const Error& e) {
+    throw Error(head + e.what());
+  }
+}
+
 int run_command(const RunArgs& a) {
   Diagnostics diags;
   std::vector<std::string> sets = a.sets;
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
-  auto world = io::load_world(a.world, sets, diags);
+  auto world = io::load_world(a.world, sets, diags,
+                              a.no_limits ? io::InputLimits::none() : io::InputLimits{});
   if (!world) {
     std::cerr << diags.format_all();
+    return kExitBadInput;
+  }
+  // Where the outputs go is checked before the trial, so that a bad --out or --video costs no
+  // simulation and exits as bad input.
+  try {
+    io::prepare_output_dir(a.out);
+    if (!a.video.empty()) check_video_target(a.video);
+  } catch (const Error& e) {
+    std::cerr << "formsim: error: " << io::yaml::escape(e.what()) << '\n';
     return kExitBadInput;
   }
   std::unique_ptr<render::GlContext> gl;
@@ -72,13 +103,15 @@ int run_command(const RunArgs& a) {
   cfg.seed = a.seed;
   if (!a.video.empty()) cfg.video_path = a.video;
   try {
-    std::filesystem::create_directories(a.out);
-    if (!a.video.empty() && std::filesystem::path(a.video).has_parent_path())
-      std::filesystem::create_directories(std::filesystem::path(a.video).parent_path());
     io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
+    if (!record.video_error.empty()) {
+      // The outputs record the failed trial; the missing video makes the command fail.
+      std::cerr << "formsim: error: " << record.video_error << '\n';
+      return kExitFailure;
+    }
     const auto& s = record.summary;
     if (!a.quiet) {
       std::fprintf(
@@ -211,6 +244,9 @@ int sweep_command(const SweepArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file size limit (ulimit -f) a write fails with EFBIG, which the writers report, rather
+  // than killing the process mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "formsim: multi-robot formation control (Fredslund & Mataric) with Bullet physics, EGL "
       "camera rendering and OpenCV blob detection in the loop."};
@@ -261,6 +297,10 @@ int main(int argc, char** argv) {
                   "blobfinder); both are logged in perception.csv. Default: the world's")
       ->check(CLI::IsMember({"vision", "oracle"}));
   cmd->add_flag(std::string("--quiet,") + flags::kQuiet, run.quiet, "Print nothing but errors");
+  cmd->add_flag("--no-limits", run.no_limits,
+                "Lift the resource limits on inputs (file sizes, YAML nodes, mesh vertices and "
+                "triangles, laser beams, solver iterations, physics steps; "
+                "docs/world-format.md, Limits)");
   cmd->add_flag("--report", run.report,
                 "Then write report.html and figures/ into the output directory (formsim report)");
 

@@ -1,7 +1,9 @@
 add_library(formsim_eval
+  blow_up.cc
   radio.cc
   range_sensor.cc
   trial.cc
+  trial_setup.cc
   trial_params.cc
   trial_events.cc
   control_robots.cc

@@ -17,6 +17,9 @@ const std::vector<Field<model::PhysicsSpec>>& physics_fields() {
   static const std::vector<Field<S>> f = {
       number("step_hz", &S::step_hz, Range::open_closed(0, 10000)),
       integer("solver_iterations", &S::solver_iterations, Range::ge(1)),
+      number("world_bound_m", &S::world_bound_m, Range::gt(0)),
+      degrees("tip_limit_deg", &S::tip_limit_rad, Range::open_closed(0, 180)),
+      number("speed_limit_factor", &S::speed_limit_factor, Range::ge(1)),
   };
   return f;
 }
@@ -79,9 +82,7 @@ const std::vector<Field<model::CameraSpec>>& camera_fields() {
       by_hand<S>("fx_px"),  // optional intrinsics, exclusive with hfov_deg
       by_hand<S>("fy_px"),
       by_hand<S>("principal_point_px"),
-      number("rate_hz", &S::rate_hz, Range::gt(0)),
-      degrees("pan_max_deg", &S::pan_max_rad, Range::closed(0, 180)),
-      degrees("pan_speed_max_deg_s", &S::pan_speed_max_rad_s, Range::gt(0)),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),  // slower: a schedule of huge step counts
       number("near_m", &S::near_m, Range::gt(0)),
       number("far_m", &S::far_m, Range::gt(0)),
       by_hand<S>("ptz"),
@@ -90,8 +91,17 @@ const std::vector<Field<model::CameraSpec>>& camera_fields() {
   return f;
 }
 
-const std::vector<Field<model::PtzSpec>>& ptz_fields() {
-  using S = model::PtzSpec;
+const std::vector<Field<PtzDef>>& pan_limit_fields() {
+  using S = PtzDef;
+  static const std::vector<Field<S>> f = {
+      degrees("pan_max_deg", &S::pan_max_rad, Range::closed(0, 180)),
+      degrees("pan_speed_max_deg_s", &S::pan_speed_max_rad_s, Range::gt(0)),
+  };
+  return f;
+}
+
+const std::vector<Field<PtzDef>>& ptz_fields() {
+  using S = PtzDef;
   static const std::vector<Field<S>> f = {
       by_hand<S>("mode"),
       degrees("accel_max_deg_s2", &S::accel_max_rad_s2, Range::ge(0)),
@@ -142,8 +152,20 @@ const std::vector<Field<model::LaserSpec>>& laser_fields() {
       degrees("fov_deg", &S::fov_rad, Range::open_closed(0, 360)),
       integer("beams", &S::beams, Range::ge(2)),
       number("range_m", &S::range_m, Range::gt(0)),
-      number("rate_hz", &S::rate_hz, Range::gt(0)),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),
   };
+  return f;
+}
+
+const std::vector<Field<model::SonarSpec>>& sonar_fields() {
+  using S = model::SonarSpec;
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::ge(0.1))};
+  return f;
+}
+
+const std::vector<Field<model::OdometrySpec>>& odometry_fields() {
+  using S = model::OdometrySpec;
+  static const std::vector<Field<S>> f = {number("rate_hz", &S::rate_hz, Range::ge(0.1))};
   return f;
 }
 
@@ -151,7 +173,7 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
   using S = ControllerDef;
   const Range ge0 = Range::ge(0), gt0 = Range::gt(0), frac = Range::closed(0, 1);
   static const std::vector<Field<S>> f = {
-      number("rate_hz", &S::rate_hz, gt0),
+      number("rate_hz", &S::rate_hz, Range::ge(0.1)),
       number("conductor_speed_m_s", &S::conductor_speed_m_s, ge0),
       number("follower_speed_max_m_s", &S::follower_speed_max_m_s, gt0),
       degrees("rspeed_max_deg_s", &S::rspeed_max_rad_s, gt0),
@@ -273,18 +295,13 @@ const std::vector<Field<model::MarkerAppearance>>& marker_fields() {
 
 namespace {
 
-struct Section {
-  std::string path;
-  std::vector<std::string_view> keys;
-};
-
 const std::vector<Section>& sections() {
   static const std::vector<std::string_view> pose = {"x", "y", "yaw_deg"};
   static const std::vector<Section> s = {
-      {"",
-       {"name",   "physics", "duration",   "floor",      "lights",     "obstacles", "robot_model",
-        "robots", "camera",  "laser",      "controller", "radio",      "formation", "evaluation",
-        "events", "removal", "perception", "oracle",     "appearance", "detector"}},
+      {"", {"name",        "physics", "duration",   "floor",      "lights", "obstacles",
+            "robot_model", "robots",  "camera",     "laser",      "sonar",  "odometry",
+            "controller",  "radio",   "formation",  "evaluation", "events", "removal",
+            "perception",  "oracle",  "appearance", "detector"}},
       {"physics", keys_of(physics_fields())},
       {"duration", keys_of(duration_fields())},
       {"floor", keys_of(floor_fields())},
@@ -304,11 +321,13 @@ const std::vector<Section>& sections() {
       {"robots.start.origin", {"x", "y"}},
       {"robots.list[]", {"id", "pose", "heading_random_deg"}},
       {"robots.list[].pose", pose},
-      {"camera", keys_of(camera_fields())},
+      {"camera", concat(keys_of(camera_fields()), keys_of(pan_limit_fields()))},
       {"camera.ptz", keys_of(ptz_fields())},
       {"camera.effects", keys_of(effects_fields())},
       {"camera.effects.distortion", keys_of(distortion_fields())},
       {"laser", keys_of(laser_fields())},
+      {"sonar", keys_of(sonar_fields())},
+      {"odometry", keys_of(odometry_fields())},
       {"controller", keys_of(controller_fields())},
       {"radio", keys_of(radio_fields())},
       {"formation", {"initial", "d_desired_m", "custom"}},
@@ -328,23 +347,30 @@ const std::vector<Section>& sections() {
 
 }  // namespace
 
-const std::vector<std::string_view>& keys_at(std::string_view path) {
+const std::vector<std::string_view>& keys_in(const std::vector<Section>& sections,
+                                             std::string_view path) {
   static const std::vector<std::string_view> none;
-  for (const auto& s : sections())
+  for (const auto& s : sections)
     if (s.path == path) return s.keys;
   return none;
+}
+
+std::vector<std::string> dotted_keys(const std::vector<Section>& sections) {
+  std::vector<std::string> out;
+  for (const auto& s : sections)
+    for (std::string_view k : s.keys)
+      out.push_back(s.path.empty() ? std::string(k) : s.path + "." + std::string(k));
+  return out;
+}
+
+const std::vector<std::string_view>& keys_at(std::string_view path) {
+  return keys_in(sections(), path);
 }
 
 }  // namespace formsim::io::schema
 
 namespace formsim::io {
 
-std::vector<std::string> world_keys() {
-  std::vector<std::string> out;
-  for (const auto& s : schema::sections())
-    for (std::string_view k : s.keys)
-      out.push_back(s.path.empty() ? std::string(k) : s.path + "." + std::string(k));
-  return out;
-}
+std::vector<std::string> world_keys() { return schema::dotted_keys(schema::sections()); }
 
 }  // namespace formsim::io

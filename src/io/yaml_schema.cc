@@ -1,5 +1,8 @@
 #include "io/yaml_schema.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -33,11 +36,28 @@ std::string key_list(const std::vector<std::string_view>& keys) {
   return s;
 }
 
+// The node budget of one conversion: yaml-cpp shares an aliased node, so a small document can
+// stand for billions of nodes once walked.
+struct Walk {
+  std::size_t limit;
+  std::size_t nodes_left = limit;
+  bool reported = false;
+};
+
 // Converts a yaml-cpp tree. `fixed` (when set) locates every node there (override values).
 Node convert(const YAML::Node& y, const std::string& file, const std::string& path,
-             const SourceLocation* fixed, int depth, Diagnostics& diags) {
+             const SourceLocation* fixed, int depth, Walk& walk, Diagnostics& diags) {
   Node n;
   n.loc = fixed ? *fixed : loc_from_mark(y.Mark(), file);
+  if (walk.nodes_left == 0) {
+    if (!walk.reported)
+      diags.error(n.loc, "the YAML document has more nodes than the limit of " +
+                             std::to_string(walk.limit) + " (aliases count at every use)" +
+                             kLiftLimits);
+    walk.reported = true;
+    return n;
+  }
+  --walk.nodes_left;
   if (depth > kMaxDepth) {
     diags.error(n.loc, "YAML nesting deeper than " + std::to_string(kMaxDepth) + " levels");
     return n;
@@ -50,13 +70,17 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
     case YAML::NodeType::Scalar:
       n.kind = Node::Kind::scalar;
       n.text = y.Scalar();
+      // yaml-cpp tags a plain scalar "?", a quoted one "!", an explicit tag by its name.
+      n.plain = y.Tag() == "?";
+      if (const auto problem = text_problem(n.text))
+        diags.error(n.loc, "the value of " + quote(path) + " has " + *problem);
       break;
     case YAML::NodeType::Sequence: {
       n.kind = Node::Kind::sequence;
       std::size_t i = 0;
       for (const auto& item : y) {
         n.items.push_back(
-            convert(item, file, join_path(path, std::to_string(i)), fixed, depth + 1, diags));
+            convert(item, file, join_path(path, std::to_string(i)), fixed, depth + 1, walk, diags));
         ++i;
       }
       break;
@@ -72,6 +96,10 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
         }
         key.kind = Node::Kind::scalar;
         key.text = kv.first.Scalar();
+        if (const auto problem = text_problem(key.text)) {
+          diags.error(key.loc, "a key " + where_in(path) + " has " + *problem);
+          continue;
+        }
         const auto dup = std::find_if(n.entries.begin(), n.entries.end(),
                                       [&](const auto& e) { return e.first.text == key.text; });
         if (dup != n.entries.end()) {
@@ -81,7 +109,8 @@ Node convert(const YAML::Node& y, const std::string& file, const std::string& pa
           diags.error(key.loc, std::move(msg));
           continue;
         }
-        Node value = convert(kv.second, file, join_path(path, key.text), fixed, depth + 1, diags);
+        Node value =
+            convert(kv.second, file, join_path(path, key.text), fixed, depth + 1, walk, diags);
         // yaml-cpp locates an empty value at the next token; the key is the better place.
         if (value.is_null()) value.loc = key.loc;
         n.entries.emplace_back(std::move(key), std::move(value));
@@ -127,7 +156,7 @@ bool check_range(const Node& n, const std::string& path, double v, const Range& 
     bound.hi.reset();
   else
     bound.lo.reset();
-  diags.error(n.loc, quote(path) + " must be " + bound.describe() + ", got " + n.text);
+  diags.error(n.loc, quote(path) + " must be " + bound.describe() + ", got " + escape(n.text));
   return false;
 }
 
@@ -150,22 +179,15 @@ std::string describe(const Node& node) {
     case Node::Kind::null:
       return "an empty value";
     case Node::Kind::scalar:
-      return quote(node.text);
+      // A number in quotes or with a tag is a string: say so, since it looks like a number.
+      return node.plain ? quote(node.text)
+                        : "the string " + quote(node.text) + " (quoted or tagged)";
     case Node::Kind::sequence:
       return "a list";
     case Node::Kind::map:
       return "a map";
   }
   return "?";
-}
-
-std::string quote(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out += '\'';
-  out += s;
-  out += '\'';
-  return out;
 }
 
 std::string location_text(const SourceLocation& loc, const std::string& relative_to_file) {
@@ -178,7 +200,8 @@ std::string location_text(const SourceLocation& loc, const std::string& relative
   return s;
 }
 
-std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags) {
+std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags,
+                          const InputLimits& limits) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
@@ -191,24 +214,55 @@ std::optional<Node> parse(const std::string& text, const std::string& file, Diag
     diags.error(loc_from_mark(docs[1].Mark(), file),
                 "a file holds one YAML document, found " + std::to_string(docs.size()));
   }
-  return convert(docs[0], file, "", nullptr, 0, diags);
+  Walk walk{limits.yaml_nodes};
+  return convert(docs[0], file, "", nullptr, 0, walk, diags);
 }
 
-std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    diags.error({path.string(), 0, 0},
-                std::string("cannot read file: ") + (err ? std::strerror(err) : "open failed"));
+std::optional<std::string> read_text_file(const std::filesystem::path& path,
+                                          std::uintmax_t max_bytes, Diagnostics& diags) {
+  const SourceLocation at{path.string(), 0, 0};
+  auto fail = [&](const std::string& why) {
+    diags.error(at, why);
     return std::nullopt;
+  };
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return fail(std::string("cannot read file: ") + std::strerror(errno));
+  // Checked before opening: opening a FIFO for reading blocks until a writer comes.
+  if (!S_ISREG(st.st_mode)) return fail("not a regular file");
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+    return fail("the file has " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                std::to_string(max_bytes) + kLiftLimits);
+  // O_NONBLOCK: should the path be swapped for a FIFO after the check, open does not block.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(std::string("cannot read file: ") + std::strerror(errno));
+  std::string text;
+  char buf[65536];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      return fail(std::string("cannot read file: ") + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > max_bytes) {  // it grew after the check
+      ::close(fd);
+      return fail("the file has more bytes than the limit of " + std::to_string(max_bytes) +
+                  kLiftLimits);
+    }
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    diags.error({path.string(), 0, 0}, "cannot read file: read error");
-    return std::nullopt;
-  }
-  return parse(ss.str(), path.string(), diags);
+  ::close(fd);
+  return text;
+}
+
+std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& diags,
+                               const InputLimits& limits) {
+  const auto text = read_text_file(path, limits.yaml_file_bytes, diags);
+  if (!text) return std::nullopt;
+  return parse(*text, path.string(), diags, limits);
 }
 
 std::string override_origin(const std::string& override_text) { return "--set " + override_text; }
@@ -227,7 +281,8 @@ void apply_override(Node& root, const std::string& text, Diagnostics& diags) {
 
   Node value;
   try {
-    value = convert(YAML::Load(value_text), origin.file, key, &origin, 0, diags);
+    Walk walk{InputLimits{}.yaml_nodes};
+    value = convert(YAML::Load(value_text), origin.file, key, &origin, 0, walk, diags);
   } catch (const YAML::Exception& e) {
     diags.error(origin, "invalid value '" + value_text + "': " + e.msg);
     return;
@@ -280,42 +335,10 @@ void apply_override(Node& root, const std::string& text, Diagnostics& diags) {
   *cur = std::move(value);
 }
 
-bool Range::contains(double v) const {
-  if (lo && (lo_inclusive ? v < *lo : v <= *lo)) return false;
-  if (hi && (hi_inclusive ? v > *hi : v >= *hi)) return false;
-  return true;
-}
-
-std::string Range::describe() const {
-  if (lo && hi) {
-    return std::string("in ") + (lo_inclusive ? "[" : "(") + format_number(*lo) + ", " +
-           format_number(*hi) + (hi_inclusive ? "]" : ")");
-  }
-  if (lo) return std::string(lo_inclusive ? ">= " : "> ") + format_number(*lo);
-  if (hi) return std::string(hi_inclusive ? "<= " : "< ") + format_number(*hi);
-  return "any number";
-}
-
-std::optional<long long> parse_integer(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return std::nullopt;
-  long long v = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
-std::string format_number(double v) {
-  char buf[64];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  if (ec != std::errc()) return std::to_string(v);
-  return std::string(buf, ptr);
-}
-
 std::optional<double> read_number(const Node& n, const std::string& path, const Range& r,
                                   Diagnostics& diags) {
   const std::optional<double> v = n.is_scalar() ? parse_double(n.text) : std::nullopt;
-  if (!v) {
+  if (!v || !n.plain) {
     diags.error(n.loc, "expected a number for '" + path + "', got " + describe(n));
     return std::nullopt;
   }
@@ -326,7 +349,7 @@ std::optional<double> read_number(const Node& n, const std::string& path, const 
 std::optional<int> read_int(const Node& n, const std::string& path, const Range& r,
                             Diagnostics& diags) {
   const std::optional<long long> v = n.is_scalar() ? parse_integer(n.text) : std::nullopt;
-  if (!v) {
+  if (!v || !n.plain) {
     diags.error(n.loc, "expected an integer for '" + path + "', got " + describe(n));
     return std::nullopt;
   }
@@ -338,7 +361,7 @@ std::optional<int> read_int(const Node& n, const std::string& path, const Range&
 }
 
 std::optional<bool> read_bool(const Node& n, const std::string& path, Diagnostics& diags) {
-  if (n.is_scalar()) {
+  if (n.is_scalar() && n.plain) {
     if (n.text == "true" || n.text == "True" || n.text == "TRUE") return true;
     if (n.text == "false" || n.text == "False" || n.text == "FALSE") return false;
   }
@@ -545,7 +568,12 @@ void append_sorted(const Diagnostics& local, const std::vector<std::string>& fil
     if (line(a) != line(b)) return line(a) < line(b);
     return a->where.col < b->where.col;
   });
-  for (const Diagnostic* d : sorted) out.error(d->where, d->message);
+  // Messages echo values from the files: escaped, each error stays one line.
+  for (const Diagnostic* d : sorted) {
+    SourceLocation where = d->where;
+    where.file = escape(where.file);
+    out.error(std::move(where), escape(d->message));
+  }
 }
 
 }  // namespace formsim::io::yaml

@@ -195,7 +195,7 @@ void PhysicsWorld::Impl::update_motors(Robot& r) {
 }
 
 void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
-  set_pan_command(robot, PanCommand{model::PtzMode::position, pan_rad});
+  set_pan_command(robot, PanCommand{PtzMode::position, pan_rad});
 }
 
 void PhysicsWorld::set_pan_command(int robot, const PanCommand& c) {
@@ -246,6 +246,12 @@ double PhysicsWorld::pan_encoder_rad(int robot) const {
 WheelOdometry PhysicsWorld::wheel_odometry(int robot) const {
   const Robot& r = impl_->robot(robot);
   return {r.odo_left_rad, r.odo_right_rad};
+}
+
+Vec3 PhysicsWorld::robot_angular_velocity_W_rad_s(int robot) const {
+  const Robot& r = impl_->robot(robot);
+  if (!r.in_world) return Vec3::Zero();
+  return from_bt(r.chassis->getAngularVelocity());
 }
 
 Vec2 PhysicsWorld::robot_velocity_W_m_s(int robot) const {
