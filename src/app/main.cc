@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/batch_flags.h"
+#include "app/report_command.h"
 #include "app/worker_command.h"
 #include "batch/paper_tables.h"
 #include "batch/plan.h"
@@ -19,6 +20,7 @@
 #include "eval/trial.h"
 #include "io/atomic_file.h"
 #include "io/trial_record.h"
+#include "io/world_json.h"
 #include "io/world_loader.h"
 #include "io/yaml_schema.h"
 #include "render/renderer.h"
@@ -40,6 +42,7 @@ struct RunArgs {
   std::string perception;  // empty: the world's
   bool quiet = false;
   bool no_limits = false;
+  bool report = false;  // --report: report.html and figures/ at the end
 };
 
 render::EglPlatform parse_platform(const std::string& s) {
@@ -99,6 +102,7 @@ int run_command(const RunArgs& a) {
   cfg.seed = a.seed;
   if (!a.video.empty()) cfg.video_path = a.video;
   try {
+    io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
@@ -137,6 +141,7 @@ struct BatteryArgs {
   std::string perception;
   bool quiet = false;
   app::BatchFlags batch;
+  bool no_report = false;
 };
 
 int battery_command(const BatteryArgs& a) {
@@ -203,6 +208,7 @@ struct SweepArgs {
   std::string out;
   bool quiet = false;
   app::BatchFlags batch;
+  bool no_report = false;
 };
 
 int sweep_command(const SweepArgs& a) {
@@ -280,6 +286,8 @@ int main(int argc, char** argv) {
                 "Lift the resource limits on inputs (file sizes, YAML nodes, mesh vertices and "
                 "triangles, laser beams, solver iterations, physics steps; "
                 "docs/world-format.md, Limits)");
+  cmd->add_flag("--report", run.report,
+                "Then write report.html and figures/ into the output directory (formsim report)");
 
   BatteryArgs battery;
   CLI::App* bat = app.add_subcommand(
@@ -315,6 +323,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"vision", "oracle"}));
   bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
   app::add_batch_flags(bat, battery.batch);
+  bat->add_flag("--no-report", battery.no_report,
+                "Do not write report.html and figures/ at the end (formsim report)");
 
   SweepArgs sweep;
   CLI::App* swp = app.add_subcommand(
@@ -335,6 +345,8 @@ int main(int argc, char** argv) {
                   "Output directory: runs/<world>/<key=level,...>/seed-<s>/, runs.csv, "
                   "report.json, report.md (required but for --list-tasks)");
   swp->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors (no progress)");
+  swp->add_flag("--no-report", sweep.no_report,
+                "Do not write report.html and figures/ at the end (formsim report)");
   app::add_batch_flags(swp, sweep.batch);
 
   app::RunTaskArgs task;
@@ -358,6 +370,17 @@ int main(int argc, char** argv) {
   col->add_option("dir", collect.out, "The battery's or sweep's output directory")->required();
   col->add_flag("--quiet,-q", collect.quiet, "No summary line");
 
+  std::string report_dir;
+  bool report_quiet = false;
+  CLI::App* rep = app.add_subcommand(
+      "report",
+      "Write DIR/report.html (self-contained, opens offline) and its figures in DIR/figures/ "
+      "(SVG, PNG, PDF) for a run, battery or sweep output directory, from its output files "
+      "alone. Needs python3 with matplotlib (./scripts/setup installs it).");
+  rep->add_option("dir", report_dir, "A formsim run, battery or sweep output directory")
+      ->required();
+  rep->add_flag("--quiet,-q", report_quiet, "Print nothing but errors");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -365,10 +388,22 @@ int main(int argc, char** argv) {
     // Bad arguments exit with 2, as bad input does elsewhere (--help and --version with 0).
     return rc != 0 ? kExitBadInput : rc;
   }
-  if (cmd->parsed()) return run_command(run);
-  if (bat->parsed()) return battery_command(battery);
-  if (swp->parsed()) return sweep_command(sweep);
+  using formsim::app::report_after;
+  // Task runs and task lists write no reports, so no report.html either.
+  auto whole_plan = [](const app::BatchFlags& f) {
+    return !f.list_tasks && f.task.empty() && f.task_range.empty() &&
+           !(f.task_from_env_opt && f.task_from_env_opt->count() > 0);
+  };
+  if (cmd->parsed())
+    return report_after(run_command(run), run.report, run.out, run.quiet, "formsim run");
+  if (bat->parsed())
+    return report_after(battery_command(battery), !battery.no_report && whole_plan(battery.batch),
+                        battery.out, battery.quiet, "formsim battery");
+  if (swp->parsed())
+    return report_after(sweep_command(sweep), !sweep.no_report && whole_plan(sweep.batch),
+                        sweep.out, sweep.quiet, "formsim sweep");
   if (tsk->parsed()) return app::run_task_command(task);
   if (col->parsed()) return app::collect_command(collect);
+  if (rep->parsed()) return formsim::app::make_report(report_dir, report_quiet, "formsim report");
   return 0;
 }

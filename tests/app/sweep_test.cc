@@ -44,7 +44,8 @@ TEST(Sweep, HelpDocumentsEveryFlag) {
   for (const char* flag :
        {"spec", "-j", "--out", "-q", "--list-tasks", "--task", "--task-range", "--task-from-env",
         "--chunk", "--backend", "--slurm-partition", "--slurm-time", "--slurm-cpus-per-task",
-        "--slurm-mem", "--slurm-account", "--slurm-arg", "--slurm-max-running", "--formsim-bin"})
+        "--slurm-mem", "--slurm-account", "--slurm-arg", "--slurm-max-running", "--formsim-bin",
+        "--no-report"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_NE(sh(kBin + " --help").output.find("sweep"), std::string::npos);
 }

@@ -85,6 +85,11 @@ TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
   const std::string tc = trajectory_csv({{0.5, 3, kInf, -kInf, kNan, 0.25, false, 1, true}});
   EXPECT_EQ(data_lines(tc)[0], "0.500,3,,,,0.250000,follower,1,1");
 
+  const std::string lc = links_csv({{0.5, 2, 1, kNan, -kInf}, {0.6, 2, 1, -0.0125, 0.5}});
+  EXPECT_EQ(data_lines(lc)[0], "0.500,2,1,,");
+  EXPECT_EQ(data_lines(lc)[1], "0.600,2,1,-0.012500,0.500000");
+  EXPECT_TRUE(no_inf_nan(lc)) << lc;
+
   PerceptionRow p{};
   p.t_s = kNan;
   p.visible_fraction = kInf;
