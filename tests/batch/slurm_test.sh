@@ -4,6 +4,7 @@
 # 8-task sweep through it compared with the local backend (runs.csv but for the wall-time column,
 # and every run's CSV outputs byte for byte), collect against what the run wrote, then a task
 # scancel'ed while it runs, a failed row with Slurm's state, and a resume that submits only it.
+# The sweeps write no report.html (--no-report): run reports show wall times, which differ.
 #   slurm_test.sh FORMSIM_BINARY SOURCE_DIR
 # Exit 77 (ctest's SKIP_RETURN_CODE) with "SKIP: ..." when it cannot be root or runs inside a
 # chroot; never a silent pass.
@@ -128,10 +129,10 @@ factors:
   duration.max_sim_s: [2, 60]
 SPEC
 cd "$work"
-"$bin" sweep tiny.yaml -j 2 --out local -q || fail "the local sweep failed"
+"$bin" sweep tiny.yaml --no-report -j 2 --out local -q || fail "the local sweep failed"
 [ "$("$bin" sweep tiny.yaml --list-tasks | wc -l)" -eq 8 ] || fail "expected 8 tasks"
 
-"$bin" sweep tiny.yaml --backend slurm --out slurm 2>slurm.err || {
+"$bin" sweep tiny.yaml --no-report --backend slurm --out slurm 2>slurm.err || {
   cat slurm.err
   fail "the Slurm sweep failed"
 }
@@ -157,7 +158,7 @@ done
 echo "slurm_test: the Slurm backend's runs equal the local backend's; collect gives the same bytes"
 
 # scancel one task while it runs: a failed row with Slurm's state; the resume runs only it.
-"$bin" sweep tiny.yaml --backend slurm --out cancel 2>cancel.err &
+"$bin" sweep tiny.yaml --no-report --backend slurm --out cancel 2>cancel.err &
 follower=$!
 job=""
 for i in $(seq 300); do
@@ -191,7 +192,7 @@ case "$row" in
 *"slurm: CANCELLED"*) ;;
 *) fail "task $victim's row does not say slurm: CANCELLED: '$row'" ;;
 esac
-"$bin" sweep tiny.yaml --backend slurm --out cancel 2>resume.err || {
+"$bin" sweep tiny.yaml --no-report --backend slurm --out cancel 2>resume.err || {
   cat resume.err
   fail "the resume failed"
 }
@@ -202,7 +203,7 @@ diff <(drop_wall local/runs.csv) <(drop_wall cancel/runs.csv) ||
   fail "after the resume, runs.csv differs from the local one's"
 echo "slurm_test: scancel of task $victim gave 'slurm: CANCELLED'; the resume ran only it"
 # ^C on the follower cancels the array with scancel and exits 130.
-"$bin" sweep tiny.yaml --backend slurm --out interrupt 2>interrupt.err &
+"$bin" sweep tiny.yaml --no-report --backend slurm --out interrupt 2>interrupt.err &
 follower=$!
 job=""
 for i in $(seq 300); do
