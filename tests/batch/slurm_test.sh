@@ -18,7 +18,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # scripts/check-fresh-debian runs the tests in a chroot: installing slurm-wlm there would start
 # munged inside it (left running, holding the root's mounts) and add packages to a check of
 # what scripts/setup installs. The host's run is the real one.
-if [ -r /proc/1/root/. ] && [ "$(stat -c %d:%i /)" != "$(stat -c %d:%i /proc/1/root/.)" ]; then
+# It says so with FORMSIM_FRESH_ROOT=1; the inode test catches other chroots.
+if [ "${FORMSIM_FRESH_ROOT:-0}" = 1 ] ||
+  { [ -r /proc/1/root/. ] && [ "$(stat -c %d:%i /)" != "$(stat -c %d:%i /proc/1/root/.)" ]; }; then
   skip "inside a chroot (scripts/check-fresh-debian); the Slurm test runs on the host"
 fi
 
