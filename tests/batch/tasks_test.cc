@@ -212,7 +212,7 @@ TEST(Slurm, ScriptRendering) {
   SbatchScript s;
   s.tool = "sweep";
   s.name = "formsim-noise";
-  s.out = "/shared/out dir";
+  s.out = "/cluster/out dir";
   s.tasks = 10;
   s.array = {0, 1, 2, 4};
   s.options.formsim_bin = "/opt/formsim/bin/formsim";
@@ -228,19 +228,19 @@ TEST(Slurm, ScriptRendering) {
   EXPECT_EQ(t.rfind("#!/bin/bash\n", 0), 0u);
   for (const char* line :
        {"\n#SBATCH --job-name=formsim-noise\n", "\n#SBATCH --array=0-2,4%3\n",
-        "\n#SBATCH --output=\"/shared/out dir/slurm-logs/%A_%a.out\"\n",
+        "\n#SBATCH --output=\"/cluster/out dir/slurm-logs/%A_%a.out\"\n",
         "\n#SBATCH --cpus-per-task=2\n", "\n#SBATCH --partition=gpu\n",
         "\n#SBATCH --time=0:30:00\n", "\n#SBATCH --mem=2G\n", "\n#SBATCH --account=lab\n",
         "\n#SBATCH --gres=gpu:1\n",
         "\nexport LP_NUM_THREADS=\"${LP_NUM_THREADS:-${SLURM_CPUS_PER_TASK:-1}}\"\n",
-        "\nexec /opt/formsim/bin/formsim run-task '/shared/out dir' --chunk 2 --task-from-env "
+        "\nexec /opt/formsim/bin/formsim run-task '/cluster/out dir' --chunk 2 --task-from-env "
         "SLURM_ARRAY_TASK_ID\n",
-        "#   sbatch '/shared/out dir/formsim.sbatch'\n"})
+        "#   sbatch '/cluster/out dir/formsim.sbatch'\n"})
     EXPECT_NE(t.find(line), std::string::npos) << line << "\n" << t;
   // What sbatch's --output would misread, and line breaks, are refused.
-  s.out = "/shared/100%";
+  s.out = "/cluster/100%";
   EXPECT_THROW(sbatch_script(s), ArgError);
-  s.out = "/shared/out";
+  s.out = "/cluster/out";
   s.options.extra_args = {"--x\n#SBATCH --y"};
   EXPECT_THROW(sbatch_script(s), ArgError);
 }
