@@ -41,6 +41,15 @@ std::optional<batch::TaskRange> selected_tasks(const BatchFlags& f, std::size_t 
   return std::nullopt;
 }
 
+}  // namespace
+
+bool runs_whole_plan(const BatchFlags& f) {
+  const bool from_env = f.task_from_env_opt && f.task_from_env_opt->count() > 0;
+  return !f.list_tasks && f.task.empty() && f.task_range.empty() && !from_env;
+}
+
+namespace {
+
 fs::path self_exe() {
   std::error_code ec;
   return fs::read_symlink("/proc/self/exe", ec);

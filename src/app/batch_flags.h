@@ -26,6 +26,8 @@ struct BatchFlags {
 };
 
 void add_task_flags(CLI::App* cmd, BatchFlags& f);
+// Whether the flags run the whole plan, writing its reports: no --list-tasks, no task selection.
+bool runs_whole_plan(const BatchFlags& f);
 // add_task_flags() and the backend's.
 void add_batch_flags(CLI::App* cmd, BatchFlags& f);
 

@@ -390,17 +390,14 @@ int main(int argc, char** argv) {
   }
   using formsim::app::report_after;
   // Task runs and task lists write no reports, so no report.html either.
-  auto whole_plan = [](const app::BatchFlags& f) {
-    return !f.list_tasks && f.task.empty() && f.task_range.empty() &&
-           !(f.task_from_env_opt && f.task_from_env_opt->count() > 0);
-  };
   if (cmd->parsed())
     return report_after(run_command(run), run.report, run.out, run.quiet, "formsim run");
   if (bat->parsed())
-    return report_after(battery_command(battery), !battery.no_report && whole_plan(battery.batch),
-                        battery.out, battery.quiet, "formsim battery");
+    return report_after(battery_command(battery),
+                        !battery.no_report && app::runs_whole_plan(battery.batch), battery.out,
+                        battery.quiet, "formsim battery");
   if (swp->parsed())
-    return report_after(sweep_command(sweep), !sweep.no_report && whole_plan(sweep.batch),
+    return report_after(sweep_command(sweep), !sweep.no_report && app::runs_whole_plan(sweep.batch),
                         sweep.out, sweep.quiet, "formsim sweep");
   if (tsk->parsed()) return app::run_task_command(task);
   if (col->parsed()) return app::collect_command(collect);
