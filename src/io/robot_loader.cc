@@ -70,7 +70,10 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
                           robot_keys_at("sonar.ring[]"), d);
           if (!t.valid()) continue;
           model::RobotModel::Sonar s{Vec3::Zero(), 0.0};
-          const bool present = t.require("position_m") & t.require("yaw_deg");
+          // Both checked (no short circuit), so that both missing keys are reported.
+          const bool has_position = t.require("position_m");
+          const bool has_yaw = t.require("yaw_deg");
+          const bool present = has_position && has_yaw;
           const auto element = read_fields(t, schema::robot_sonar_ring_fields(), s);
           if (present && element.ok("position_m") && element.ok("yaw_deg")) {
             s.yaw_rad = wrap_angle_rad(s.yaw_rad);

@@ -162,6 +162,8 @@ bool check_range(const Node& n, const std::string& path, double v, const Range& 
 
 }  // namespace
 
+Node::Node() = default;
+
 const Node* Node::find(std::string_view key) const {
   for (const auto& e : entries)
     if (e.first.text == key) return &e.second;
@@ -209,7 +211,11 @@ std::optional<Node> parse(const std::string& text, const std::string& file, Diag
     diags.error(loc_from_mark(e.mark, file), "invalid YAML: " + e.msg);
     return std::nullopt;
   }
-  if (docs.empty()) return Node{Node::Kind::null, {}, {}, {}, {file, 0, 0}};
+  if (docs.empty()) {
+    Node empty;
+    empty.loc = {file, 0, 0};
+    return empty;
+  }
   if (docs.size() > 1) {
     diags.error(loc_from_mark(docs[1].Mark(), file),
                 "a file holds one YAML document, found " + std::to_string(docs.size()));

@@ -24,6 +24,11 @@ namespace formsim::io::yaml {
 struct Node {
   enum class Kind { null, scalar, sequence, map };
 
+  // Defined out of line: Node holds pairs of itself, and clang 14 with libstdc++ 12 rejects the
+  // cycle when an implicit (constexpr) default constructor must be defined while
+  // std::pair<Node, Node> is still incomplete (seen building the fuzz targets with clang).
+  Node();
+
   Kind kind = Kind::null;
   std::string text;                            // scalar: the text as written (unquoted)
   std::vector<Node> items;                     // sequence
