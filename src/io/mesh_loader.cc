@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <string_view>
 #include <system_error>
 
@@ -106,6 +108,24 @@ void count(const aiScene* scene, const aiNode* n, std::size_t& vertices, std::si
   for (unsigned i = 0; i < n->mNumChildren; ++i) count(scene, n->mChildren[i], vertices, faces);
 }
 
+std::string_view trimmed(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string_view::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// A PLY file (first line "ply") whose header never ends: assimp 5.2's PLY reader keeps reading
+// at the end of such a file forever (found by fuzz/robot_mesh_fuzz), so it is rejected before
+// assimp sees it. Only the header's lines are read; binary data starts after end_header.
+bool ply_header_never_ends(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || trimmed(line) != "ply") return false;
+  while (std::getline(in, line))
+    if (starts_with(trimmed(line), "end_header")) return false;
+  return true;
+}
+
 }  // namespace
 
 std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags,
@@ -122,6 +142,10 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
     diags.error(where, "cannot load mesh: the file has " + std::to_string(bytes) +
                            " bytes, more than the limit of " +
                            std::to_string(limits.mesh_file_bytes) + kLiftLimits);
+    return std::nullopt;
+  }
+  if (ply_header_never_ends(path)) {
+    diags.error(where, "cannot load mesh: the PLY header has no end_header line");
     return std::nullopt;
   }
   Assimp::Importer importer;

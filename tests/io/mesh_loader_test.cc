@@ -117,6 +117,18 @@ TEST(MeshLoader, VerticesThatAreNotFiniteAreAnError) {
   }
 }
 
+// Regression (fuzz/robot_mesh_fuzz): assimp loops forever on a PLY header without end_header.
+TEST(MeshLoader, PlyHeaderWithoutEndIsAnErrorNotAHang) {
+  for (const char* tail : {"", "0 0 0\n1 0 0\n", "property float y\nname: not a mesh\n"}) {
+    const std::string path = temp_mesh(
+        "no_end_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + tail);
+    Diagnostics diags;
+    EXPECT_FALSE(load_mesh(path, diags).has_value()) << tail;
+    ASSERT_EQ(diags.items().size(), 1u) << tail;
+    EXPECT_EQ(diags.items()[0].message, "cannot load mesh: the PLY header has no end_header line");
+  }
+}
+
 TEST(MeshLoader, AValidPlyStillLoads) {
   const std::string path =
       temp_mesh("good.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
