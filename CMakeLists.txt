@@ -26,6 +26,28 @@ if(FORMSIM_WERROR)
   target_compile_options(formsim_warnings INTERFACE -Werror)
 endif()
 
+# Sanitizers (scripts/ci-sanitizers): e.g. -DFORMSIM_SANITIZE=address,undefined adds them to the
+# compile and link of every target built here (the project's libraries, tests, app, benchmarks).
+# UB is fatal, so that a finding fails the test that hit it instead of scrolling by.
+set(FORMSIM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined)")
+if(FORMSIM_SANITIZE)
+  add_compile_options(-fsanitize=${FORMSIM_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${FORMSIM_SANITIZE})
+endif()
+
+# libFuzzer targets under fuzz/ (scripts/ci-fuzz); needs clang (CC=clang CXX=clang++). The
+# libraries get coverage instrumentation and ASan+UBSan; each fuzzer links libFuzzer's main.
+option(FORMSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(FORMSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FORMSIM_FUZZ=ON needs clang: CC=clang CXX=clang++ cmake ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Bullet REQUIRED)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FormsimOpenCV.cmake)
@@ -47,6 +69,10 @@ if(FORMSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(FORMSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(FORMSIM_BUILD_BENCHMARKS)
