@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -202,10 +203,50 @@ std::string location_text(const SourceLocation& loc, const std::string& relative
   return s;
 }
 
+namespace {
+
+// Where each document starts, and nothing else, from yaml-cpp's event parser.
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// yaml-cpp 0.7's LoadAll never returns on a ',' where a document's node belongs (",", "a:
+// 1\n---\n,"): the parser yields an empty document without consuming the ',', again and again,
+// growing memory (found by fuzz/world_loader_fuzz). Walks the documents first and returns where one
+// starts at the very place the previous one did, so that LoadAll only sees text it finishes.
+std::optional<YAML::Mark> stalled_document(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts d;
+  while (parser.HandleNextDocument(d)) {
+    const std::size_t n = d.starts.size();
+    if (n >= 2 && d.starts[n - 1].pos == d.starts[n - 2].pos) return d.starts[n - 1];
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<Node> parse(const std::string& text, const std::string& file, Diagnostics& diags,
                           const InputLimits& limits) {
   std::vector<YAML::Node> docs;
   try {
+    if (const auto at = stalled_document(text)) {
+      diags.error(loc_from_mark(*at, file), "invalid YAML: unexpected ','");
+      return std::nullopt;
+    }
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     diags.error(loc_from_mark(e.mark, file), "invalid YAML: " + e.msg);

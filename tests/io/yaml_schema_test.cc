@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace formsim::io::yaml {
 namespace {
@@ -33,6 +36,22 @@ TEST(YamlSchema, LocationsAreOneBased) {
   EXPECT_EQ(c->loc.col, 6);
   EXPECT_EQ(c->items[1].loc.col, 10);
   EXPECT_EQ(c->items[1].loc.file, "t.yaml");
+}
+
+// Regression (fuzz/world_loader_fuzz): yaml-cpp's LoadAll loops forever, growing memory, on a
+// ',' where a document's node belongs; it is an error at the ','.
+TEST(YamlSchema, StrayCommaIsAnErrorNotAHang) {
+  for (const auto& [text, where] :
+       std::vector<std::pair<std::string, std::string>>{{",", "t.yaml:1:1"},
+                                                        {"\n ,\n", "t.yaml:2:2"},
+                                                        {"# c\n , s: a: {b: c}\n", "t.yaml:2:2"},
+                                                        {"a: 1\n---\n,\n", "t.yaml:3:1"}}) {
+    Diagnostics d;
+    EXPECT_FALSE(parse(text, "t.yaml", d).has_value()) << text;
+    EXPECT_EQ(d.format_all(), where + ": error: invalid YAML: unexpected ','\n") << text;
+  }
+  // A ',' inside a flow collection or a scalar is still fine.
+  EXPECT_EQ(parse_ok("a: [1, 2]\nb: x, y\n").find("b")->text, "x, y");
 }
 
 TEST(YamlSchema, EmptyValueIsLocatedAtItsKey) {
