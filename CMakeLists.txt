@@ -34,6 +34,11 @@ if(FORMSIM_SANITIZE)
   add_compile_options(-fsanitize=${FORMSIM_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${FORMSIM_SANITIZE})
+  # GCC 12 with ASan gives false -Wmaybe-uninitialized inside libstdc++'s <regex> (GCC's manual:
+  # sanitizers can make that warning wrong), which FORMSIM_WERROR would make fatal.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # libFuzzer targets under fuzz/ (scripts/ci-fuzz); needs clang (CC=clang CXX=clang++). The
