@@ -149,13 +149,31 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
     return std::nullopt;
   }
   Assimp::Importer importer;
-  const aiScene* scene =
-      // ValidateDataStructure runs before the other steps: it rejects a face that indexes past
-      // the vertices, which JoinIdenticalVertices would otherwise follow out of bounds.
-      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                           aiProcess_JoinIdenticalVertices |
-                                           aiProcess_GenSmoothNormals);
-  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
+  // ValidateDataStructure runs before the other steps: it rejects a face that indexes past the
+  // vertices, which JoinIdenticalVertices would otherwise follow out of bounds. The other steps
+  // run only on a scene without empty faces: on one (a PLY whose vertex count is short of its
+  // vertex lines reads them as faces of 0 indices), Triangulate's assertion aborts the process
+  // (found by fuzz/robot_mesh_fuzz).
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  auto failed = [](const aiScene* sc) {
+    return !sc || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !sc->mRootNode;
+  };
+  if (failed(scene)) {
+    diags.error(where, std::string("cannot load mesh: ") + importer.GetErrorString());
+    return std::nullopt;
+  }
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices == 0) {
+        diags.error(where, "cannot load mesh: a face has no vertices");
+        return std::nullopt;
+      }
+    }
+  }
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_GenSmoothNormals);
+  if (failed(scene)) {
     diags.error(where, std::string("cannot load mesh: ") + importer.GetErrorString());
     return std::nullopt;
   }

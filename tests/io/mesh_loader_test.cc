@@ -129,6 +129,20 @@ TEST(MeshLoader, PlyHeaderWithoutEndIsAnErrorNotAHang) {
   }
 }
 
+// Regression (fuzz/robot_mesh_fuzz): a PLY with more vertex lines than its header declares reads
+// the rest as faces of 0 indices, on which assimp's Triangulate asserts and aborts the process.
+TEST(MeshLoader, EmptyFaceIsAnErrorNotAnAbort) {
+  const std::string path =
+      temp_mesh("empty_face.ply",
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                "y\nproperty float z\nelement face 2\nproperty list uchar int "
+                "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  Diagnostics diags;
+  EXPECT_FALSE(load_mesh(path, diags).has_value());
+  ASSERT_EQ(diags.items().size(), 1u) << diags.format_all();
+  EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: ", 0), 0u) << diags.format_all();
+}
+
 TEST(MeshLoader, AValidPlyStillLoads) {
   const std::string path =
       temp_mesh("good.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
