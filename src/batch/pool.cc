@@ -1,5 +1,7 @@
 #include "batch/pool.h"
 
+#include "batch/blocked_signals.h"
+
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -25,29 +27,6 @@ namespace formsim::batch {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Signals: blocked while the pool runs and taken with sigtimedwait, so there is no race between
-// a signal and the wait for a worker.
-struct SignalGuard {
-  sigset_t pool_set{};
-  sigset_t old_mask{};
-  SignalGuard() {
-    sigemptyset(&pool_set);
-    sigaddset(&pool_set, SIGCHLD);
-    sigaddset(&pool_set, SIGINT);
-    sigaddset(&pool_set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &pool_set, &old_mask);
-  }
-  ~SignalGuard() {
-    // Drop what is pending for us (it was meant for the pool), then restore the mask.
-    timespec zero{0, 0};
-    while (sigtimedwait(&pool_set, nullptr, &zero) > 0) {
-    }
-    pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-};
 
 struct Worker {
   pid_t pid = -1;
@@ -172,7 +151,8 @@ PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& o) {
 
   int interrupts = 0;
   {
-    SignalGuard signals;
+    // Blocked while the pool runs, so that a signal cannot slip in before the wait for a worker.
+    const BlockedSignals signals{SIGCHLD, SIGINT, SIGTERM};
     std::vector<Worker> running;
     std::size_t next = 0;
     for (;;) {
@@ -181,14 +161,13 @@ PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& o) {
         Worker w;
         w.job = pending[next++];
         w.start = std::chrono::steady_clock::now();
-        w.pid = launch(o, jobs[w.job], env, signals.old_mask);
+        w.pid = launch(o, jobs[w.job], env, signals.old_mask());
         running.push_back(w);
       }
       if (running.empty()) break;
 
-      timespec one_second{1, 0};
       siginfo_t info;
-      const int sig = sigtimedwait(&signals.pool_set, &info, &one_second);
+      const int sig = signals.wait(1.0, &info);
       if (sig == SIGINT || sig == SIGTERM) {
         ++interrupts;
         if (!o.quiet)

@@ -1,5 +1,7 @@
 #include "batch/slurm_backend.h"
 
+#include "batch/blocked_signals.h"
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -36,32 +38,6 @@ void check_line(const std::string& what, const std::string& text) {
 std::string sbatch_value(const std::string& v) {
   return v.find_first_of(" \t") == std::string::npos ? v : "\"" + v + "\"";
 }
-
-// Signals are blocked while the array is followed and taken with sigtimedwait (the poll sleep).
-struct BlockSignals {
-  sigset_t set{}, old{};
-  BlockSignals() {
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, &old);
-  }
-  ~BlockSignals() {
-    timespec zero{0, 0};
-    while (sigtimedwait(&set, nullptr, &zero) > 0) {
-    }
-    pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  }
-  BlockSignals(const BlockSignals&) = delete;
-  BlockSignals& operator=(const BlockSignals&) = delete;
-  // Waits up to `seconds`; true when SIGINT or SIGTERM came.
-  bool wait(double seconds) const {
-    timespec t{static_cast<time_t>(seconds),
-               static_cast<long>((seconds - static_cast<time_t>(seconds)) * 1e9)};
-    const int sig = sigtimedwait(&set, nullptr, &t);
-    return sig == SIGINT || sig == SIGTERM;
-  }
-};
 
 std::string last_line(const std::string& text) {
   std::string t = text;
@@ -189,8 +165,9 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
 
   // From here a ^C waits for the loop below, which cancels what was submitted (a ^C that killed
   // formsim during sbatch would leave the array running unseen).
-  std::optional<BlockSignals> signals;
-  signals.emplace();
+  // Blocked while the array is followed, taken with sigtimedwait (the poll sleep).
+  std::optional<BlockedSignals> signals;
+  signals.emplace(std::initializer_list<int>{SIGINT, SIGTERM});
   const ProcessResult sub = run_process({"sbatch", "--parsable", script_path.string()});
   if (!sub.started) throw ArgError(sub.error);
   const std::string id = parse_job_id(sub.out);
@@ -226,7 +203,7 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
   {
     auto last_answer = std::chrono::steady_clock::now();
     for (;;) {
-      if (signals->wait(o.poll_s)) {
+      if (signals->wait(o.poll_s) > 0) {
         ++interrupts;
         break;
       }
@@ -266,7 +243,7 @@ PoolOutcome run_slurm(const std::vector<Job>& jobs, const fs::path& out, const S
       for (int k = 0; k < 15; ++k) {
         const ProcessResult q = run_process({"squeue", "-h", "-r", "-j", id, "-o", "%T"});
         if (!q.started || q.status != 0 || q.out.empty()) break;
-        if (signals->wait(1)) break;
+        if (signals->wait(1) > 0) break;
       }
     }
   }
