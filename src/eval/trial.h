@@ -7,12 +7,15 @@
 // benchmarks). The World is immutable; all mutable state lives here.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "control/controller.h"
+#include "formsim/controller.h"
+#include "formsim/detector.h"
 #include "core/image.h"
 #include "eval/robot_runtime.h"
 #include "eval/trial_params.h"
@@ -29,6 +32,10 @@ struct TrialConfig {
   int video_overhead_px = 480;                      // overhead view is square, this many pixels
   double video_overhead_width_m = 6.0;
   bool record_trajectory = true;
+  // A robot's controller and detector: what these return for its id, or the built-in ones when
+  // they are empty or return nullptr. Asked once per robot, also for robots an event adds.
+  std::function<std::unique_ptr<formsim::Controller>(int id)> make_controller;
+  std::function<std::unique_ptr<formsim::Detector>(int id)> make_detector;
 };
 
 class Trial {

@@ -4,6 +4,7 @@
 // Angles are radians and lengths metres unless a name says otherwise; frames are named in suffixes.
 // The settings of the modules that read the world directly (controller, radio, oracle, detector,
 // camera effects) are their own plain structs from core/, held here as they are.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "core/radio_params.h"
 #include "formation/formation_def.h"
 #include "model/mesh.h"
+#include "model/plugin_ref.h"
 #include "model/robot_model.h"
 
 namespace formsim::model {
@@ -214,6 +216,9 @@ struct World {
   OracleParams oracle;
   AppearanceSpec appearance;
   BlobDetectorParams detector;  // the pixel pipeline's colour-blob detector
+  // Robots whose controller or detector is a plugin (by robot id); the others run the built-in.
+  std::map<int, PluginRef> controller_plugins;
+  std::map<int, PluginRef> detector_plugins;
 };
 
 }  // namespace formsim::model

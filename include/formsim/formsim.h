@@ -1,0 +1,15 @@
+#pragma once
+// Everything of formsim's public C++ API (docs/api.md).
+#include "formsim/angles.h"
+#include "formsim/blob.h"
+#include "formsim/command.h"
+#include "formsim/controller.h"
+#include "formsim/detector.h"
+#include "formsim/error.h"
+#include "formsim/ground_truth.h"
+#include "formsim/image_view.h"
+#include "formsim/observation.h"
+#include "formsim/pose2.h"
+#include "formsim/radio.h"
+#include "formsim/telemetry.h"
+#include "formsim/trial.h"
