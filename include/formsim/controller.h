@@ -24,6 +24,8 @@ class Controller {
   // believes (left empty, its watch_ids become the Command's). An exception fails the trial
   // with its message.
   virtual Command step(const Observation& obs, Telemetry& telemetry) = 0;
+  // What it reports before its first step (e.g. the markers to find in the first frame).
+  virtual Telemetry initial_telemetry() const { return {}; }
 };
 
 }  // namespace formsim

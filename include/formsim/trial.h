@@ -70,12 +70,12 @@ class Trial {
 
   GroundTruth ground_truth(int id) const;  // throws Error for an unknown id
 
-  // The summary.json text (finishing the trial's figures as they stand: call after done() for
-  // the full trial). Same world, seed and commands give the same bytes, apart from the wall-clock
-  // fields.
+  // The summary.json text. Ends the trial where it stands (no further steps; call it after
+  // done() for the whole trial). Same world, seed and commands give the same bytes, apart from
+  // the wall-clock fields.
   std::string summary_json();
   // Writes summary.json, trajectory.csv, formation.csv, links.csv, perception.csv and world.json
-  // into `dir`, atomically, as `formsim run --out` does.
+  // into `dir`, atomically, as `formsim run --out` does. Ends the trial as summary_json() does.
   void write_outputs(const std::filesystem::path& dir);
 
  private:

@@ -2,5 +2,5 @@ add_library(formsim_core
   diagnostics.cc
   rng.cc
 )
-target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(formsim_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(formsim_core PUBLIC Eigen3::Eigen PRIVATE formsim_warnings)

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "formsim/error.h"
+
 namespace formsim {
 
 struct SourceLocation {
@@ -32,10 +34,7 @@ class Diagnostics {
   std::vector<Diagnostic> items_;
 };
 
-// Thrown where an error cannot be collected (e.g. a failing GL call); the message is one line.
-class Error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// formsim::Error (formsim/error.h, public) is thrown where an error cannot be collected (e.g. a
+// failing GL call); the message is one line.
 
 }  // namespace formsim

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "formsim/image_view.h"
+
 namespace formsim {
 
 struct ImageRgba {
@@ -20,5 +22,10 @@ struct ImageRgba {
     return pixels.data() + static_cast<std::size_t>(y) * width * 4u;
   }
 };
+
+// A view of `image` without an owner (valid while `image` lives unchanged).
+inline ImageView view_of(const ImageRgba& image) {
+  return {image.pixels.data(), image.width, image.height, image.width * 4, nullptr};
+}
 
 }  // namespace formsim

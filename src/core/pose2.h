@@ -1,36 +1,4 @@
 #pragma once
-// Planar pose of a body frame in a parent frame: position in metres, yaw in radians (CCW about +z).
-#include <cmath>
-
+// Pose2 is part of the public API (formsim/pose2.h).
 #include "core/math.h"
-
-namespace formsim {
-
-struct Pose2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double yaw_rad = 0.0;
-
-  Vec2 position() const { return {x_m, y_m}; }
-
-  // this * other: other is expressed in this pose's frame.
-  Pose2 compose(const Pose2& other) const {
-    const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-    return {x_m + c * other.x_m - s * other.y_m, y_m + s * other.x_m + c * other.y_m,
-            wrap_angle_rad(yaw_rad + other.yaw_rad)};
-  }
-
-  Pose2 inverse() const {
-    const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-    return {-c * x_m - s * y_m, s * x_m - c * y_m, wrap_angle_rad(-yaw_rad)};
-  }
-
-  // A world point expressed in this frame.
-  Vec2 to_local(const Vec2& p_parent) const {
-    const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-    const Vec2 d = p_parent - position();
-    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
-  }
-};
-
-}  // namespace formsim
+#include "formsim/pose2.h"

@@ -54,14 +54,21 @@ void CameraPipeline::update(const SensorContext& c) {
 
   t0 = StageClock::now();
   apply_camera_model(c);
-  std::vector<vision::ColorTarget> targets;
+  // A delivered frame was taken latency_frames frames ago.
+  const double capture_t_s =
+      c.physics.time_s() - world_.camera.effects.latency_frames * schedule().period_s();
+  std::vector<ColorTarget> targets;
   for (std::size_t v = 0; v < views_.size(); ++v) {
     RobotRuntime& r = c.robots[static_cast<std::size_t>(view_robot_[v])];
+    r.vision_blobs.clear();
+    if (!frame_delivered_[v]) continue;  // the robot keeps its last delivered frame
+    publish(images_[v], r);
+    r.camera_frame_t_s = capture_t_s;
     targets.clear();
     for (int id : r.telemetry.watch_ids)
       targets.push_back({id, model::marker_hue_deg(world_.appearance.marker, id)});
-    r.vision_blobs.clear();
-    if (frame_delivered_[v]) detector_.detect(images_[v], targets, r.vision_blobs);
+    formsim::Detector& detector = r.detector ? *r.detector : detector_;
+    detector.detect(view_of(*r.camera_frame), targets, r.vision_blobs);
   }
   oracle_and_score(c);
   // What drives the controllers: the latest frame's (a dropped frame shows nothing).
@@ -72,6 +79,13 @@ void CameraPipeline::update(const SensorContext& c) {
     r.camera_fresh = oracle || frame_delivered_[v];
   }
   c.record.summary.stage_times.vision_s += seconds_since(t0);
+}
+
+// The frame becomes the robot's: the buffers swap, so nothing is copied, unless an observation
+// still holds the robot's previous frame, which then stays as it is.
+void CameraPipeline::publish(ImageRgba& frame, RobotRuntime& r) {
+  if (!r.camera_frame || r.camera_frame.use_count() > 1) r.camera_frame = std::make_shared<ImageRgba>();
+  std::swap(*r.camera_frame, frame);
 }
 
 // Pixel corruption, then drops and latency. Each robot's camera draws from its own stream per

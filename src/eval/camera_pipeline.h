@@ -3,7 +3,9 @@
 // with the camera model (pixel effects, then drops and latency), find the watched markers in the
 // delivered pixels, run the geometric oracle for the same targets, score the follower's view of
 // its friend against ground truth (one io::PerceptionRow per follower and frame), and hand the
-// world's perception (vision or oracle) to the controllers as RobotRuntime::blobs.
+// world's perception (vision or oracle) to the controllers as RobotRuntime::blobs, with the
+// delivered frame as RobotRuntime::camera_frame. A robot's detector is its own (RobotRuntime::
+// detector) or the built-in blob detector.
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -30,12 +32,8 @@ class CameraPipeline final : public Sensor {
                  render::Renderer& renderer);
   void add_robot(const sim::PhysicsWorld& physics, int index) override;
 
-  // The latest frame of each view as delivered (after effects, drops, latency), and the robot
-  // index each view belongs to.
-  const std::vector<ImageRgba>& images() const { return images_; }
-  const std::vector<int>& view_robot() const { return view_robot_; }
-
  private:
+  void publish(ImageRgba& frame, RobotRuntime& r);
   void update(const SensorContext& c) override;
   void apply_camera_model(const SensorContext& c);
   void oracle_and_score(const SensorContext& c);
@@ -55,7 +53,7 @@ class CameraPipeline final : public Sensor {
   std::vector<PerRobot> per_robot_;  // per robot index
   std::vector<render::CameraView> views_;
   std::vector<int> view_robot_;
-  std::vector<ImageRgba> images_;
+  std::vector<ImageRgba> images_;  // per view: rendered, corrupted; then swapped with the robot's
   std::vector<bool> frame_delivered_;  // per view, this frame
 };
 

@@ -1,11 +1,14 @@
 #pragma once
-// The control tick of every live robot: the radio delivers what is due, each robot's controller
-// gets an Observation of its latest sensor readings and its inbox, and its Command goes to the
-// motors, the pan unit and the radio. The radio is no scheduled sensor: messages leave and
-// arrive on control ticks (the loader keeps the radio rates at or below the controller's).
+// The control tick of every live robot, in two halves around the moment a caller from outside
+// may act (formsim::Trial::step): first the radio delivers what is due and each live robot gets
+// an Observation of its latest sensor readings and its inbox; then each gets a Command (the
+// caller's, or its controller's), which goes to the motors, the pan unit and the radio. The radio
+// is no scheduled sensor: messages leave and arrive on control ticks (the loader keeps the radio
+// rates at or below the controller's).
+#include <optional>
 #include <vector>
 
-#include "control/controller.h"
+#include "control/observation.h"
 #include "core/pinhole.h"
 #include "eval/radio.h"
 #include "eval/robot_runtime.h"
@@ -14,9 +17,18 @@
 
 namespace formsim::eval {
 
+// out[i]: robot index i's observation (live robots only; the others' are left as they were).
 // `orders` are heard by every robot this tick.
-void control_robots(const model::World& world, const control::ControllerParams& params,
-                    const Intrinsics& intrinsics, const control::OperatorOrders& orders,
+void observe_robots(const model::World& world, const Intrinsics& intrinsics,
+                    const control::OperatorOrders& orders, const sim::PhysicsWorld& physics,
+                    RadioChannel& radio, const std::vector<RobotRuntime>& robots,
+                    std::vector<control::Observation>& out);
+
+// external[i], when set, is robot index i's Command this tick (its controller is not asked and
+// it reports default telemetry); `external` may be shorter than `robots`. Throws formsim::Error
+// naming the robot when a controller throws.
+void command_robots(const std::vector<control::Observation>& observations,
+                    const std::vector<std::optional<control::Command>>& external,
                     sim::PhysicsWorld& physics, RadioChannel& radio,
                     std::vector<RobotRuntime>& robots);
 

@@ -1,19 +1,25 @@
 #pragma once
-// Per-robot mutable state of a trial: the controller's state and output, and the latest reading
-// of each of the robot's sensors (what the next control tick observes).
+// Per-robot mutable state of a trial: the robot's controller and detector, the controller's
+// output, and the latest reading of each of the robot's sensors (what the next control tick
+// observes).
+#include <memory>
 #include <vector>
 
-#include "control/controller.h"
+#include "control/observation.h"
 #include "control/telemetry.h"
 #include "core/blob.h"
+#include "core/image.h"
 #include "core/pose2.h"
+#include "formsim/controller.h"
+#include "formsim/detector.h"
 
 namespace formsim::eval {
 
 struct RobotRuntime {
   int id = 0;
   bool alive = true;  // false once removed by an event
-  control::ControllerState controller;
+  std::unique_ptr<formsim::Controller> controller;  // the built-in one unless replaced
+  std::unique_ptr<formsim::Detector> detector;      // null: the camera pipeline's built-in one
   control::Command command;
   // What the controller reports about itself (the harness reads this, never `controller`).
   control::ControllerTelemetry telemetry;
@@ -22,6 +28,10 @@ struct RobotRuntime {
   std::vector<Blob> vision_blobs;  // found in the latest camera frame's delivered pixels
   std::vector<Blob> oracle_blobs;  // the geometric oracle's, for the same targets
   bool camera_fresh = false;       // the latest frame was delivered (until a control tick used it)
+  // The latest delivered frame (after the camera model), shared with observations that hold it:
+  // the camera writes its next frame elsewhere while someone else holds this one.
+  std::shared_ptr<ImageRgba> camera_frame;
+  double camera_frame_t_s = -1.0;  // when it was captured
   std::vector<double> laser_ranges_m;
   std::vector<double> sonar_ranges_m;
 };

@@ -1,6 +1,8 @@
 // The trial loop: per control tick, the world's events, then a control period of physics steps,
 // with the sensors due at each step before it and, at the first, scoring, video and control
-// (docs/architecture.md, "The loop"). Building the trial and its summary: trial_setup.cc.
+// (docs/architecture.md, "The loop"), split at the control point where the observations are
+// taken (begin_tick) and the Commands given (end_tick). Building the trial and its summary:
+// trial_setup.cc.
 #include "eval/trial.h"
 
 #include <stdexcept>
@@ -15,11 +17,17 @@ void Trial::Impl::sense() {
   for (Sensor* s : sensors) s->update_if_due(c);
 }
 
-void Trial::Impl::control_all() {
+void Trial::Impl::observe_all() {
+  const auto t0 = StageClock::now();
+  observe_robots(world, intrinsics, pending_orders, *physics, radio, robots, observations);
+  pending_orders = {};
+  record.summary.stage_times.control_s += seconds_since(t0);
+}
+
+void Trial::Impl::command_all(const std::vector<std::optional<control::Command>>& external) {
   const auto t0 = StageClock::now();
   const double t = physics->time_s();
-  control_robots(world, params, intrinsics, pending_orders, *physics, radio, robots);
-  pending_orders = {};
+  command_robots(observations, external, *physics, radio, robots);
   // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
   // when the conductor's look-ahead first sights one.
   if (!obstacle_sighted && conductor_index >= 0 &&
@@ -29,6 +37,11 @@ void Trial::Impl::control_all() {
     scoring.start_obstacle_phase(conductor_travel_m);
   }
   record.summary.stage_times.control_s += seconds_since(t0);
+}
+
+void Trial::Impl::fail(std::string reason) {
+  failed = true;
+  failure_reason = std::move(reason);
 }
 
 void Trial::Impl::step_physics() {
@@ -61,8 +74,7 @@ void Trial::Impl::record_tick() {
 void Trial::Impl::write_video_frame() {
   if (!video) return;
   const auto t0 = StageClock::now();
-  video->write(*renderer, *physics, robots, camera->images(), camera->view_robot(),
-               conductor_travel_m, formation);
+  video->write(*renderer, *physics, robots, conductor_travel_m, formation);
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 
@@ -74,28 +86,45 @@ Trial::Trial(const model::World& world, const TrialConfig& config, render::GlCon
 Trial::~Trial() = default;
 
 void Trial::tick() {
+  begin_tick();
+  end_tick();
+}
+
+void Trial::begin_tick() {
   Impl& m = *impl_;
-  if (done()) return;
+  if (done() || m.at_control_point) return;
   try {
     m.fire_events();
-    // One control period of physics steps; the sensors due at a step update before it, and the
-    // control tick runs at the first, after its sensors.
-    for (int s = 0; s < m.substeps; ++s) {
+    m.sense();  // the sensors due at the tick's first physics step
+    m.record_tick();
+    m.write_video_frame();
+    m.observe_all();
+    m.at_control_point = true;
+  } catch (const std::exception& e) {
+    m.fail(e.what());
+  }
+}
+
+std::vector<formsim::Observation>& Trial::observations() { return impl_->observations; }
+
+void Trial::end_tick(const std::vector<std::optional<formsim::Command>>& external) {
+  Impl& m = *impl_;
+  begin_tick();
+  if (done()) return;
+  m.at_control_point = false;
+  try {
+    m.command_all(external);
+    for (auto& o : m.observations) o.image.owner.reset();  // the camera may reuse the frames
+    // The rest of the control period: the sensors due at a step update before it.
+    m.step_physics();
+    for (int s = 1; s < m.substeps; ++s) {
       m.sense();
-      if (s == 0) {
-        m.record_tick();
-        m.write_video_frame();
-        m.control_all();
-      }
       m.step_physics();
     }
     if (!m.physics->state_finite()) {
-      m.failed = true;
-      m.failure_reason =
-          "numerical blow-up in the physics at t=" + std::to_string(m.physics->time_s());
+      m.fail("numerical blow-up in the physics at t=" + std::to_string(m.physics->time_s()));
     } else if (auto reason = m.blow_up()) {
-      m.failed = true;
-      m.failure_reason = std::move(*reason);
+      m.fail(std::move(*reason));
     }
     if (m.conductor_index >= 0) {
       const Vec2 p = m.physics->robot_pose_W(m.conductor_index).position();
@@ -104,9 +133,40 @@ void Trial::tick() {
     }
     ++m.tick_index;
   } catch (const std::exception& e) {
-    m.failed = true;
-    m.failure_reason = e.what();
+    m.fail(e.what());
   }
+}
+
+void Trial::set_controller(int index, std::unique_ptr<formsim::Controller> controller) {
+  Impl& m = *impl_;
+  RobotRuntime& r = m.robots.at(static_cast<std::size_t>(index));
+  if (controller) {
+    r.controller = std::move(controller);
+    r.telemetry = r.controller->initial_telemetry();
+  } else {
+    m.use_builtin_controller(r, m.physics->time_s());
+  }
+}
+
+void Trial::set_detector(int index, std::unique_ptr<formsim::Detector> detector) {
+  impl_->robots.at(static_cast<std::size_t>(index)).detector = std::move(detector);
+}
+
+formsim::GroundTruth Trial::ground_truth(int index) const {
+  const Impl& m = *impl_;
+  const RobotRuntime& r = m.robots.at(static_cast<std::size_t>(index));
+  formsim::GroundTruth g;
+  g.id = r.id;
+  g.alive = r.alive;
+  g.pose_W = m.physics->robot_pose_W(index);
+  g.pan_rad = m.physics->pan_rad(index);
+  g.speed_m_s = m.physics->robot_velocity_W_m_s(index).norm();
+  for (const auto& slot : m.chain) {
+    if (slot.id != r.id) continue;
+    g.conductor = slot.conductor;
+    g.friend_id = slot.conductor ? -1 : slot.friend_id;
+  }
+  return g;
 }
 
 bool Trial::done() const {
@@ -124,7 +184,6 @@ double Trial::time_s() const { return impl_->physics->time_s(); }
 double Trial::conductor_travel_m() const { return impl_->conductor_travel_m; }
 const sim::PhysicsWorld& Trial::physics() const { return *impl_->physics; }
 const std::vector<RobotRuntime>& Trial::robots() const { return impl_->robots; }
-const std::vector<ImageRgba>& Trial::camera_images() const { return impl_->camera->images(); }
 std::int64_t Trial::camera_frames() const { return impl_->camera->schedule().updates(); }
 std::int64_t Trial::laser_scans() const { return impl_->laser->schedule().updates(); }
 std::int64_t Trial::sonar_scans() const { return impl_->sonar->schedule().updates(); }

@@ -3,8 +3,9 @@
 // then walks the physics steps of one control period; at every step the sensors whose time has
 // come update (camera pipeline, laser, sonar, odometry, each on its own schedule), and at the
 // tick's first step the tick is scored and recorded and the controllers run (radio, observation,
-// Command) before the physics steps on. Drive it tick by tick (tests) or with run() (the app,
-// benchmarks). The World is immutable; all mutable state lives here.
+// Command) before the physics steps on. Drive it tick by tick (tests, formsim::Trial, which acts
+// between begin_tick() and end_tick()) or with run() (the app, benchmarks). The World is
+// immutable; all mutable state lives here.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -16,6 +17,7 @@
 #include "control/controller.h"
 #include "formsim/controller.h"
 #include "formsim/detector.h"
+#include "formsim/ground_truth.h"
 #include "core/image.h"
 #include "eval/robot_runtime.h"
 #include "eval/trial_params.h"
@@ -44,8 +46,21 @@ class Trial {
   Trial(const model::World& world, const TrialConfig& config, render::GlContext& gl);
   ~Trial();
 
-  // One control tick (see the top of this file).
+  // One control tick (see the top of this file): begin_tick() then end_tick().
   void tick();
+  // The tick up to its control point: the due events, the sensors of its first physics step,
+  // scoring and recording, and every live robot's observation. Does nothing when already there.
+  void begin_tick();
+  // The observations of the control point (robot index order; a removed robot's is stale). Their
+  // images hold their frames: drop them before end_tick() so that the camera can reuse them.
+  std::vector<formsim::Observation>& observations();
+  // The rest of the tick: the robots' Commands (external[i] for robot index i where set, else
+  // its controller's), then the control period's physics steps.
+  void end_tick(const std::vector<std::optional<formsim::Command>>& external = {});
+  // Replace robot index i's controller or detector (null: the built-in one).
+  void set_controller(int index, std::unique_ptr<formsim::Controller> controller);
+  void set_detector(int index, std::unique_ptr<formsim::Detector> detector);
+  formsim::GroundTruth ground_truth(int index) const;
   bool done() const;
   // Ticks until done() and returns the record (also when the trial failed).
   io::TrialRecord run();
@@ -56,8 +71,6 @@ class Trial {
   double conductor_travel_m() const;
   const sim::PhysicsWorld& physics() const;
   const std::vector<RobotRuntime>& robots() const;
-  // The latest delivered frame of each live robot's camera (robot index order).
-  const std::vector<ImageRgba>& camera_images() const;
   // Camera frames taken so far (by the camera's own schedule).
   std::int64_t camera_frames() const;
   // Updates of the other sensors so far (each on its own schedule).

@@ -48,6 +48,8 @@ struct Trial::Impl {
   EventSchedule events;
   bool obstacle_sighted = false;
   control::OperatorOrders pending_orders;  // heard by every robot at the next control tick
+  bool at_control_point = false;  // begin_tick() ran, end_tick() not yet
+  std::vector<control::Observation> observations;  // robot index order
   bool failed = false;
   bool finished = false;
   std::string failure_reason;
@@ -59,12 +61,15 @@ struct Trial::Impl {
 
   void build();
   void add_runtime(int id, double t_s);
+  void use_builtin_controller(RobotRuntime& r, double t_s);
   void update_true_chain();
   void fire_events();
   void apply_event(int index, const model::WorldEvent& e);
   void remove_robot(int index);
   void sense();  // the sensors due at this physics step
-  void control_all();
+  void observe_all();
+  void command_all(const std::vector<std::optional<control::Command>>& external);
+  void fail(std::string reason);
   void step_physics();
   void record_tick();
   void write_video_frame();

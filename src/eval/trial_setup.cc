@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/fredslund_mataric.h"
 #include "core/diagnostics.h"
 #include "eval/blow_up.h"
 #include "eval/trial_impl.h"
@@ -38,11 +39,21 @@ void Trial::Impl::update_true_chain() {
   conductor_index = c;
 }
 
+void Trial::Impl::use_builtin_controller(RobotRuntime& r, double t_s) {
+  r.controller =
+      std::make_unique<control::FredslundMataric>(params, r.id, world.formation.initial, t_s);
+  r.telemetry = r.controller->initial_telemetry();
+}
+
 void Trial::Impl::add_runtime(int id, double t_s) {
   RobotRuntime rt;
   rt.id = id;
-  rt.controller = control::initial_controller_state(params, id, world.formation.initial, t_s);
-  rt.telemetry = control::telemetry_of(rt.controller, rt.command);
+  if (config.make_controller) rt.controller = config.make_controller(id);
+  if (rt.controller)
+    rt.telemetry = rt.controller->initial_telemetry();
+  else
+    use_builtin_controller(rt, t_s);
+  if (config.make_detector) rt.detector = config.make_detector(id);
   robots.push_back(std::move(rt));
   for (Sensor* s : sensors) s->add_robot(*physics, static_cast<int>(robots.size()) - 1);
 }

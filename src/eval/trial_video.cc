@@ -20,9 +20,8 @@ TrialVideo::TrialVideo(const std::filesystem::path& path, const model::World& wo
 }
 
 void TrialVideo::write(render::Renderer& renderer, const sim::PhysicsWorld& physics,
-                       const std::vector<RobotRuntime>& robots,
-                       const std::vector<ImageRgba>& images, const std::vector<int>& view_robot,
-                       double conductor_travel_m, const std::string& formation) {
+                       const std::vector<RobotRuntime>& robots, double conductor_travel_m,
+                       const std::string& formation) {
   const auto scene = scene_state(physics, robots);
   Vec2 center = Vec2::Zero();
   int n = 0;
@@ -40,12 +39,14 @@ void TrialVideo::write(render::Renderer& renderer, const sim::PhysicsWorld& phys
   std::snprintf(label, sizeof label, "t=%.1fs  travel=%.2fm  %s", physics.time_s(),
                 conductor_travel_m, formation.c_str());
   vision::draw_label(frame_, 8, 16, label, {255, 255, 255});
-  for (std::size_t v = 0; v < view_robot.size(); ++v) {
-    const RobotRuntime& r = robots[static_cast<std::size_t>(view_robot[v])];
+  std::size_t v = 0;  // the tile
+  for (const RobotRuntime& r : robots) {
+    if (!r.alive || !r.camera_frame) continue;
     const int tile_w = 160, tile_h = 120;
     const int x = layout_.overhead_px + tile_w * static_cast<int>(v / 4);
     const int y = tile_h * static_cast<int>(v % 4);
-    ImageRgba tile = images[v];
+    ++v;
+    ImageRgba tile = *r.camera_frame;
     for (const Blob& b : r.blobs) vision::draw_blob(tile, b, {255, 255, 255});
     vision::blit_scaled(tile, frame_, x, y, tile_w, tile_h);
     const auto& tel = r.telemetry;

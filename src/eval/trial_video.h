@@ -26,10 +26,9 @@ class TrialVideo {
   // An H.264 MP4 at `path`, at the controller's rate (simulation time).
   TrialVideo(const std::filesystem::path& path, const model::World& world, int n_robots,
              const VideoLayout& layout);
-  // One frame: the scene now; images[v] is the latest delivered frame of robot view_robot[v].
+  // One frame: the scene now, and a tile per live robot with its latest delivered frame.
   void write(render::Renderer& renderer, const sim::PhysicsWorld& physics,
-             const std::vector<RobotRuntime>& robots, const std::vector<ImageRgba>& images,
-             const std::vector<int>& view_robot, double conductor_travel_m,
+             const std::vector<RobotRuntime>& robots, double conductor_travel_m,
              const std::string& formation);
   void close();
 

@@ -23,12 +23,12 @@ BlobDetector::BlobDetector(BlobDetectorParams params) : impl_(std::make_unique<I
 }
 BlobDetector::~BlobDetector() = default;
 
-void BlobDetector::detect(const ImageRgba& image, const std::vector<ColorTarget>& targets,
+void BlobDetector::detect(const ImageView& image, const std::vector<ColorTarget>& targets,
                           std::vector<Blob>& out) {
-  if (targets.empty() || image.width == 0) return;
+  if (targets.empty() || image.empty()) return;
   Impl& m = *impl_;
-  const cv::Mat rgba(image.height, image.width, CV_8UC4,
-                     const_cast<std::uint8_t*>(image.pixels.data()));
+  const cv::Mat rgba(image.height_px, image.width_px, CV_8UC4,
+                     const_cast<std::uint8_t*>(image.rgba), static_cast<std::size_t>(image.stride_bytes));
   cv::cvtColor(rgba, m.rgb, cv::COLOR_RGBA2RGB);
   if (m.params.median_px >= 3) cv::medianBlur(m.rgb, m.rgb, m.params.median_px | 1);
   cv::cvtColor(m.rgb, m.hsv, cv::COLOR_RGB2HSV);  // H in [0, 180)

@@ -7,6 +7,7 @@
 #include "core/blob.h"
 #include "core/blob_detector_params.h"
 #include "core/image.h"
+#include "formsim/detector.h"
 
 namespace formsim::vision {
 
@@ -16,12 +17,10 @@ void use_single_threaded_opencv();
 
 using formsim::BlobDetectorParams;
 
-struct ColorTarget {
-  int id = 0;
-  double hue_deg = 0.0;
-};
+using formsim::ColorTarget;
 
-class BlobDetector {
+// The built-in formsim::Detector.
+class BlobDetector final : public formsim::Detector {
  public:
   explicit BlobDetector(BlobDetectorParams params = {});
   ~BlobDetector();
@@ -30,8 +29,12 @@ class BlobDetector {
 
   // Appends to `out` at most one blob (the largest) per target, in target order; buffers are
   // reused between calls.
+  void detect(const ImageView& image, const std::vector<ColorTarget>& targets,
+              std::vector<Blob>& out) override;
   void detect(const ImageRgba& image, const std::vector<ColorTarget>& targets,
-              std::vector<Blob>& out);
+              std::vector<Blob>& out) {
+    detect(view_of(image), targets, out);
+  }
 
  private:
   struct Impl;

@@ -60,7 +60,7 @@ TEST_P(FollowerReachesCamangle, WithinThirtySeconds) {
   EXPECT_TRUE(in_place(end)) << "lost its place: distance " << end.distance_m << " m, bearing "
                              << rad_to_deg(end.bearing_rad) << " deg";
   // The follower knows it is following: its controller sees the friend at the end.
-  EXPECT_TRUE(trial.robots()[1].controller.friend_seen);
+  EXPECT_TRUE(testing::fm_state(trial.robots()[1]).friend_seen);
 }
 
 INSTANTIATE_TEST_SUITE_P(Camangles, FollowerReachesCamangle,

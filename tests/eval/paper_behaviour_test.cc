@@ -113,7 +113,7 @@ INSTANTIATE_TEST_SUITE_P(Paper, ShapeForms,
 std::vector<int> believed_conductors(const Trial& t) {
   std::vector<int> ids;
   for (const auto& r : t.robots())
-    if (r.alive && r.controller.know.slot.conductor) ids.push_back(r.id);
+    if (r.alive && testing::fm_state(r).know.slot.conductor) ids.push_back(r.id);
   return ids;
 }
 
@@ -148,19 +148,19 @@ TEST(Switching, LineToColumnReassignsFriendsAndTheColumnForms) {
     if (trial.formation() == "line" && trial.time_s() > 5.0) {
       // Before the switch: conductor 3, friends 1 -> 2, 2 -> 3, 4 -> 3.
       const auto& r = trial.robots();
-      line_seen = r[0].controller.know.slot.friend_id == 2 &&
-                  r[1].controller.know.slot.friend_id == 3 && r[2].controller.know.slot.conductor &&
-                  r[3].controller.know.slot.friend_id == 3;
+      line_seen = testing::fm_state(r[0]).know.slot.friend_id == 2 &&
+                  testing::fm_state(r[1]).know.slot.friend_id == 3 && testing::fm_state(r[2]).know.slot.conductor &&
+                  testing::fm_state(r[3]).know.slot.friend_id == 3;
     }
   }
   const io::TrialRecord rec = trial.finish();
   EXPECT_TRUE(line_seen);
   // After it: conductor 1 (the lowest id), friends 2 -> 1, 3 -> 2, 4 -> 3.
   const auto& r = trial.robots();
-  EXPECT_TRUE(r[0].controller.know.slot.conductor);
-  EXPECT_EQ(r[1].controller.know.slot.friend_id, 1);
-  EXPECT_EQ(r[2].controller.know.slot.friend_id, 2);
-  EXPECT_EQ(r[3].controller.know.slot.friend_id, 3);
+  EXPECT_TRUE(testing::fm_state(r[0]).know.slot.conductor);
+  EXPECT_EQ(testing::fm_state(r[1]).know.slot.friend_id, 1);
+  EXPECT_EQ(testing::fm_state(r[2]).know.slot.friend_id, 2);
+  EXPECT_EQ(testing::fm_state(r[3]).know.slot.friend_id, 3);
   ASSERT_EQ(rec.summary.ft2_m.size(), 2u);
   EXPECT_TRUE(rec.summary.ft2_m[1].has_value()) << "the column never formed";
 }
@@ -187,8 +187,8 @@ TEST(Events, LateComerJoinsAndConductorSpeedChanges) {
   EXPECT_EQ(rec.summary.events[0].action, "add 10");
   const int late = trial.robot_index(10);
   ASSERT_GE(late, 0);
-  EXPECT_EQ(trial.robots()[static_cast<std::size_t>(late)].controller.know.slot.friend_id, 9);
-  for (const auto& r : trial.robots()) EXPECT_EQ(r.controller.know.n, 5);
+  EXPECT_EQ(testing::fm_state(trial.robots()[static_cast<std::size_t>(late)]).know.slot.friend_id, 9);
+  for (const auto& r : trial.robots()) EXPECT_EQ(testing::fm_state(r).know.n, 5);
   ASSERT_EQ(rec.summary.ft2_m.size(), 2u);
   EXPECT_TRUE(rec.summary.ft2_m[1].has_value()) << "the column of five never formed";
   // 40 s -> 60 s at 0.2 m/s: 4 m (the conductor had 0.3 m/s before).
@@ -239,7 +239,7 @@ TEST(Radio, ThirtyPercentLossCausesNoSpuriousPromotion) {
     trial.tick();
     if (trial.time_s() < 1.0) continue;  // everybody has been heard by then
     for (const auto& r : trial.robots())
-      if (r.controller.know.n != 4) ++bad_ticks;
+      if (testing::fm_state(r).know.n != 4) ++bad_ticks;
     if (believed_conductors(trial) != std::vector<int>{3}) ++bad_ticks;
   }
   const io::TrialRecord rec = trial.finish();
