@@ -11,5 +11,6 @@
 #include "formsim/observation.h"
 #include "formsim/pose2.h"
 #include "formsim/radio.h"
+#include "formsim/robot_geometry.h"
 #include "formsim/telemetry.h"
 #include "formsim/trial.h"

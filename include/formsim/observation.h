@@ -12,6 +12,7 @@
 #include "formsim/image_view.h"
 #include "formsim/pose2.h"
 #include "formsim/radio.h"
+#include "formsim/robot_geometry.h"
 
 namespace formsim {
 
@@ -58,6 +59,8 @@ struct Observation {
 
   Inbox inbox;  // radio messages delivered at this tick
   OperatorOrders orders;
+
+  RobotGeometry geometry;  // the robot's own model (the same every tick)
 };
 
 }  // namespace formsim

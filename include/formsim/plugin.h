@@ -66,12 +66,18 @@ typedef struct formsim_observation {
   double odometry_x_m, odometry_y_m, odometry_yaw_rad; /* in the odometry frame */
   const int32_t* heartbeat_ids;                        /* heard this tick, ascending */
   int32_t n_heartbeats;
-  const int32_t* conductor_ids;             /* conductor messages heard this tick ... */
-  const char* const* conductor_formations;  /* ... and the formation each announces */
+  const int32_t* conductor_ids;            /* conductor messages heard this tick ... */
+  const char* const* conductor_formations; /* ... and the formation each announces */
   int32_t n_conductor;
-  const char* order_switch_to;   /* an operator's order to switch formation, or NULL */
-  int32_t has_order_speed;       /* an operator's order of conductor speed ... */
-  double order_speed_m_s;        /* ... in m/s */
+  const char* order_switch_to; /* an operator's order to switch formation, or NULL */
+  int32_t has_order_speed;     /* an operator's order of conductor speed ... */
+  double order_speed_m_s;      /* ... in m/s */
+  /* The robot's own model, in B (formsim/robot_geometry.h); the same every tick. */
+  double camera_mount_x_m, camera_mount_y_m;
+  double laser_mount_x_m, laser_mount_y_m;
+  double marker_x_m, marker_y_m, marker_radius_m;
+  double chassis_center_x_m, chassis_center_y_m, chassis_half_length_m, chassis_half_width_m;
+  const double* sonar_yaw_rad; /* n_sonar of them */
 } formsim_observation;
 
 #define FORMSIM_MAX_WATCH_IDS 16

@@ -1,7 +1,9 @@
 #pragma once
 // formsim's public C++ entry point: one trial of a world, stepped from outside.
 //
-//   formsim::Trial trial("worlds/follow-n2.yaml", {.seed = 1, .overrides = {"camera.rate_hz=5"}});
+//   formsim::TrialOptions options;
+//   options.overrides = {"camera.rate_hz=5"};
+//   formsim::Trial trial("worlds/follow-n2.yaml", options);
 //   trial.set_controller(2, std::make_unique<MyController>());   // or send commands per step:
 //   while (!trial.done()) {
 //     const auto& obs = trial.observations();                    // this control tick's

@@ -31,7 +31,7 @@ struct Trial::Impl {
   std::unique_ptr<render::GlContext> gl;
   std::unique_ptr<eval::Trial> trial;
   std::map<int, Observation> observations;
-  bool observed = false;  // `observations` is the current control point's
+  bool observed = false;                  // `observations` is the current control point's
   std::optional<io::TrialRecord> record;  // once finished
 
   // GL calls go to the current context: with several trials on one thread, make this one's.

@@ -84,7 +84,8 @@ void CameraPipeline::update(const SensorContext& c) {
 // The frame becomes the robot's: the buffers swap, so nothing is copied, unless an observation
 // still holds the robot's previous frame, which then stays as it is.
 void CameraPipeline::publish(ImageRgba& frame, RobotRuntime& r) {
-  if (!r.camera_frame || r.camera_frame.use_count() > 1) r.camera_frame = std::make_shared<ImageRgba>();
+  if (!r.camera_frame || r.camera_frame.use_count() > 1)
+    r.camera_frame = std::make_shared<ImageRgba>();
   std::swap(*r.camera_frame, frame);
 }
 

@@ -8,7 +8,7 @@
 
 namespace formsim::eval {
 
-void observe_robots(const model::World& world, const Intrinsics& k,
+void observe_robots(const model::World& world, const Intrinsics& k, const BodyGeometry& body,
                     const control::OperatorOrders& orders, const sim::PhysicsWorld& physics,
                     RadioChannel& radio, const std::vector<RobotRuntime>& robots,
                     std::vector<control::Observation>& out) {
@@ -20,6 +20,20 @@ void observe_robots(const model::World& world, const Intrinsics& k,
   std::map<int, control::Inbox> inboxes;
   radio.deliver(t, receivers, inboxes);
 
+  formsim::RobotGeometry geometry;
+  geometry.camera_mount_x_m = body.camera_mount_B_m.x();
+  geometry.camera_mount_y_m = body.camera_mount_B_m.y();
+  geometry.laser_mount_x_m = body.laser_mount_B_m.x();
+  geometry.laser_mount_y_m = body.laser_mount_B_m.y();
+  geometry.marker_x_m = body.marker_B_m.x();
+  geometry.marker_y_m = body.marker_B_m.y();
+  geometry.marker_radius_m = body.marker_radius_m;
+  geometry.chassis_center_x_m = body.chassis_center_B_m.x();
+  geometry.chassis_center_y_m = body.chassis_center_B_m.y();
+  geometry.chassis_half_length_m = body.chassis_half_size_m.x();
+  geometry.chassis_half_width_m = body.chassis_half_size_m.y();
+  geometry.sonar_yaw_rad = body.sonar_yaw_rad;
+
   out.resize(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const RobotRuntime& r = robots[i];
@@ -30,8 +44,8 @@ void observe_robots(const model::World& world, const Intrinsics& k,
     obs.robot_id = r.id;
     obs.camera_fresh = r.camera_fresh;
     obs.blobs = r.blobs;
-    obs.camera = {k.fx_px, k.cx_px, world.camera.width_px, k.fy_px, k.cy_px,
-                  world.camera.height_px};
+    obs.camera = {k.fx_px, k.cx_px, world.camera.width_px,
+                  k.fy_px, k.cy_px, world.camera.height_px};
     if (r.camera_frame) {
       obs.image = view_of(*r.camera_frame);
       obs.image.owner = r.camera_frame;
@@ -47,6 +61,7 @@ void observe_robots(const model::World& world, const Intrinsics& k,
     obs.odometry = r.odometry;
     obs.inbox = std::move(inboxes[r.id]);
     obs.orders = orders;
+    obs.geometry = geometry;
   }
 }
 

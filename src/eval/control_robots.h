@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "control/observation.h"
+#include "core/body_geometry.h"
 #include "core/pinhole.h"
 #include "eval/radio.h"
 #include "eval/robot_runtime.h"
@@ -20,8 +21,9 @@ namespace formsim::eval {
 // out[i]: robot index i's observation (live robots only; the others' are left as they were).
 // `orders` are heard by every robot this tick.
 void observe_robots(const model::World& world, const Intrinsics& intrinsics,
-                    const control::OperatorOrders& orders, const sim::PhysicsWorld& physics,
-                    RadioChannel& radio, const std::vector<RobotRuntime>& robots,
+                    const BodyGeometry& body, const control::OperatorOrders& orders,
+                    const sim::PhysicsWorld& physics, RadioChannel& radio,
+                    const std::vector<RobotRuntime>& robots,
                     std::vector<control::Observation>& out);
 
 // external[i], when set, is robot index i's Command this tick (its controller is not asked and

@@ -17,7 +17,7 @@ namespace formsim::eval {
 
 struct RobotRuntime {
   int id = 0;
-  bool alive = true;  // false once removed by an event
+  bool alive = true;                                // false once removed by an event
   std::unique_ptr<formsim::Controller> controller;  // the built-in one unless replaced
   std::unique_ptr<formsim::Detector> detector;      // null: the camera pipeline's built-in one
   control::Command command;

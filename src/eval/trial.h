@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "control/controller.h"
-#include "formsim/controller.h"
-#include "formsim/detector.h"
-#include "formsim/ground_truth.h"
 #include "core/image.h"
 #include "eval/robot_runtime.h"
 #include "eval/trial_params.h"
+#include "formsim/controller.h"
+#include "formsim/detector.h"
+#include "formsim/ground_truth.h"
 #include "io/trial_record.h"
 #include "model/world.h"
 #include "render/renderer.h"

@@ -6,8 +6,8 @@
 #include <optional>
 #include <vector>
 
-#include "formation/chain.h"
 #include "core/pose2.h"
+#include "formation/chain.h"
 #include "model/world.h"
 
 namespace formsim::eval {

@@ -47,8 +47,8 @@ struct Trial::Impl {
   Vec2 conductor_last_W = Vec2::Zero();
   EventSchedule events;
   bool obstacle_sighted = false;
-  control::OperatorOrders pending_orders;  // heard by every robot at the next control tick
-  bool at_control_point = false;  // begin_tick() ran, end_tick() not yet
+  control::OperatorOrders pending_orders;          // heard by every robot at the next control tick
+  bool at_control_point = false;                   // begin_tick() ran, end_tick() not yet
   std::vector<control::Observation> observations;  // robot index order
   bool failed = false;
   bool finished = false;

@@ -48,12 +48,18 @@ void Trial::Impl::use_builtin_controller(RobotRuntime& r, double t_s) {
 void Trial::Impl::add_runtime(int id, double t_s) {
   RobotRuntime rt;
   rt.id = id;
-  if (config.make_controller) rt.controller = config.make_controller(id);
+  // A plugin that cannot start fails the trial (with the built-in controller in its place, so
+  // that the trial stays whole until its summary).
+  try {
+    if (config.make_controller) rt.controller = config.make_controller(id);
+    if (config.make_detector) rt.detector = config.make_detector(id);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
   if (rt.controller)
     rt.telemetry = rt.controller->initial_telemetry();
   else
     use_builtin_controller(rt, t_s);
-  if (config.make_detector) rt.detector = config.make_detector(id);
   robots.push_back(std::move(rt));
   for (Sensor* s : sensors) s->add_robot(*physics, static_cast<int>(robots.size()) - 1);
 }

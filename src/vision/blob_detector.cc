@@ -28,7 +28,8 @@ void BlobDetector::detect(const ImageView& image, const std::vector<ColorTarget>
   if (targets.empty() || image.empty()) return;
   Impl& m = *impl_;
   const cv::Mat rgba(image.height_px, image.width_px, CV_8UC4,
-                     const_cast<std::uint8_t*>(image.rgba), static_cast<std::size_t>(image.stride_bytes));
+                     const_cast<std::uint8_t*>(image.rgba),
+                     static_cast<std::size_t>(image.stride_bytes));
   cv::cvtColor(rgba, m.rgb, cv::COLOR_RGBA2RGB);
   if (m.params.median_px >= 3) cv::medianBlur(m.rgb, m.rgb, m.params.median_px | 1);
   cv::cvtColor(m.rgb, m.hsv, cv::COLOR_RGB2HSV);  // H in [0, 180)

@@ -1,13 +1,13 @@
 // formsim::Trial as an outside program uses it: only formsim/*.h and libformsim.so.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "formsim/formsim.h"
 
@@ -22,12 +22,20 @@ std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
+formsim::TrialOptions options(std::uint64_t seed, std::vector<std::string> overrides) {
+  formsim::TrialOptions o;
+  o.seed = seed;
+  o.overrides = std::move(overrides);
+  return o;
+}
+
 double distance_m(const formsim::GroundTruth& a, const formsim::GroundTruth& b) {
   return std::hypot(a.pose_W.x_m - b.pose_W.x_m, a.pose_W.y_m - b.pose_W.y_m);
 }
 
-// A follower written against the public API alone: keeps its friend's marker centred straight
-// ahead (pan 0) and the laser range to it at d.
+// A follower written against the public API alone: keeps its friend's marker centred in the
+// image with the pan unit, turns the body to bring the marker straight ahead, and holds the
+// B-origin distance at d from the laser (PI, so that it keeps up with a moving friend).
 class CentreFollower final : public formsim::Controller {
  public:
   CentreFollower(int friend_id, double d_m) : friend_(friend_id), d_m_(d_m) {}
@@ -38,41 +46,71 @@ class CentreFollower final : public formsim::Controller {
     tel.friend_id = friend_;
     for (const formsim::Blob& b : obs.blobs) {
       if (b.color_id != friend_) continue;
-      const double bearing = obs.pan_rad + std::atan((obs.camera.cx_px - b.cx_px) / obs.camera.fx_px);
-      const auto n = static_cast<double>(obs.laser_ranges_m.size());
-      const double beam = (bearing + obs.laser_fov_rad / 2.0) / obs.laser_fov_rad * (n - 1.0);
+      const double bearing =
+          obs.pan_rad + std::atan((obs.camera.cx_px - b.cx_px) / obs.camera.fx_px);
+      const auto n = static_cast<long>(obs.laser_ranges_m.size());
+      const long beam = std::lround((bearing + obs.laser_fov_rad / 2.0) / obs.laser_fov_rad *
+                                    static_cast<double>(n - 1));
       const double range =
-          obs.laser_ranges_m.at(static_cast<std::size_t>(std::clamp(std::lround(beam), 0L, static_cast<long>(n) - 1)));
+          obs.laser_ranges_m[static_cast<std::size_t>(std::clamp(beam, 0L, n - 1))];
+      // The laser sees the friend's rear; d is between the B origins.
+      const formsim::RobotGeometry& g = obs.geometry;
+      const double e =
+          g.laser_mount_x_m + range + g.chassis_half_length_m - g.chassis_center_x_m - d_m_;
+      integral_m_s_ = std::clamp(integral_m_s_ + 0.1 * e, -1.0, 2.0);
+      cmd.pan_target_rad = bearing;
       cmd.rspeed_rad_s = std::clamp(1.5 * bearing, -1.0, 1.0);
-      cmd.tspeed_m_s = std::clamp(0.8 * (range - d_m_), 0.0, 0.5);
+      cmd.tspeed_m_s =
+          std::clamp(0.8 * e + 0.4 * integral_m_s_, 0.0, 0.5) * std::max(0.0, std::cos(bearing));
       tel.friend_seen = true;
-      seen_ = true;
+      last_seen_s_ = obs.t_s;
+      sweep_rad_ = bearing;
+      last_ = cmd;
+      return cmd;
     }
-    if (!seen_) cmd.rspeed_rad_s = 0.4;  // look around until the friend shows
+    if (obs.t_s - last_seen_s_ < 1.0) return last_;
+    sweep_rad_ += 0.08 * sweep_dir_;  // sweep the camera until the friend shows
+    if (std::abs(sweep_rad_) > 1.5) sweep_dir_ = -sweep_dir_;
+    cmd.pan_target_rad = sweep_rad_;
     return cmd;
   }
 
  private:
   int friend_;
   double d_m_;
-  bool seen_ = false;
+  double integral_m_s_ = 0.0;
+  double last_seen_s_ = -1e9;
+  double sweep_rad_ = 0.0, sweep_dir_ = 1.0;
+  formsim::Command last_;
 };
 
 TEST(ApiTrial, BadWorldIsAnInputErrorWithEveryLocatedProblem) {
+  namespace fs = std::filesystem;
+  const fs::path bad =
+      fs::temp_directory_path() / ("formsim-api-bad-" + std::to_string(getpid()) + ".yaml");
+  {
+    std::ofstream out(bad);
+    out << "name: bad\nrobot_model: " << FORMSIM_SOURCE_DIR
+        << "/models/pioneer2dx/pioneer2dx.yaml\nrobots:\n  list:\n    - {id: 1, pose: {x: 0, y: "
+           "0}}\n"
+        << "camera: {rate_hz: -3, colour: red}\n";
+  }
   try {
-    formsim::Trial t(kFollow, {.overrides = {"camera.rate_hz=-3", "no.such.key=1"}});
+    formsim::Trial t(bad, options(1, {"no.such.key=1"}));
     FAIL() << "no error";
   } catch (const formsim::InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("follow-n2.yaml"), std::string::npos) << m;
-    EXPECT_NE(m.find("camera.rate_hz"), std::string::npos) << m;
-    EXPECT_NE(m.find("no.such.key"), std::string::npos) << m;
+    EXPECT_NE(m.find(bad.string() + ":6:"), std::string::npos) << m;  // file:line:col
+    EXPECT_NE(m.find("rate_hz"), std::string::npos) << m;
+    EXPECT_NE(m.find("colour"), std::string::npos) << m;
+    EXPECT_NE(m.find("--set no.such.key=1: error:"), std::string::npos) << m;
   }
+  fs::remove(bad);
   EXPECT_THROW(formsim::Trial("/nonexistent/world.yaml"), formsim::InputError);
 }
 
 TEST(ApiTrial, ObservationsCarryTheDeliveredFrameWithoutACopy) {
-  formsim::Trial trial(kFollow, {.seed = 3, .overrides = {"duration.max_sim_s=2"}});
+  formsim::Trial trial(kFollow, options(3, {"duration.max_sim_s=5"}));
   const auto& obs = trial.observations();
   ASSERT_EQ(obs.size(), 2u);
   const formsim::Observation& o = obs.at(2);
@@ -97,22 +135,23 @@ class RecordingDetector final : public formsim::Detector {
               std::vector<formsim::Blob>& out) override {
     last.assign(image.rgba, image.rgba + image.stride_bytes * image.height_px);
     targets_seen = targets.size();
-    out.push_back({targets.empty() ? 0 : targets[0].id, 1.0, 2.0, 3.0, 0, 0, 1, 1});
+    for (const auto& t : targets) out.push_back({t.id, 1.0, 2.0, 3.0, 0, 0, 1, 1});
   }
   std::vector<std::uint8_t> last;
   std::size_t targets_seen = 0;
 };
 
 TEST(ApiTrial, AnOwnDetectorSeesTheObservationsFrameAndFeedsItsBlobs) {
-  formsim::Trial trial(kFollow, {.overrides = {"duration.max_sim_s=2"}});
+  formsim::Trial trial(kFollow, options(1, {"duration.max_sim_s=5"}));
   auto detector = std::make_unique<RecordingDetector>();
   RecordingDetector* d = detector.get();
   trial.set_detector(2, std::move(detector));
   int compared = 0;
-  for (int k = 0; k < 30 && !trial.done(); ++k) {
+  while (!trial.done()) {
     trial.step();
+    if (trial.done()) break;
     const formsim::Observation& o = trial.observations().at(2);
-    if (!o.camera_fresh || d->last.empty()) continue;
+    if (!o.camera_fresh || d->targets_seen == 0) continue;
     ASSERT_EQ(d->last.size(), static_cast<std::size_t>(o.image.stride_bytes * o.image.height_px));
     EXPECT_EQ(0, std::memcmp(d->last.data(), o.image.rgba, d->last.size()));
     ASSERT_EQ(o.blobs.size(), 1u);  // the built-in controller asked for its friend
@@ -124,7 +163,7 @@ TEST(ApiTrial, AnOwnDetectorSeesTheObservationsFrameAndFeedsItsBlobs) {
 }
 
 TEST(ApiTrial, CommandsFromOutsideDriveTheRobotTheOthersKeepTheirController) {
-  formsim::Trial trial(kFollow, {.overrides = {"duration.max_sim_s=3"}});
+  formsim::Trial trial(kFollow, options(1, {"duration.max_sim_s=3"}));
   const formsim::GroundTruth start = trial.ground_truth(2);
   while (!trial.done()) {
     trial.observations();
@@ -140,7 +179,7 @@ TEST(ApiTrial, CommandsFromOutsideDriveTheRobotTheOthersKeepTheirController) {
 }
 
 TEST(ApiTrial, AnOwnControllerFollowsTheConductor) {
-  formsim::Trial trial(kFollow, {.seed = 1, .overrides = {"duration.max_sim_s=30"}});
+  formsim::Trial trial(kFollow, options(1, {"duration.max_sim_s=30"}));
   trial.set_controller(2, std::make_unique<CentreFollower>(1, 0.7));
   trial.run();
   const double d = distance_m(trial.ground_truth(1), trial.ground_truth(2));
@@ -172,7 +211,7 @@ TEST(ApiTrial, SameSeedSameBytes) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("formsim-api-" + std::to_string(getpid()));
   for (int k = 0; k < 2; ++k) {
-    formsim::Trial trial(kFollow, {.seed = 5, .overrides = {"duration.max_sim_s=4"}});
+    formsim::Trial trial(kFollow, options(5, {"duration.max_sim_s=4"}));
     while (!trial.done()) {
       const auto& obs = trial.observations();
       formsim::Command c;
