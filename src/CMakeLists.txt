@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(formation)
 add_subdirectory(model)
+add_subdirectory(plugin)
 add_subdirectory(io)
 add_subdirectory(video)
 add_subdirectory(batch)
