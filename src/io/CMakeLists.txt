@@ -6,6 +6,7 @@ add_library(formsim_io STATIC
   trial_record.cc
   world_json.cc
   world_events_reader.cc
+  world_plugins_reader.cc
   world_loader.cc
   world_schema.cc
   robot_schema.cc

@@ -207,8 +207,10 @@ void WorldReader::events(const MapView& top, std::vector<model::WorldEvent>& out
     if (e.has("add")) {
       const MapView a = e.map("add", keys_at("events[].add"));
       model::RobotStart s;
-      if (a.valid() && robot_start(a, "events[].add", s) && claim_id(known, s.id, a.loc_of("id")))
+      if (a.valid() && robot_start(a, "events[].add", s) && claim_id(known, s.id, a.loc_of("id"))) {
         ev.add = s;
+        added_ids.insert(s.id);
+      }
     }
     if (e.number("conductor_speed_m_s", v, Range::ge(0))) ev.conductor_speed_m_s = v;
     out.push_back(std::move(ev));

@@ -323,6 +323,8 @@ void WorldReader::read(const Node& root, model::World& w) {
 
   formation(top, w.formation);
   events(top, w.events);
+  // After the events: a plugin may drive a robot that an event adds.
+  plugins(ctl, true, w.controller_plugins);
 
   std::string removal;
   if (top.string("removal", removal)) {
@@ -352,6 +354,7 @@ void WorldReader::read(const Node& root, model::World& w) {
 
   const MapView det = top.map("detector", keys_at("detector"));
   const auto det_read = read_fields(det, schema::detector_fields(), w.detector);
+  plugins(det, false, w.detector_plugins);
   if (det.has("median_px") && det_read.ok("median_px") && w.detector.median_px != 0 &&
       (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
     std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";
@@ -459,15 +462,17 @@ std::optional<model::World> load_world(const std::filesystem::path& path,
   w.source_path = path.string();
   if (std::optional<Node> root = yaml::parse_file(path, local, limits)) {
     if (root->is_map()) {
-      for (const auto& o : overrides) yaml::apply_override(*root, o, local);
+      for (const auto& o : overrides)
+        yaml::apply_override(*root, o, local, schema::id_keyed_maps());
     }
-    WorldReader reader{path.parent_path(), local, {}, false, {}, limits};
+    WorldReader reader{path.parent_path(), local, {}, false, {}, {}, limits};
     reader.read(*root, w);
     reader.check_limits(*root, w);
   } else {
     // Still report malformed overrides.
     Node scratch;
-    for (const auto& o : overrides) yaml::apply_override(scratch, o, local);
+    for (const auto& o : overrides)
+      yaml::apply_override(scratch, o, local, schema::id_keyed_maps());
   }
   yaml::append_sorted(local, order, diags);
   if (!local.ok()) return std::nullopt;

@@ -4,6 +4,7 @@
 // included outside src/io.
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,7 @@ struct WorldReader {
   // Filled while reading, used by later sections (events).
   std::map<int, SourceLocation> robot_ids;   // id -> where it was given
   bool robots_ok = false;                    // the robots section had no error
+  std::set<int> added_ids;                   // robots that events add
   std::vector<std::string> formation_names;  // built-ins and valid custom names
   InputLimits limits;
 
@@ -88,6 +90,10 @@ struct WorldReader {
                       std::vector<model::RemoveTarget>& out);
 
   void events(const MapView& top, std::vector<model::WorldEvent>& out);
+
+  // `section.robots` (controller or detector): robot id -> a plugin (`plugin`: a shared library;
+  // `python`: a Python file, controllers only) and its `params`, the files resolved and checked.
+  void plugins(const MapView& section, bool python_ok, std::map<int, model::PluginRef>& out);
 
   void read(const Node& root, model::World& w);
 

@@ -328,7 +328,9 @@ const std::vector<Section>& sections() {
       {"laser", keys_of(laser_fields())},
       {"sonar", keys_of(sonar_fields())},
       {"odometry", keys_of(odometry_fields())},
-      {"controller", keys_of(controller_fields())},
+      {"controller", concat(keys_of(controller_fields()), {"robots"})},
+      // controller.robots and detector.robots are maps keyed by robot id (id_keyed_maps()).
+      {"controller.robots.<id>", {"plugin", "python", "params"}},
       {"radio", keys_of(radio_fields())},
       {"formation", {"initial", "d_desired_m", "custom"}},
       {"formation.custom[]", {"name", "centred", "left_camangles_deg", "right_camangles_deg"}},
@@ -338,7 +340,8 @@ const std::vector<Section>& sections() {
       {"events[].add", {"id", "pose", "heading_random_deg"}},
       {"events[].add.pose", pose},
       {"oracle", keys_of(oracle_fields())},
-      {"detector", keys_of(detector_fields())},
+      {"detector", concat(keys_of(detector_fields()), {"robots"})},
+      {"detector.robots.<id>", {"plugin", "params"}},
       {"appearance", {"marker"}},
       {"appearance.marker", keys_of(marker_fields())},
   };
@@ -365,6 +368,11 @@ std::vector<std::string> dotted_keys(const std::vector<Section>& sections) {
 
 const std::vector<std::string_view>& keys_at(std::string_view path) {
   return keys_in(sections(), path);
+}
+
+const std::vector<std::string>& id_keyed_maps() {
+  static const std::vector<std::string> m = {"controller.robots", "detector.robots"};
+  return m;
 }
 
 }  // namespace formsim::io::schema

@@ -136,4 +136,8 @@ const std::vector<Field<model::MarkerAppearance>>& marker_fields();
 // world_keys()); a path named nowhere has no keys.
 const std::vector<std::string_view>& keys_at(std::string_view path);
 
+// The maps whose keys are robot ids ("controller.robots"); their elements' keys are at
+// "<path>.<id>" ("controller.robots.<id>").
+const std::vector<std::string>& id_keyed_maps();
+
 }  // namespace formsim::io::schema

@@ -314,7 +314,8 @@ std::optional<Node> parse_file(const std::filesystem::path& path, Diagnostics& d
 
 std::string override_origin(const std::string& override_text) { return "--set " + override_text; }
 
-void apply_override(Node& root, const std::string& text, Diagnostics& diags) {
+void apply_override(Node& root, const std::string& text, Diagnostics& diags,
+                    const std::vector<std::string>& id_keyed_maps) {
   const SourceLocation origin{override_origin(text), 0, 0};
   const std::size_t eq = text.find('=');
   const std::string key = eq == std::string::npos ? std::string() : text.substr(0, eq);
@@ -340,7 +341,11 @@ void apply_override(Node& root, const std::string& text, Diagnostics& diags) {
   std::string path;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& part = parts[i];
-    if (cur->is_null()) cur->kind = is_index(part) ? Node::Kind::sequence : Node::Kind::map;
+    if (cur->is_null()) {
+      const bool keyed_by_id =
+          std::find(id_keyed_maps.begin(), id_keyed_maps.end(), path) != id_keyed_maps.end();
+      cur->kind = is_index(part) && !keyed_by_id ? Node::Kind::sequence : Node::Kind::map;
+    }
     Node* next = nullptr;
     if (cur->is_map()) {
       next = cur->find(part);

@@ -88,7 +88,10 @@ std::string override_origin(const std::string& override_text);
 // created. The value is parsed as YAML (a scalar, or a flow list/map). Every node the override
 // creates is located at override_origin(text), so that a schema error caused by an override is
 // reported against it. Malformed overrides and paths through scalars are errors.
-void apply_override(Node& root, const std::string& override_text, Diagnostics& diags);
+// `id_keyed_maps` are the dotted paths of maps keyed by numbers ("controller.robots"): one
+// created there is a map, not a list, although the next component is numeric.
+void apply_override(Node& root, const std::string& override_text, Diagnostics& diags,
+                    const std::vector<std::string>& id_keyed_maps = {});
 
 // A numeric interval; unbounded sides are absent.
 struct Range {

@@ -8,6 +8,7 @@ formsim_add_test(io_test
     trial_record_test.cc
     world_keys_test.cc
     world_loader_test.cc
+    world_plugins_test.cc
     yaml_schema_test.cc
   LIBS formsim_io
   LABELS io)

@@ -15,7 +15,7 @@ namespace {
 std::set<std::string> documented_keys(const std::string& section) {
   std::ifstream in(std::string(FORMSIM_SOURCE_DIR) + "/docs/world-format.md");
   EXPECT_TRUE(in.good());
-  const std::regex row(R"(^\| `([a-z0-9_.\[\]]+)` \|)");
+  const std::regex row(R"(^\| `([a-z0-9_.<>\[\]]+)` \|)");  // <id>: a map keyed by robot id
   std::set<std::string> keys;
   bool inside = false;
   for (std::string line; std::getline(in, line);) {

@@ -1,0 +1,1 @@
+# not run by io: only its existence is checked
