@@ -8,6 +8,14 @@ add_library(formsim_app_report STATIC report_command.cc)
 target_include_directories(formsim_app_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_app_report PRIVATE formsim_warnings)
 
+# --controller / --detector and the crash handler of runs with plugins, apart for their tests.
+add_library(formsim_app_plugin STATIC plugin_crash.cc plugin_flags.cc)
+target_include_directories(formsim_app_plugin PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_app_plugin
+  PUBLIC formsim_batch formsim_plugin CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json formsim_warnings)
+
 add_executable(formsim main.cc batch_flags.cc)
-target_link_libraries(formsim PRIVATE formsim_app_worker formsim_app_report formsim_batch
-                                      formsim_eval formsim_io CLI11::CLI11 formsim_warnings)
+target_link_libraries(formsim PRIVATE formsim_app_worker formsim_app_report formsim_app_plugin
+                                      formsim_batch formsim_eval formsim_io formsim_plugin
+                                      CLI11::CLI11 formsim_warnings)

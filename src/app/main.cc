@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "app/batch_flags.h"
+#include "app/plugin_crash.h"
+#include "app/plugin_flags.h"
 #include "app/report_command.h"
 #include "app/worker_command.h"
 #include "batch/paper_tables.h"
@@ -23,6 +25,7 @@
 #include "io/world_json.h"
 #include "io/world_loader.h"
 #include "io/yaml_schema.h"
+#include "plugin/plugin_set.h"
 #include "render/renderer.h"
 
 namespace {
@@ -43,6 +46,7 @@ struct RunArgs {
   bool quiet = false;
   bool no_limits = false;
   bool report = false;  // --report: report.html and figures/ at the end
+  app::PluginFlags plugins;
 };
 
 render::EglPlatform parse_platform(const std::string& s) {
@@ -70,11 +74,25 @@ void check_video_target(const std::filesystem::path& path) {
 
 int run_command(const RunArgs& a) {
   Diagnostics diags;
-  std::vector<std::string> sets = a.sets;
+  std::vector<std::string> sets;
+  try {
+    // First, so that a --set of the user's may add to a robot's plugin (its params).
+    sets = app::plugin_overrides(a.plugins);
+  } catch (const batch::ArgError& e) {
+    std::cerr << "formsim: error: " << io::yaml::escape(e.what()) << '\n';
+    return kExitBadInput;
+  }
+  sets.insert(sets.end(), a.sets.begin(), a.sets.end());
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
   auto world = io::load_world(a.world, sets, diags,
                               a.no_limits ? io::InputLimits::none() : io::InputLimits{});
   if (!world) {
+    std::cerr << diags.format_all();
+    return kExitBadInput;
+  }
+  // Every plugin loaded and checked now: one that cannot be used is bad input, not a failed run.
+  const plugin::PluginSet plugins = plugin::PluginSet::load(*world, diags);
+  if (!diags.ok()) {
     std::cerr << diags.format_all();
     return kExitBadInput;
   }
@@ -100,6 +118,11 @@ int run_command(const RunArgs& a) {
   }
   eval::TrialConfig cfg;
   cfg.seed = a.seed;
+  if (!plugins.empty()) {
+    app::install_plugin_crash_handler(a.out, world->name, a.seed);
+    cfg.make_controller = [&plugins](int id) { return plugins.make_controller(id); };
+    cfg.make_detector = [&plugins](int id) { return plugins.make_detector(id); };
+  }
   if (!a.video.empty()) cfg.video_path = a.video;
   try {
     io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
@@ -142,6 +165,7 @@ struct BatteryArgs {
   bool quiet = false;
   app::BatchFlags batch;
   bool no_report = false;
+  app::PluginFlags plugins;
 };
 
 int battery_command(const BatteryArgs& a) {
@@ -188,7 +212,13 @@ int battery_command(const BatteryArgs& a) {
     return bad(e.what());
   }
   o.paper_tables = tables;
-  std::vector<std::string> sets = a.sets;
+  std::vector<std::string> sets;
+  try {
+    sets = app::plugin_overrides(a.plugins);
+  } catch (const batch::ArgError& e) {
+    return bad(e.what());
+  }
+  sets.insert(sets.end(), a.sets.begin(), a.sets.end());
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
   o.jobs = a.jobs;
   o.out = a.out;
@@ -209,6 +239,7 @@ struct SweepArgs {
   bool quiet = false;
   app::BatchFlags batch;
   bool no_report = false;
+  app::PluginFlags plugins;
 };
 
 int sweep_command(const SweepArgs& a) {
@@ -216,6 +247,16 @@ int sweep_command(const SweepArgs& a) {
   auto plan = batch::load_sweep_spec(a.spec, diags, /*check_overrides=*/true);
   if (!plan) {
     std::cerr << diags.format_all();
+    return kExitBadInput;
+  }
+  try {
+    const std::vector<std::string> plugin_sets = app::plugin_overrides(a.plugins);
+    // set_locs runs beside sets (where the spec gave each): these come from no spec line.
+    if (plan->set_locs.size() == plan->sets.size())
+      plan->set_locs.insert(plan->set_locs.begin(), plugin_sets.size(), SourceLocation{});
+    plan->sets.insert(plan->sets.begin(), plugin_sets.begin(), plugin_sets.end());
+  } catch (const batch::ArgError& e) {
+    std::cerr << "formsim sweep: error: " << e.what() << '\n';
     return kExitBadInput;
   }
   batch::RunOptions o;
@@ -288,6 +329,7 @@ int main(int argc, char** argv) {
                 "docs/world-format.md, Limits)");
   cmd->add_flag("--report", run.report,
                 "Then write report.html and figures/ into the output directory (formsim report)");
+  app::add_plugin_flags(cmd, run.plugins);
 
   BatteryArgs battery;
   CLI::App* bat = app.add_subcommand(
@@ -323,6 +365,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"vision", "oracle"}));
   bat->add_flag("--quiet,-q", battery.quiet, "Print nothing but errors (no progress)");
   app::add_batch_flags(bat, battery.batch);
+  app::add_plugin_flags(bat, battery.plugins);
   bat->add_flag("--no-report", battery.no_report,
                 "Do not write report.html and figures/ at the end (formsim report)");
 
@@ -348,6 +391,7 @@ int main(int argc, char** argv) {
   swp->add_flag("--no-report", sweep.no_report,
                 "Do not write report.html and figures/ at the end (formsim report)");
   app::add_batch_flags(swp, sweep.batch);
+  app::add_plugin_flags(swp, sweep.plugins);
 
   app::RunTaskArgs task;
   CLI::App* tsk = app.add_subcommand(

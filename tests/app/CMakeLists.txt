@@ -11,3 +11,10 @@ add_dependencies(sweep_test formsim)
 formsim_add_test(app_worker_command_test SOURCES worker_command_test.cc LIBS formsim_app_worker)
 # Finding and running the report script (no binary run, no GL; /bin/sh stands in for python).
 formsim_add_test(app_report_command_test SOURCES report_command_test.cc LIBS formsim_app_report)
+# --controller / --detector and the crash handler (no binary run, no GL; real fatal signals in
+# a forked child).
+formsim_add_test(app_plugin_test SOURCES plugin_flags_test.cc plugin_crash_test.cc
+                 LIBS formsim_app_plugin)
+target_compile_definitions(app_plugin_test PRIVATE
+  TEST_PLUGIN="$<TARGET_FILE:formsim_test_plugin>")
+add_dependencies(app_plugin_test formsim_test_plugin)
