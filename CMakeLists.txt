@@ -86,3 +86,5 @@ if(FORMSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
 endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FormsimInstall.cmake)

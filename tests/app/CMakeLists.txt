@@ -18,3 +18,12 @@ formsim_add_test(app_plugin_test SOURCES plugin_flags_test.cc plugin_crash_test.
 target_compile_definitions(app_plugin_test PRIVATE
   TEST_PLUGIN="$<TARGET_FILE:formsim_test_plugin>")
 add_dependencies(app_plugin_test formsim_test_plugin)
+# The binary with real plugins: bad input, a plugin's error, a crash, a battery that goes on.
+formsim_add_test(app_plugin_run_test SOURCES plugin_run_test.cc
+                 LIBS formsim_core nlohmann_json::nlohmann_json LABELS gl)
+target_compile_definitions(app_plugin_run_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>"
+  TEST_PLUGIN="$<TARGET_FILE:formsim_test_plugin>"
+  TEST_PLUGIN_MISSING_STEP="$<TARGET_FILE:formsim_test_missing_step>"
+  TEST_PLUGIN_ABI_MISMATCH="$<TARGET_FILE:formsim_test_abi_mismatch>")
+add_dependencies(app_plugin_run_test formsim formsim_test_plugin formsim_test_missing_step
+                 formsim_test_abi_mismatch)

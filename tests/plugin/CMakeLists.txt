@@ -28,3 +28,9 @@ formsim_add_test(plugin_test
 target_compile_definitions(plugin_test PRIVATE ${FORMSIM_TEST_PLUGIN_DEFS})
 add_dependencies(plugin_test formsim_test_plugin formsim_test_missing_step
                  formsim_test_abi_mismatch)
+
+# Installed formsim + examples/cpp built out of tree + a successful run with its plugin.
+add_test(NAME plugin_install_example
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_example_test.sh ${CMAKE_COMMAND}
+                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_GENERATOR})
+set_tests_properties(plugin_install_example PROPERTIES LABELS "gl;install" TIMEOUT 900)
