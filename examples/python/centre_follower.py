@@ -1,0 +1,56 @@
+"""A follower in Python: the pan keeps the friend's marker centred, the body turns until the
+friend sits at `camangle_deg`, the speed holds the laser's distance at `d_m`.
+  python3 examples/python/centre_follower.py worlds/follow-n2.yaml [camangle_deg]
+  formsim run worlds/follow-n2.yaml --controller 2=python:examples/python/centre_follower.py"""
+import math
+import sys
+
+import formsim
+
+BODY_EDGE_M = 0.28  # laser mount to B origin, plus the friend's B origin behind its hull edge
+
+
+class CentreFollower:
+    def __init__(self, robot_id, camangle_deg: float = 0.0, d_m: float = 0.7, friend: int = 0):
+        self.friend = friend or robot_id - 1
+        self.camangle = math.radians(camangle_deg)
+        self.d, self.integral, self.sweep = d_m, 0.0, 1.6
+
+    def friend_fix(self, obs):
+        """The friend marker's (centroid column, width) in pixels, or None."""
+        blob = next((b for b in obs.blobs if b.color_id == self.friend), None)
+        return None if blob is None else (blob.cx, blob.bbox[2] - blob.bbox[0])
+
+    def step(self, obs):
+        fix, k = self.friend_fix(obs), obs.intrinsics
+        telemetry = dict(watch=[self.friend], friend_id=self.friend, camangle=self.camangle)
+        if fix is None:  # sweep the pan side to side until the marker shows up
+            if abs(obs.pan - self.sweep) < 0.05:
+                self.sweep = -self.sweep
+            return formsim.Command(pan=self.sweep, **telemetry)
+        bearing = obs.pan + math.atan2(k.cx - fix[0], k.fx)  # friend's bearing in B
+        half = math.atan2(fix[1] / 2 + 2, k.fx)  # laser beams within the marker's width
+        n = len(obs.laser)
+        beams = [obs.laser[i] for i in range(n)
+                 if abs(-obs.laser_fov / 2 + i * obs.laser_fov / (n - 1) - bearing) <= half]
+        distance = min(beams, default=math.inf) + BODY_EDGE_M
+        if math.isinf(distance):  # out of laser range: the marker's width tells
+            distance = 0.06 / math.sin(max(half, 1e-3))
+        error = distance - self.d
+        self.integral = min(max(self.integral + 0.1 * error, -0.3), 0.5)
+        tspeed = min(max(1.2 * error + self.integral, -0.3), 0.6)
+        rspeed = min(max(1.5 * (bearing - self.camangle), -0.8), 0.8)
+        return formsim.Command(tspeed=tspeed, rspeed=rspeed, pan=bearing, **telemetry)
+
+
+if __name__ == "__main__":
+    world = sys.argv[1] if len(sys.argv) > 1 else "worlds/follow-n2.yaml"
+    camangle = float(sys.argv[2]) if len(sys.argv) > 2 else 0.0
+    trial = formsim.Trial(world, seed=1,
+                          overrides={"formation.custom.0.right_camangles_deg": [camangle]})
+    trial.set_controller(2, CentreFollower(2, camangle_deg=camangle))
+    summary = trial.run()
+    me, friend = trial.ground_truth(2), trial.ground_truth(1)
+    print(f"distance {math.hypot(me.x - friend.x, me.y - friend.y):.3f} m, "
+          f"success {summary['success']}, failure {summary.get('failure_reason')}")
+    sys.exit(0 if summary["success"] else 1)

@@ -1,0 +1,136 @@
+"""Observation from Python: the image is the delivered frame without a copy (a read-only strided
+view whose base keeps the frame alive), byte-equal to what the robot's detector was handed and
+the same for the same seed; the other sensors arrive as their C++ values."""
+import unittest
+
+import numpy as np
+
+import formsim
+from support import FOLLOW_N2
+
+
+def first_frame(trial, robot_id=2, max_ticks=50):
+    obs = trial.reset()
+    for _ in range(max_ticks):
+        if obs[robot_id].image is not None:
+            return obs
+        obs = trial.step()
+    raise AssertionError("no frame delivered")
+
+
+class RecordingDetector:
+    """Finds nothing; keeps a copy of every frame it is handed."""
+
+    def __init__(self):
+        self.frames = []
+        self.targets = []
+
+    def detect(self, image, targets):
+        self.frames.append(image.copy())
+        self.targets.append([(t.id, t.hue_deg) for t in targets])
+        return []
+
+
+class ObservationTest(unittest.TestCase):
+    def test_image_is_a_zero_copy_view_that_outlives_the_tick(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=1)
+        obs = first_frame(trial)[2]
+        image, rgba = obs.image, obs.image_rgba
+        k = obs.intrinsics
+        self.assertEqual(image.shape, (k.height, k.width, 3))
+        self.assertEqual(rgba.shape, (k.height, k.width, 4))
+        self.assertEqual(image.dtype, np.uint8)
+        self.assertEqual(image.strides[1:], (4, 1))
+        self.assertTrue(np.shares_memory(image, rgba))
+        self.assertEqual(image.__array_interface__["data"][0],
+                         rgba.__array_interface__["data"][0])
+        self.assertFalse(image.flags.writeable)
+        with self.assertRaises(ValueError):
+            image[0, 0, 0] = 1
+        np.testing.assert_array_equal(image, rgba[..., :3])
+        kept = image.copy()
+        del obs, rgba
+        for _ in range(20):
+            newer = trial.step()[2]
+        # The frame we hold is unchanged (its owner lives in the array's base) while the robot's
+        # newer frames show it moved.
+        np.testing.assert_array_equal(image, kept)
+        self.assertIsNotNone(image.base)
+        self.assertFalse(np.array_equal(newer.image, kept))
+        self.assertFalse(np.shares_memory(newer.image, image))
+
+    def test_same_seed_same_frames(self):
+        frames = []
+        for _ in range(2):
+            trial = formsim.Trial(FOLLOW_N2, seed=4)
+            first_frame(trial)
+            for _ in range(15):
+                obs = trial.step()
+            frames.append((obs[2].image_t, obs[2].image_rgba.copy()))
+            del trial
+        self.assertEqual(frames[0][0], frames[1][0])
+        np.testing.assert_array_equal(frames[0][1], frames[1][1])
+
+    def test_detector_gets_the_bytes_the_controller_sees(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=2)
+        detector = RecordingDetector()
+        trial.set_detector(2, detector)
+        obs = trial.reset()
+        compared = 0
+        for _ in range(40):
+            if obs[2].camera_fresh:
+                # The frame delivered since the last tick is the last one the detector saw.
+                np.testing.assert_array_equal(obs[2].image, detector.frames[-1])
+                compared += 1
+            obs = trial.step()
+        self.assertGreater(compared, 10)
+        self.assertGreater(len(detector.frames), 10)
+
+    def test_sensors(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=1)
+        obs = first_frame(trial)
+        self.assertEqual(sorted(obs), [1, 2])
+        o = obs[2]
+        self.assertEqual(o.robot_id, 2)
+        self.assertIsInstance(o.laser, np.ndarray)
+        self.assertEqual(o.laser.dtype, np.float64)
+        self.assertEqual(len(o.laser), 181)
+        self.assertTrue(np.all(o.laser <= o.laser_range_max + 1e-9))
+        self.assertGreater(o.laser_fov, 3.0)
+        self.assertEqual(len(o.sonar), 8)
+        self.assertGreater(o.intrinsics.fx, 0)
+        self.assertEqual((o.intrinsics.width, o.intrinsics.height), o.image.shape[1::-1])
+        self.assertLessEqual(o.image_t, o.t)
+        self.assertIsInstance(o.odometry.x, float)
+        self.assertIsInstance(o.inbox.heartbeats, list)
+        self.assertIsNone(o.orders.switch_to)
+        self.assertEqual(trial.robot_ids, [1, 2])
+        truth = trial.ground_truth(2)
+        self.assertTrue(truth.alive)
+        self.assertEqual(truth.friend_id, 1)
+
+    def test_reset_rebuilds_the_same_trial(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=5)
+        start = trial.reset()
+        t0, x0 = start[2].t, trial.ground_truth(2).x
+        for _ in range(10):
+            trial.step({2: formsim.Command(tspeed=0.3)})
+        self.assertNotEqual(trial.ground_truth(2).x, x0)
+        again = trial.reset()
+        self.assertEqual(again[2].t, t0)
+        self.assertEqual(trial.ground_truth(2).x, x0)
+
+    def test_commands_drive_the_robot(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=1)
+        trial.reset()
+        x0 = trial.ground_truth(2).x
+        yaw0 = trial.ground_truth(2).yaw
+        for _ in range(20):
+            obs = trial.step({2: formsim.Command(tspeed=0.0, rspeed=0.5, pan=0.3)})
+        self.assertAlmostEqual(trial.ground_truth(2).x, x0, delta=0.02)
+        self.assertGreater(trial.ground_truth(2).yaw - yaw0, 0.5)
+        self.assertAlmostEqual(obs[2].pan, 0.3, delta=0.02)
+
+
+if __name__ == "__main__":
+    unittest.main()
