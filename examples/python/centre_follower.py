@@ -1,5 +1,5 @@
-"""A follower in Python: the pan keeps the friend's marker centred, the body turns until the
-friend sits at `camangle_deg`, the speed holds the laser's distance at `d_m`.
+"""A follower in Python: the pan keeps the friend's marker centred; the laser's range along it
+places the friend, and the robot drives to where it sees the friend at `camangle_deg`, `d_m` away.
   python3 examples/python/centre_follower.py worlds/follow-n2.yaml [camangle_deg]
   formsim run worlds/follow-n2.yaml --controller 2=python:examples/python/centre_follower.py"""
 import math
@@ -7,7 +7,8 @@ import sys
 
 import formsim
 
-BODY_EDGE_M = 0.28  # laser mount to B origin, plus the friend's B origin behind its hull edge
+LASER_X_M = 0.16  # the laser's mount ahead of B (pioneer2dx.yaml)
+HULL_M = 0.26  # the friend's B origin behind the rear of its hull
 
 
 class CentreFollower:
@@ -28,18 +29,21 @@ class CentreFollower:
             if abs(obs.pan - self.sweep) < 0.05:
                 self.sweep = -self.sweep
             return formsim.Command(pan=self.sweep, **telemetry)
-        bearing = obs.pan + math.atan2(k.cx - fix[0], k.fx)  # friend's bearing in B
+        bearing = obs.pan + math.atan2(k.cx - fix[0], k.fx)  # of the marker, from the camera
         half = math.atan2(fix[1] / 2 + 2, k.fx)  # laser beams within the marker's width
         n = len(obs.laser)
         beams = [obs.laser[i] for i in range(n)
                  if abs(-obs.laser_fov / 2 + i * obs.laser_fov / (n - 1) - bearing) <= half]
-        distance = min(beams, default=math.inf) + BODY_EDGE_M
-        if math.isinf(distance):  # out of laser range: the marker's width tells
-            distance = 0.06 / math.sin(max(half, 1e-3))
-        error = distance - self.d
-        self.integral = min(max(self.integral + 0.1 * error, -0.3), 0.5)
-        tspeed = min(max(1.2 * error + self.integral, -0.3), 0.6)
-        rspeed = min(max(1.5 * (bearing - self.camangle), -0.8), 0.8)
+        r = min(beams, default=math.inf) + HULL_M
+        if math.isinf(r):  # out of laser range: the marker's width tells
+            r = 0.06 / math.sin(max(half, 1e-3))
+        x, y = LASER_X_M + r * math.cos(bearing), r * math.sin(bearing)  # the friend in B
+        # The spot at camangle and d from the friend, taking our heading as the formation's.
+        ex = x - self.d * math.cos(self.camangle)
+        ey = y - self.d * math.sin(self.camangle)
+        self.integral = min(max(self.integral + 0.03 * ex, -0.3), 0.5)
+        tspeed = min(max(1.0 * ex + self.integral, -0.3), 0.6)
+        rspeed = min(max(2.0 * math.atan2(ey, 0.5), -0.8), 0.8)
         return formsim.Command(tspeed=tspeed, rspeed=rspeed, pan=bearing, **telemetry)
 
 

@@ -4,6 +4,7 @@ import os
 import tempfile
 import unittest
 
+import support  # noqa: F401  (first: it makes examples/python importable)
 import formsim
 from centre_follower import CentreFollower
 from support import FOLLOW_N2, camangle_overrides

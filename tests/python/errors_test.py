@@ -6,7 +6,7 @@ import tempfile
 import unittest
 
 import formsim
-from support import FOLLOW_N2
+from support import FOLLOW_N2, SOURCE_DIR
 
 
 class Boom:
@@ -42,6 +42,7 @@ class ErrorsTest(unittest.TestCase):
             path = os.path.join(d, "bad.yaml")
             with open(FOLLOW_N2) as f:
                 text = f.read()
+            text = text.replace("../models/", os.path.join(SOURCE_DIR, "models") + "/")
             text = text.replace("physics: {step_hz: 240}", "physics: {step_hz: -5}")
             text = text.replace("d_desired_m: 0.7", "d_desired_m: fast")
             with open(path, "w") as f:

@@ -3,12 +3,13 @@ follow-n2 with vision, within the world's 30 s, at camangle 0 and +-45 deg."""
 import math
 import unittest
 
+import support  # noqa: F401  (first: it makes examples/python importable)
 import formsim
 from centre_follower import CentreFollower
 from own_detector import OwnDetectorFollower
 from support import FOLLOW_N2, camangle_overrides, link
 
-SETTLED_S = 25.0  # from here to the end every tick must be in place
+SETTLED_S = 20.0  # from here to the end (30 s) every tick must be in place
 
 
 def run(controller, camangle_deg, seed=1):
