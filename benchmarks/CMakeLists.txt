@@ -22,9 +22,8 @@ add_dependencies(formsim_plugin_bench formsim_bench_centre_follower)
 # The Python bridge's per-call cost (needs the Python package: python/CMakeLists.txt).
 if(TARGET formsim_python_bridge AND TARGET _formsim)
   add_executable(formsim_python_bridge_bench python_bridge_bench.cc)
-  target_include_directories(formsim_python_bridge_bench PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(formsim_python_bridge_bench PRIVATE benchmark::benchmark ${CMAKE_DL_LIBS}
-                                                            formsim_warnings)
+  target_link_libraries(formsim_python_bridge_bench PRIVATE formsim_plugin_abi benchmark::benchmark
+                                                            ${CMAKE_DL_LIBS} formsim_warnings)
   target_compile_definitions(formsim_python_bridge_bench PRIVATE
     FORMSIM_SOURCE_DIR="${FORMSIM_SOURCE_DIR}"
     FORMSIM_PYTHON_BRIDGE="$<TARGET_FILE:formsim_python_bridge>")

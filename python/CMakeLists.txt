@@ -38,8 +38,7 @@ set(FORMSIM_PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/formsim)
 # The bridge needs only the public headers: the types it hands to Python are registered by
 # _formsim, which the `formsim` package imports.
 add_library(formsim_python_bridge SHARED src/bridge.cc)
-target_include_directories(formsim_python_bridge PRIVATE ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(formsim_python_bridge PRIVATE pybind11::embed Eigen3::Eigen
+target_link_libraries(formsim_python_bridge PRIVATE formsim_plugin_abi pybind11::embed Eigen3::Eigen
                                                     ${CMAKE_DL_LIBS} formsim_warnings)
 # Only the C ABI leaves the library.
 set_target_properties(formsim_python_bridge PROPERTIES
@@ -54,4 +53,15 @@ if(TARGET formsim_api)
   set(FORMSIM_PYTHON_PACKAGE ON PARENT_SCOPE)
 else()
   message(STATUS "formsim Python package: _formsim skipped (no formsim_api target yet)")
+endif()
+
+# `cmake --install BUILD --prefix P`: the package in P/lib/formsim, where the formsim binary looks
+# for the bridge (../lib/formsim beside P/bin, src/plugin/plugin_set.cc); PYTHONPATH=P/lib imports
+# it. _formsim finds libformsim.so in P/<libdir>.
+include(GNUInstallDirs)
+install(FILES ${FORMSIM_PY_SOURCES} DESTINATION lib/formsim)
+install(TARGETS formsim_python_bridge LIBRARY DESTINATION lib/formsim)
+if(TARGET _formsim)
+  set_target_properties(_formsim PROPERTIES INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS _formsim LIBRARY DESTINATION lib/formsim)
 endif()

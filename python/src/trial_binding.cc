@@ -59,9 +59,13 @@ class PyDetector final : public Detector {
   void detect(const ImageView& image, const std::vector<ColorTarget>& targets,
               std::vector<Blob>& out) override {
     try {
-      // Without an owner the pixels outlive neither this call nor the capsule standing in.
-      py::capsule call_scope(static_cast<const void*>(image.rgba), [](void*) {});
-      py::object r = detect_(image_array(image, 3, call_scope), targets);
+      // Without an owner the pixels live for this call only; a capsule stands in as the base
+      // (a base is what keeps NumPy from copying them).
+      py::object view = py::none();
+      if (!image.empty())
+        view =
+            image_array(image, 3, py::capsule(static_cast<const void*>(image.rgba), [](void*) {}));
+      py::object r = detect_(view, targets);
       for (py::handle b : r) out.push_back(b.cast<Blob>());
     } catch (const py::error_already_set& e) {
       throw Error("robot " + std::to_string(robot_id_) + " Python detector: " + describe(e));

@@ -2,6 +2,7 @@
 class from the command line (an embedded interpreter). Exits 77 (ctest: skipped) when this
 formsim has no --controller flag."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -50,6 +51,20 @@ class CliTest(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             s = summary(out)
             self.assertTrue(s["success"], s.get("failure_reason"))
+
+    def test_run_with_params_at_45(self):
+        out = os.path.join(self.dir, "at45")
+        r = formsim("run", FOLLOW_N2, "--controller", f"2=python:{FOLLOWER}",
+                    "--set", "controller.robots.2.params.camangle_deg=45",
+                    "--set", "formation.custom.0.right_camangles_deg=[45]", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(summary(out)["success"], summary(out).get("failure_reason"))
+        with open(os.path.join(out, "trajectory.csv")) as f:
+            rows = [line.split(",") for line in f.read().splitlines()[1:]]
+        last = {int(row[1]): (float(row[2]), float(row[3])) for row in rows[-2:]}
+        self.assertAlmostEqual(math.dist(last[1], last[2]), 0.7, delta=0.07)
+        # The class's telemetry reaches the trajectory: robot 2 reports friend 1.
+        self.assertEqual(rows[-1][7], "1")
 
     def test_raising_controller_fails_the_trial(self):
         path = self.write("boom.py", """\
