@@ -52,7 +52,9 @@ inline void to_telemetry(const PyCommand& c, Telemetry& t) {
 inline std::string describe(const pybind11::error_already_set& e) {
   namespace py = pybind11;
   try {
-    return py::module_::import("formsim._plugin").attr("describe")(e.value(), e.trace()).cast<std::string>();
+    return py::module_::import("formsim._plugin")
+        .attr("describe")(e.value(), e.trace())
+        .cast<std::string>();
   } catch (const std::exception&) {
     return e.what();  // it could not be described: pybind11's own text
   }

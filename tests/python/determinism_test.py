@@ -29,7 +29,8 @@ class DeterminismTest(unittest.TestCase):
             with open(os.path.join(dirs[0], "trajectory.csv")) as f:
                 rows = f.read().splitlines()
             # The Python controller's telemetry reaches the trajectory (friend column).
-            self.assertTrue(any(r.split(",")[1] == "2" and r.split(",")[7] == "1" for r in rows[1:]))
+            cells = [r.split(",") for r in rows[1:]]
+            self.assertTrue(any(c[1] == "2" and c[7] == "1" for c in cells))
 
 
 if __name__ == "__main__":

@@ -49,7 +49,8 @@ class ErrorsTest(unittest.TestCase):
                 f.write(text)
             with self.assertRaises(formsim.InputError) as e:
                 formsim.Trial(path)
-        lines = [l for l in str(e.exception).splitlines() if re.match(r".*bad\.yaml:\d+:\d+: error:", l)]
+        located = re.compile(r".*bad\.yaml:\d+:\d+: error:")
+        lines = [line for line in str(e.exception).splitlines() if located.match(line)]
         self.assertEqual(len(lines), 2, str(e.exception))
 
     def test_bad_override(self):
