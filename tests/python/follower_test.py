@@ -30,6 +30,9 @@ class FollowerTest(unittest.TestCase):
         self.assertFalse(trial.failed, trial.summary().get("failure_reason"))
         self.assertLessEqual(trial.time, 30.0 + 1e-9)
         self.assertGreater(len(links), 10)
+        # What the Python controller reported with its Command.
+        self.assertEqual(trial.telemetry(2).friend_id, 1)
+        self.assertAlmostEqual(trial.telemetry(2).camangle, math.radians(camangle_deg))
         for distance_m, bearing_rad in links:
             self.assertAlmostEqual(distance_m, 0.7, delta=0.07)
             self.assertLess(abs(math.degrees(bearing_rad) - camangle_deg), 10.0)

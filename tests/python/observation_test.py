@@ -3,6 +3,7 @@ view whose base keeps the frame alive), byte-equal to what the robot's detector 
 the same for the same seed; the other sensors arrive as their C++ values."""
 import unittest
 
+import cv2
 import numpy as np
 
 import formsim
@@ -31,6 +32,26 @@ class RecordingDetector:
         return []
 
 
+class HsvDetector:
+    """The markers by their hue (OpenCV), as formsim.Blob: the built-in controller follows on
+    them."""
+
+    def detect(self, image, targets):
+        hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
+        blobs = []
+        for t in targets:
+            hue = t.hue_deg / 2  # OpenCV's hue is 0-180
+            mask = cv2.inRange(hsv, (max(hue - 6, 0), 120, 60), (min(hue + 6, 179), 255, 255))
+            n, _, stats, centroids = cv2.connectedComponentsWithStats(mask)
+            if n < 2:
+                continue
+            i = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+            x, y, w, h, area = (int(v) for v in stats[i])
+            blobs.append(formsim.Blob(t.id, centroids[i][0] + 0.5, centroids[i][1] + 0.5,
+                                      float(area), (x, y, x + w, y + h)))
+        return blobs
+
+
 class ObservationTest(unittest.TestCase):
     def test_image_is_a_zero_copy_view_that_outlives_the_tick(self):
         trial = formsim.Trial(FOLLOW_N2, seed=1)
@@ -55,7 +76,7 @@ class ObservationTest(unittest.TestCase):
         # The frame we hold is unchanged (its owner lives in the array's base) while the robot's
         # newer frames show it moved.
         np.testing.assert_array_equal(image, kept)
-        self.assertIsNotNone(image.base)
+        self.assertEqual(type(image.base).__name__, "PyCapsule")  # holds the frame's owner
         self.assertFalse(np.array_equal(newer.image, kept))
         self.assertFalse(np.shares_memory(newer.image, image))
 
@@ -85,6 +106,18 @@ class ObservationTest(unittest.TestCase):
             obs = trial.step()
         self.assertGreater(compared, 10)
         self.assertGreater(len(detector.frames), 10)
+
+    def test_python_detector_feeds_the_controller(self):
+        trial = formsim.Trial(FOLLOW_N2, seed=1)
+        trial.set_detector(2, HsvDetector())
+        obs = trial.reset()
+        seen = 0
+        while not trial.done:
+            seen += any(b.color_id == 1 for b in obs[2].blobs)
+            obs = trial.step()
+        self.assertFalse(trial.failed)
+        self.assertGreater(seen, 100)
+        self.assertTrue(trial.summary()["success"])
 
     def test_sensors(self):
         trial = formsim.Trial(FOLLOW_N2, seed=1)
