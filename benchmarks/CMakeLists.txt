@@ -18,3 +18,14 @@ target_link_libraries(formsim_plugin_bench PRIVATE formsim_plugin benchmark::ben
 target_compile_definitions(formsim_plugin_bench PRIVATE
   BENCH_PLUGIN="$<TARGET_FILE:formsim_bench_centre_follower>")
 add_dependencies(formsim_plugin_bench formsim_bench_centre_follower)
+
+# The Python bridge's per-call cost (needs the Python package: python/CMakeLists.txt).
+if(TARGET formsim_python_bridge AND TARGET _formsim)
+  add_executable(formsim_python_bridge_bench python_bridge_bench.cc)
+  target_link_libraries(formsim_python_bridge_bench PRIVATE formsim_plugin_abi benchmark::benchmark
+                                                            ${CMAKE_DL_LIBS} formsim_warnings)
+  target_compile_definitions(formsim_python_bridge_bench PRIVATE
+    FORMSIM_SOURCE_DIR="${FORMSIM_SOURCE_DIR}"
+    FORMSIM_PYTHON_BRIDGE="$<TARGET_FILE:formsim_python_bridge>")
+  add_dependencies(formsim_python_bridge_bench formsim_python_bridge _formsim)
+endif()
