@@ -4,8 +4,9 @@
 //   friend         the robot to follow (default: own id - 1)
 //   camangle       degrees, CCW, where the friend should be seen from the body (default 0)
 //   d              metres between the two robots' body origins (default 0.7)
-//   laser_offset_m what the laser range misses of d: the laser's mount ahead of the body origin
-//                  plus the friend's body behind its origin (default 0.42, two Pioneer 2-DXs)
+//   laser_offset_m what the laser range misses of d (default: from the observation's geometry,
+//                  the laser's mount ahead of the body origin plus the friend's body behind its
+//                  origin)
 // No exception may leave these functions: every entry point catches and reports an error.
 #include <formsim/plugin.h>
 
@@ -28,7 +29,7 @@ struct Follower {
   int friend_id = 0;
   double camangle_rad = 0.0;
   double d_m = 0.7;
-  double laser_offset_m = 0.42;
+  double laser_offset_m = -1.0;  // < 0: from the robot's geometry
   // Controller state.
   double integral_m_s = 0.0;  // integral part of the speed (the friend's own speed, in the end)
   double last_t_s = -1.0;
@@ -152,7 +153,11 @@ EXPORT int32_t formsim_controller_step(void* controller, const formsim_observati
       cmd->tspeed_m_s = clamp(f.integral_m_s, 0.0, 0.6);
       return 0;
     }
-    const double distance_error_m = range_m + f.laser_offset_m - f.d_m;
+    const double offset_m =
+        f.laser_offset_m >= 0.0
+            ? f.laser_offset_m
+            : obs->laser_mount_x_m + obs->chassis_half_length_m - obs->chassis_center_x_m;
+    const double distance_error_m = range_m + offset_m - f.d_m;
     // Drive only when roughly facing the friend; turn on the spot otherwise.
     const double facing = std::cos(clamp(bearing_rad, -kPi / 2, kPi / 2));
     f.integral_m_s = clamp(f.integral_m_s + 0.5 * distance_error_m * dt, -0.2, 0.6);

@@ -7,8 +7,6 @@ import sys
 
 import formsim
 
-LASER_X_M = 0.16  # the laser's mount ahead of B (pioneer2dx.yaml)
-HULL_M = 0.26  # the friend's B origin behind the rear of its hull
 
 
 class CentreFollower:
@@ -34,10 +32,11 @@ class CentreFollower:
         n = len(obs.laser)
         beams = [obs.laser[i] for i in range(n)
                  if abs(-obs.laser_fov / 2 + i * obs.laser_fov / (n - 1) - bearing) <= half]
-        r = min(beams, default=math.inf) + HULL_M
+        g = obs.geometry  # the laser sees the friend's rear; its B origin is further on
+        r = min(beams, default=math.inf) + g.chassis_half_length - g.chassis_center_x
         if math.isinf(r):  # out of laser range: the marker's width tells
             r = 0.06 / math.sin(max(half, 1e-3))
-        x, y = LASER_X_M + r * math.cos(bearing), r * math.sin(bearing)  # the friend in B
+        x, y = g.laser_mount_x + r * math.cos(bearing), r * math.sin(bearing)  # the friend in B
         # The spot at camangle and d from the friend, taking our heading as the formation's.
         ex = x - self.d * math.cos(self.camangle)
         ey = y - self.d * math.sin(self.camangle)

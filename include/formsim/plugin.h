@@ -54,11 +54,12 @@ typedef struct formsim_observation {
   int32_t camera_fresh; /* a new frame was delivered since the last control tick */
   const formsim_blob* blobs;
   int32_t n_blobs;
-  double fx_px, fy_px, cx_px, cy_px; /* the camera's pinhole intrinsics */
-  formsim_image_view image;          /* the latest delivered frame; rgba NULL before the first */
-  double image_t_s;                  /* when it was captured */
-  double pan_rad;                    /* pan encoder */
-  const double* laser_ranges_m;      /* first beam at -laser_fov_rad/2 (right) */
+  double fx_px, fy_px, cx_px, cy_px;         /* the camera's pinhole intrinsics ... */
+  int32_t camera_width_px, camera_height_px; /* ... and its frames' size */
+  formsim_image_view image;     /* the latest delivered frame; rgba NULL before the first */
+  double image_t_s;             /* when it was captured */
+  double pan_rad;               /* pan encoder */
+  const double* laser_ranges_m; /* first beam at -laser_fov_rad/2 (right) */
   int32_t n_laser;
   double laser_fov_rad, laser_range_max_m;
   const double* sonar_ranges_m;

@@ -86,8 +86,8 @@ formsim::Observation from_c(const formsim_observation& o) {
   obs.camera.fy_px = o.fy_px;
   obs.camera.cx_px = o.cx_px;
   obs.camera.cy_px = o.cy_px;
-  obs.camera.width_px = o.image.width_px;
-  obs.camera.height_px = o.image.height_px;
+  obs.camera.width_px = o.camera_width_px;
+  obs.camera.height_px = o.camera_height_px;
   obs.image = {o.image.rgba, o.image.width_px, o.image.height_px, o.image.stride_bytes, nullptr};
   obs.image_t_s = o.image_t_s;
   obs.pan_rad = o.pan_rad;
@@ -101,6 +101,20 @@ formsim::Observation from_c(const formsim_observation& o) {
     obs.inbox.conductor.push_back({o.conductor_ids[i], o.conductor_formations[i]});
   if (o.order_switch_to != nullptr) obs.orders.switch_to = o.order_switch_to;
   if (o.has_order_speed != 0) obs.orders.conductor_speed_m_s = o.order_speed_m_s;
+  formsim::RobotGeometry& g = obs.geometry;
+  g.camera_mount_x_m = o.camera_mount_x_m;
+  g.camera_mount_y_m = o.camera_mount_y_m;
+  g.laser_mount_x_m = o.laser_mount_x_m;
+  g.laser_mount_y_m = o.laser_mount_y_m;
+  g.marker_x_m = o.marker_x_m;
+  g.marker_y_m = o.marker_y_m;
+  g.marker_radius_m = o.marker_radius_m;
+  g.chassis_center_x_m = o.chassis_center_x_m;
+  g.chassis_center_y_m = o.chassis_center_y_m;
+  g.chassis_half_length_m = o.chassis_half_length_m;
+  g.chassis_half_width_m = o.chassis_half_width_m;
+  if (o.sonar_yaw_rad != nullptr && o.n_sonar > 0)
+    g.sonar_yaw_rad.assign(o.sonar_yaw_rad, o.sonar_yaw_rad + o.n_sonar);
   return obs;
 }
 

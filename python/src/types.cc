@@ -127,6 +127,21 @@ void bind_types(py::module_& m) {
       .def_readonly("switch_to", &OperatorOrders::switch_to)
       .def_readonly("conductor_speed", &OperatorOrders::conductor_speed_m_s);
 
+  py::class_<RobotGeometry>(m, "RobotGeometry",
+                            "The robot's own model in its body frame B (metres, radians).")
+      .def_readonly("camera_mount_x", &RobotGeometry::camera_mount_x_m)
+      .def_readonly("camera_mount_y", &RobotGeometry::camera_mount_y_m)
+      .def_readonly("laser_mount_x", &RobotGeometry::laser_mount_x_m)
+      .def_readonly("laser_mount_y", &RobotGeometry::laser_mount_y_m)
+      .def_readonly("marker_x", &RobotGeometry::marker_x_m)
+      .def_readonly("marker_y", &RobotGeometry::marker_y_m)
+      .def_readonly("marker_radius", &RobotGeometry::marker_radius_m)
+      .def_readonly("chassis_center_x", &RobotGeometry::chassis_center_x_m)
+      .def_readonly("chassis_center_y", &RobotGeometry::chassis_center_y_m)
+      .def_readonly("chassis_half_length", &RobotGeometry::chassis_half_length_m)
+      .def_readonly("chassis_half_width", &RobotGeometry::chassis_half_width_m)
+      .def_readonly("sonar_yaw", &RobotGeometry::sonar_yaw_rad);
+
   py::class_<Observation>(m, "Observation",
                           "What a robot's controller sees at one control tick (observation.h).")
       .def(py::init<>())
@@ -165,6 +180,7 @@ void bind_types(py::module_& m) {
       .def_readonly("odometry", &Observation::odometry)
       .def_readonly("inbox", &Observation::inbox)
       .def_readonly("orders", &Observation::orders)
+      .def_readonly("geometry", &Observation::geometry)
       .def("__repr__", [](const Observation& o) {
         return "Observation(robot_id=" + std::to_string(o.robot_id) +
                ", t=" + std::to_string(o.t_s) + ", blobs=" + std::to_string(o.blobs.size()) + ")";

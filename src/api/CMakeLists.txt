@@ -7,5 +7,5 @@ set_target_properties(formsim_api PROPERTIES OUTPUT_NAME formsim VERSION ${PROJE
 target_include_directories(formsim_api PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:include>)
 target_link_libraries(formsim_api PUBLIC Eigen3::Eigen
-                                  PRIVATE formsim_eval formsim_io formsim_render formsim_warnings)
+                                  PRIVATE formsim_eval formsim_io formsim_render formsim_plugin formsim_warnings)
 target_link_options(formsim_api PRIVATE -Wl,--exclude-libs,ALL)

@@ -11,6 +11,7 @@
 #include "io/trial_record.h"
 #include "io/world_json.h"
 #include "io/world_loader.h"
+#include "plugin/plugin_set.h"
 #include "render/renderer.h"
 
 namespace formsim {
@@ -24,24 +25,25 @@ render::EglPlatform platform_of(const std::string& egl) {
                    "'");
 }
 
+std::string without_last_newline(std::string text) {
+  if (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
 }  // namespace
 
 struct Trial::Impl {
   model::World world;
   std::unique_ptr<render::GlContext> gl;
+  plugin::PluginSet plugins;  // the world's plugins (controller.robots, detector.robots)
   std::unique_ptr<eval::Trial> trial;
   std::map<int, Observation> observations;
   bool observed = false;                  // `observations` is the current control point's
   std::optional<io::TrialRecord> record;  // once finished
 
-  // GL calls go to the current context: with several trials on one thread, make this one's.
-  void make_current() {
-    thread_local const render::GlContext* current = nullptr;
-    if (current != gl.get()) {
-      gl->make_current();
-      current = gl.get();
-    }
-  }
+  // GL calls go to the current context: with several trials on one thread, make this one's
+  // (every time: creating or destroying another trial's context changes what is current).
+  void make_current() { gl->make_current(); }
   int index_of(int id) const {
     const int i = trial->robot_index(id);
     if (i < 0) throw Error("formsim::Trial: no robot " + std::to_string(id));
@@ -62,16 +64,16 @@ Trial::Trial(const std::filesystem::path& world_file, const TrialOptions& option
   const render::EglPlatform platform = platform_of(options.egl);
   Diagnostics diags;
   auto world = io::load_world(world_file.string(), options.overrides, diags);
-  if (!world) {
-    std::string text = diags.format_all();
-    if (!text.empty() && text.back() == '\n') text.pop_back();
-    throw InputError(text);
-  }
+  if (!world) throw InputError(without_last_newline(diags.format_all()));
   m.world = std::move(*world);
+  m.plugins = plugin::PluginSet::load(m.world, diags);
+  if (!diags.ok()) throw InputError(without_last_newline(diags.format_all()));
   m.gl = render::GlContext::create(platform);
   eval::TrialConfig config;
   config.seed = options.seed;
   config.video_path = options.video_path;
+  config.make_controller = [&m](int id) { return m.plugins.make_controller(id); };
+  config.make_detector = [&m](int id) { return m.plugins.make_detector(id); };
   m.trial = std::make_unique<eval::Trial>(m.world, config, *m.gl);
 }
 

@@ -51,6 +51,8 @@ Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
   o.fy_px = obs.camera.fy_px;
   o.cx_px = obs.camera.cx_px;
   o.cy_px = obs.camera.cy_px;
+  o.camera_width_px = obs.camera.width_px;
+  o.camera_height_px = obs.camera.height_px;
   if (!obs.image.empty())
     o.image = {obs.image.rgba, obs.image.width_px, obs.image.height_px, obs.image.stride_bytes};
   o.image_t_s = obs.image_t_s;
@@ -84,6 +86,20 @@ Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
   o.order_switch_to = obs.orders.switch_to ? obs.orders.switch_to->c_str() : nullptr;
   o.has_order_speed = obs.orders.conductor_speed_m_s ? 1 : 0;
   o.order_speed_m_s = obs.orders.conductor_speed_m_s.value_or(0.0);
+  const RobotGeometry& g = obs.geometry;
+  o.camera_mount_x_m = g.camera_mount_x_m;
+  o.camera_mount_y_m = g.camera_mount_y_m;
+  o.laser_mount_x_m = g.laser_mount_x_m;
+  o.laser_mount_y_m = g.laser_mount_y_m;
+  o.marker_x_m = g.marker_x_m;
+  o.marker_y_m = g.marker_y_m;
+  o.marker_radius_m = g.marker_radius_m;
+  o.chassis_center_x_m = g.chassis_center_x_m;
+  o.chassis_center_y_m = g.chassis_center_y_m;
+  o.chassis_half_length_m = g.chassis_half_length_m;
+  o.chassis_half_width_m = g.chassis_half_width_m;
+  o.sonar_yaw_rad =
+      g.sonar_yaw_rad.size() == obs.sonar_ranges_m.size() ? g.sonar_yaw_rad.data() : nullptr;
 
   formsim_command c{};
   c.friend_id = -1;

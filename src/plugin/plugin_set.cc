@@ -1,5 +1,7 @@
 #include "plugin/plugin_set.h"
 
+#include <dlfcn.h>
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -25,6 +27,18 @@ std::optional<fs::path> python_bridge_path(std::vector<fs::path>* searched) {
       candidates.push_back(
           (dir / "../../python/formsim/libformsim_python_bridge.so").lexically_normal());
       candidates.push_back((dir / "../lib/formsim/libformsim_python_bridge.so").lexically_normal());
+    }
+    // Next to the library this code is in, when that is libformsim.so in a program of its own
+    // (Python, a user's program): build/src/api -> build/python/formsim, P/lib -> P/lib/formsim.
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&python_bridge_path), &info) && info.dli_fname) {
+      const fs::path lib = fs::weakly_canonical(fs::path(info.dli_fname), ec);
+      if (!ec && lib != exe) {
+        const fs::path dir = lib.parent_path();
+        candidates.push_back(
+            (dir / "../../python/formsim/libformsim_python_bridge.so").lexically_normal());
+        candidates.push_back((dir / "formsim/libformsim_python_bridge.so").lexically_normal());
+      }
     }
   }
   if (searched) *searched = candidates;

@@ -81,17 +81,18 @@ class CliTest(unittest.TestCase):
         self.assertIn("RuntimeError: no fix", reason)
         self.assertIn("boom.py:5", reason)
 
-    def test_ambiguous_class_is_bad_input(self):
+    def test_ambiguous_class_fails_the_trial(self):
         path = self.write("two.py", """\
             class A:
                 def step(self, obs): pass
             class B:
                 def step(self, obs): pass
             """)
-        r = formsim("run", FOLLOW_N2, "--controller", f"2=python:{path}",
-                    "--out", os.path.join(self.dir, "two"))
-        self.assertNotEqual(r.returncode, 0)
-        self.assertIn("found: A, B", r.stderr)
+        out = os.path.join(self.dir, "two")
+        r = formsim("run", FOLLOW_N2, "--controller", f"2=python:{path}", "--out", out)
+        # The class is picked when the controller is made, at the trial's start: a failed trial.
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("found: A, B", summary(out)["failure_reason"])
 
     def test_battery_one_seed(self):
         if not has_controller_flag("battery"):
