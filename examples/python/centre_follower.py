@@ -46,14 +46,19 @@ class CentreFollower:
         return formsim.Command(tspeed=tspeed, rspeed=rspeed, pan=bearing, **telemetry)
 
 
-if __name__ == "__main__":
+def main(controller_class):
+    """Runs world (argv[1]) at camangle (argv[2], degrees) with robot 2 on controller_class."""
     world = sys.argv[1] if len(sys.argv) > 1 else "worlds/follow-n2.yaml"
     camangle = float(sys.argv[2]) if len(sys.argv) > 2 else 0.0
     trial = formsim.Trial(world, seed=1,
                           overrides={"formation.custom.0.right_camangles_deg": [camangle]})
-    trial.set_controller(2, CentreFollower(2, camangle_deg=camangle))
+    trial.set_controller(2, controller_class(2, camangle_deg=camangle))
     summary = trial.run()
     me, friend = trial.ground_truth(2), trial.ground_truth(1)
     print(f"distance {math.hypot(me.x - friend.x, me.y - friend.y):.3f} m, "
           f"success {summary['success']}, failure {summary.get('failure_reason')}")
-    sys.exit(0 if summary["success"] else 1)
+    return 0 if summary["success"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(CentreFollower))

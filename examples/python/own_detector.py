@@ -2,13 +2,13 @@
 (obs.image) for the friend's hue, instead of formsim's blobs.
   python3 examples/python/own_detector.py worlds/follow-n2.yaml [camangle_deg]
   formsim run worlds/follow-n2.yaml --controller 2=python:examples/python/own_detector.py"""
-import math
 import sys
 
 import cv2
 import numpy as np
 
 import formsim
+import centre_follower
 from centre_follower import CentreFollower
 
 
@@ -43,13 +43,4 @@ class OwnDetectorFollower(CentreFollower):
 
 
 if __name__ == "__main__":
-    world = sys.argv[1] if len(sys.argv) > 1 else "worlds/follow-n2.yaml"
-    camangle = float(sys.argv[2]) if len(sys.argv) > 2 else 0.0
-    trial = formsim.Trial(world, seed=1,
-                          overrides={"formation.custom.0.right_camangles_deg": [camangle]})
-    trial.set_controller(2, OwnDetectorFollower(2, camangle_deg=camangle))
-    summary = trial.run()
-    me, friend = trial.ground_truth(2), trial.ground_truth(1)
-    print(f"distance {math.hypot(me.x - friend.x, me.y - friend.y):.3f} m, "
-          f"success {summary['success']}, failure {summary.get('failure_reason')}")
-    sys.exit(0 if summary["success"] else 1)
+    sys.exit(centre_follower.main(OwnDetectorFollower))

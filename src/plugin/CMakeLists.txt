@@ -8,6 +8,7 @@ target_include_directories(formsim_plugin_abi INTERFACE
 add_library(formsim_plugin STATIC
   active_call.cc
   plugin_controller.cc
+  plugin_instance.cc
   plugin_detector.cc
   plugin_library.cc
   plugin_set.cc

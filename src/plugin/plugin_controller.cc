@@ -12,27 +12,8 @@ namespace formsim::plugin {
 
 PluginController::PluginController(std::shared_ptr<const PluginLibrary> library, int robot_id,
                                    const PluginParams& params, std::string label)
-    : library_(std::move(library)), robot_id_(robot_id), label_(std::move(label)) {
-  if (label_.empty())
-    label_ = "controller plugin " + library_->path().string() + " (robot " +
-             std::to_string(robot_id) + ")";
-  const ActiveCall call(label_.c_str());
-  const std::vector<formsim_param> c = c_params(params);
-  instance_ = library_->controller().create(robot_id, c.data(), static_cast<std::int32_t>(c.size()),
-                                            error_, sizeof error_);
-  if (!instance_)
-    fail(plugin_message(error_, sizeof error_, "formsim_controller_create returned NULL"));
-}
-
-PluginController::~PluginController() {
-  if (!instance_) return;
-  const ActiveCall call(label_.c_str());
-  library_->controller().destroy(instance_);
-}
-
-void PluginController::fail(const std::string& message) const {
-  throw Error(label_ + ": " + message);
-}
+    : instance_(library, "controller", library->controller().create, library->controller().destroy,
+                robot_id, params, std::move(label)) {}
 
 Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
   formsim_observation o{};
@@ -103,21 +84,20 @@ Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
 
   formsim_command c{};
   c.friend_id = -1;
-  error_[0] = '\0';
   std::int32_t rc = 0;
   {
-    const ActiveCall call(label_.c_str());
-    rc = library_->controller().step(instance_, &o, &c, error_, sizeof error_);
+    const ActiveCall call(instance_.label().c_str());
+    rc = instance_.library().controller().step(instance_.get(), &o, &c, instance_.error_buffer(),
+                                               PluginInstance::kErrorSize);
   }
   if (rc != 0)
-    fail(plugin_message(error_, sizeof error_,
-                        ("formsim_controller_step returned " + std::to_string(rc)).c_str()));
+    instance_.fail_with_message("formsim_controller_step returned " + std::to_string(rc));
 
   if (!std::isfinite(c.tspeed_m_s) || !std::isfinite(c.rspeed_rad_s) ||
       !std::isfinite(c.pan_target_rad) || (c.pan_velocity_mode && !std::isfinite(c.pan_rate_rad_s)))
-    fail("formsim_controller_step wrote a speed or pan angle that is not finite");
+    instance_.fail("formsim_controller_step wrote a speed or pan angle that is not finite");
   if (!std::memchr(c.conductor_formation, '\0', sizeof c.conductor_formation))
-    fail(
+    instance_.fail(
         "formsim_controller_step wrote a conductor_formation without its terminating NUL (at "
         "most " +
         std::to_string(FORMSIM_MAX_FORMATION_NAME - 1) + " characters)");
@@ -131,7 +111,8 @@ Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
   const std::int32_t n_watch = std::clamp<std::int32_t>(c.n_watch_ids, 0, FORMSIM_MAX_WATCH_IDS);
   cmd.watch_ids.assign(c.watch_ids, c.watch_ids + n_watch);
   cmd.outbox.heartbeat = c.send_heartbeat != 0;
-  if (c.send_conductor) cmd.outbox.conductor = ConductorMessage{robot_id_, c.conductor_formation};
+  if (c.send_conductor)
+    cmd.outbox.conductor = ConductorMessage{instance_.robot_id(), c.conductor_formation};
 
   telemetry.conductor = c.conductor != 0;
   telemetry.friend_id = c.friend_id;

@@ -8,6 +8,7 @@
 
 #include "formsim/controller.h"
 #include "formsim/plugin.h"
+#include "plugin/plugin_instance.h"
 #include "plugin/plugin_library.h"
 
 namespace formsim::plugin {
@@ -19,28 +20,19 @@ class PluginController final : public formsim::Controller {
   // `label` names it in errors and crash reports; empty: "controller plugin PATH (robot ID)".
   PluginController(std::shared_ptr<const PluginLibrary> library, int robot_id,
                    const PluginParams& params, std::string label = {});
-  const std::string& label() const { return label_; }
-  ~PluginController() override;
-  PluginController(const PluginController&) = delete;
-  PluginController& operator=(const PluginController&) = delete;
+  const std::string& label() const { return instance_.label(); }
 
   // Throws formsim::Error (same prefix) when the plugin returns non-zero or writes a command
   // that cannot be valid (a formation name without its NUL, a speed that is not finite).
   Command step(const Observation& obs, Telemetry& telemetry) override;
 
  private:
-  [[noreturn]] void fail(const std::string& message) const;
-
-  std::shared_ptr<const PluginLibrary> library_;
-  int robot_id_ = 0;
-  std::string label_;
-  void* instance_ = nullptr;
+  PluginInstance instance_;
   // Scratch for the C observation, reused every tick.
   std::vector<formsim_blob> blobs_;
   std::vector<std::int32_t> heartbeat_ids_;
   std::vector<std::int32_t> conductor_ids_;
   std::vector<const char*> conductor_formations_;
-  char error_[512] = {};
 };
 
 }  // namespace formsim::plugin

@@ -10,27 +10,8 @@ namespace formsim::plugin {
 
 PluginDetector::PluginDetector(std::shared_ptr<const PluginLibrary> library, int robot_id,
                                const PluginParams& params, std::string label)
-    : library_(std::move(library)), robot_id_(robot_id), label_(std::move(label)) {
-  if (label_.empty())
-    label_ = "detector plugin " + library_->path().string() + " (robot " +
-             std::to_string(robot_id) + ")";
-  const ActiveCall call(label_.c_str());
-  const std::vector<formsim_param> c = c_params(params);
-  instance_ = library_->detector().create(robot_id, c.data(), static_cast<std::int32_t>(c.size()),
-                                          error_, sizeof error_);
-  if (!instance_)
-    fail(plugin_message(error_, sizeof error_, "formsim_detector_create returned NULL"));
-}
-
-PluginDetector::~PluginDetector() {
-  if (!instance_) return;
-  const ActiveCall call(label_.c_str());
-  library_->detector().destroy(instance_);
-}
-
-void PluginDetector::fail(const std::string& message) const {
-  throw Error(label_ + ": " + message);
-}
+    : instance_(library, "detector", library->detector().create, library->detector().destroy,
+                robot_id, params, std::move(label)) {}
 
 void PluginDetector::detect(const ImageView& image, const std::vector<ColorTarget>& targets,
                             std::vector<Blob>& out) {
@@ -41,26 +22,25 @@ void PluginDetector::detect(const ImageView& image, const std::vector<ColorTarge
   blobs_.resize(targets_.size());
 
   std::int32_t n = 0;
-  error_[0] = '\0';
   std::int32_t rc = 0;
   {
-    const ActiveCall call(label_.c_str());
-    rc = library_->detector().detect(instance_, &view, targets_.data(), capacity, blobs_.data(),
-                                     capacity, &n, error_, sizeof error_);
+    const ActiveCall call(instance_.label().c_str());
+    rc = instance_.library().detector().detect(
+        instance_.get(), &view, targets_.data(), capacity, blobs_.data(), capacity, &n,
+        instance_.error_buffer(), PluginInstance::kErrorSize);
   }
   if (rc != 0)
-    fail(plugin_message(error_, sizeof error_,
-                        ("formsim_detector_detect returned " + std::to_string(rc)).c_str()));
+    instance_.fail_with_message("formsim_detector_detect returned " + std::to_string(rc));
   if (n < 0 || n > capacity)
-    fail("formsim_detector_detect reported " + std::to_string(n) + " blobs, capacity " +
-         std::to_string(capacity) + " (one per target at most)");
+    instance_.fail("formsim_detector_detect reported " + std::to_string(n) + " blobs, capacity " +
+                   std::to_string(capacity) + " (one per target at most)");
   for (std::int32_t i = 0; i < n; ++i) {
     const formsim_blob& b = blobs_[static_cast<std::size_t>(i)];
     const bool asked = std::any_of(targets.begin(), targets.end(),
                                    [&](const ColorTarget& t) { return t.id == b.color_id; });
     if (!asked)
-      fail("formsim_detector_detect reported a blob of color_id " + std::to_string(b.color_id) +
-           ", which is none of the targets");
+      instance_.fail("formsim_detector_detect reported a blob of color_id " +
+                     std::to_string(b.color_id) + ", which is none of the targets");
     out.push_back(
         {b.color_id, b.cx_px, b.cy_px, b.area_px, b.left_px, b.top_px, b.right_px, b.bottom_px});
   }

@@ -7,6 +7,7 @@
 #include "formsim/controller.h"
 #include "formsim/detector.h"
 #include "formsim/plugin.h"
+#include "plugin/plugin_instance.h"
 #include "plugin/plugin_library.h"
 
 namespace formsim::plugin {
@@ -18,10 +19,7 @@ class PluginDetector final : public formsim::Detector {
   // `label` names it in errors and crash reports; empty: "detector plugin PATH (robot ID)".
   PluginDetector(std::shared_ptr<const PluginLibrary> library, int robot_id,
                  const PluginParams& params, std::string label = {});
-  const std::string& label() const { return label_; }
-  ~PluginDetector() override;
-  PluginDetector(const PluginDetector&) = delete;
-  PluginDetector& operator=(const PluginDetector&) = delete;
+  const std::string& label() const { return instance_.label(); }
 
   // Throws formsim::Error (same prefix) when the plugin returns non-zero, reports a blob count
   // outside 0..targets, or a blob of a colour it was not asked for.
@@ -29,15 +27,9 @@ class PluginDetector final : public formsim::Detector {
               std::vector<Blob>& out) override;
 
  private:
-  [[noreturn]] void fail(const std::string& message) const;
-
-  std::shared_ptr<const PluginLibrary> library_;
-  int robot_id_ = 0;
-  std::string label_;
-  void* instance_ = nullptr;
+  PluginInstance instance_;
   std::vector<formsim_color_target> targets_;  // scratch, reused every frame
   std::vector<formsim_blob> blobs_;
-  char error_[512] = {};
 };
 
 }  // namespace formsim::plugin
