@@ -111,6 +111,10 @@ void* formsim_controller_create(int32_t robot_id, const formsim_param* params, i
 int32_t formsim_controller_step(void* controller, const formsim_observation* observation,
                                 formsim_command* command, char* error, size_t error_size);
 void formsim_controller_destroy(void* controller);
+/* Optional: what the controller reports before its first step, above all the markers to find in
+ * the trial's first camera frame (watch_ids; the frame is taken before any step) and its friend.
+ * Called once after create(), on a zeroed command (friend_id = -1) whose speeds are ignored. */
+void formsim_controller_initial_telemetry(void* controller, formsim_command* telemetry);
 
 /* A detector plugin: at most one blob per target into blobs[0 .. capacity), count in *n_blobs. */
 void* formsim_detector_create(int32_t robot_id, const formsim_param* params, int32_t n_params,

@@ -16,6 +16,7 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -69,6 +70,9 @@ struct PyPlugin {
   py::object instance;
   py::object step;   // the bound method, looked up once
   py::object flush;  // formsim._plugin.flush_output
+  // What the class's optional initial_telemetry() returned, asked at create() where an error
+  // can still be reported.
+  std::optional<formsim_command> initial;
 };
 
 formsim::Observation from_c(const formsim_observation& o) {
@@ -180,6 +184,20 @@ FORMSIM_EXPORT void* formsim_controller_create(int32_t robot_id, const formsim_p
       plugin->instance = loader.attr("load_controller")(file, robot_id, rest, class_name);
       plugin->step = plugin->instance.attr("step");
       plugin->flush = loader.attr("flush_output");
+      if (py::hasattr(plugin->instance, "initial_telemetry")) {
+        py::object r = plugin->instance.attr("initial_telemetry")();
+        std::string problem = "initial_telemetry() must return a formsim.Command";
+        if (py::isinstance<formsim::python::PyCommand>(r)) {
+          formsim_command c{};
+          c.friend_id = -1;
+          problem = to_c(r.cast<const formsim::python::PyCommand&>(), c);
+          if (problem.empty()) plugin->initial = c;
+        }
+        if (!problem.empty()) {
+          write_error(error, error_size, problem);
+          return nullptr;
+        }
+      }
       return plugin.release();
     } catch (const py::error_already_set& e) {
       write_error(error, error_size, formsim::python::describe(e));
@@ -217,6 +235,12 @@ FORMSIM_EXPORT int32_t formsim_controller_step(void* controller,
     write_error(error, error_size, e.what());
   }
   return 1;
+}
+
+FORMSIM_EXPORT void formsim_controller_initial_telemetry(void* controller,
+                                                         formsim_command* telemetry) {
+  const auto* plugin = static_cast<const PyPlugin*>(controller);
+  if (plugin->initial) *telemetry = *plugin->initial;
 }
 
 FORMSIM_EXPORT void formsim_controller_destroy(void* controller) {

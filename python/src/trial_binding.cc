@@ -43,6 +43,22 @@ class PyController final : public Controller {
     }
   }
 
+  // The object's optional initial_telemetry() -> formsim.Command (its watch and telemetry).
+  Telemetry initial_telemetry() const override {
+    Telemetry t;
+    try {
+      if (!py::hasattr(obj_, "initial_telemetry")) return t;
+      py::object r = obj_.attr("initial_telemetry")();
+      if (!py::isinstance<PyCommand>(r))
+        throw Error("robot " + std::to_string(robot_id_) +
+                    ": initial_telemetry() must return a formsim.Command");
+      to_telemetry(r.cast<const PyCommand&>(), t);
+    } catch (const py::error_already_set& e) {
+      throw Error("robot " + std::to_string(robot_id_) + " Python controller: " + describe(e));
+    }
+    return t;
+  }
+
  private:
   int robot_id_;
   py::object obj_;

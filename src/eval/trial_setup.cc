@@ -53,13 +53,12 @@ void Trial::Impl::add_runtime(int id, double t_s) {
   try {
     if (config.make_controller) rt.controller = config.make_controller(id);
     if (config.make_detector) rt.detector = config.make_detector(id);
+    if (rt.controller) rt.telemetry = rt.controller->initial_telemetry();
   } catch (const std::exception& e) {
     fail(e.what());
+    rt.controller.reset();
   }
-  if (rt.controller)
-    rt.telemetry = rt.controller->initial_telemetry();
-  else
-    use_builtin_controller(rt, t_s);
+  if (!rt.controller) use_builtin_controller(rt, t_s);
   robots.push_back(std::move(rt));
   for (Sensor* s : sensors) s->add_robot(*physics, static_cast<int>(robots.size()) - 1);
 }

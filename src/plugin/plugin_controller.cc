@@ -9,6 +9,24 @@
 #include "plugin/c_params.h"
 
 namespace formsim::plugin {
+namespace {
+
+// A count outside the array is clamped rather than failed: the ids inside are still valid.
+std::vector<int> watch_ids_of(const formsim_command& c) {
+  const std::int32_t n = std::clamp<std::int32_t>(c.n_watch_ids, 0, FORMSIM_MAX_WATCH_IDS);
+  return {c.watch_ids, c.watch_ids + n};
+}
+
+Telemetry telemetry_of(const formsim_command& c) {
+  Telemetry t;
+  t.conductor = c.conductor != 0;
+  t.friend_id = c.friend_id;
+  t.camangle_rad = c.camangle_rad;
+  t.watch_ids = watch_ids_of(c);
+  return t;
+}
+
+}  // namespace
 
 PluginController::PluginController(std::shared_ptr<const PluginLibrary> library, int robot_id,
                                    const PluginParams& params, std::string label)
@@ -103,22 +121,29 @@ Command PluginController::step(const Observation& obs, Telemetry& telemetry) {
         std::to_string(FORMSIM_MAX_FORMATION_NAME - 1) + " characters)");
 
   Command cmd;
+  cmd.watch_ids = watch_ids_of(c);
   cmd.tspeed_m_s = c.tspeed_m_s;
   cmd.rspeed_rad_s = c.rspeed_rad_s;
   cmd.pan_target_rad = c.pan_target_rad;
   if (c.pan_velocity_mode) cmd.pan_rate_rad_s = c.pan_rate_rad_s;
-  // A count outside the array is clamped rather than failed: the ids inside are still valid.
-  const std::int32_t n_watch = std::clamp<std::int32_t>(c.n_watch_ids, 0, FORMSIM_MAX_WATCH_IDS);
-  cmd.watch_ids.assign(c.watch_ids, c.watch_ids + n_watch);
   cmd.outbox.heartbeat = c.send_heartbeat != 0;
   if (c.send_conductor)
     cmd.outbox.conductor = ConductorMessage{instance_.robot_id(), c.conductor_formation};
 
-  telemetry.conductor = c.conductor != 0;
-  telemetry.friend_id = c.friend_id;
-  telemetry.camangle_rad = c.camangle_rad;
-  telemetry.watch_ids = cmd.watch_ids;
+  telemetry = telemetry_of(c);
   return cmd;
+}
+
+Telemetry PluginController::initial_telemetry() const {
+  const auto initial = instance_.library().controller().initial_telemetry;
+  if (!initial) return {};
+  formsim_command c{};
+  c.friend_id = -1;
+  {
+    const ActiveCall call(instance_.label().c_str());
+    initial(instance_.get(), &c);
+  }
+  return telemetry_of(c);
 }
 
 }  // namespace formsim::plugin

@@ -25,6 +25,8 @@ class PluginController final : public formsim::Controller {
   // Throws formsim::Error (same prefix) when the plugin returns non-zero or writes a command
   // that cannot be valid (a formation name without its NUL, a speed that is not finite).
   Command step(const Observation& obs, Telemetry& telemetry) override;
+  // The plugin's formsim_controller_initial_telemetry(), when it exports one.
+  Telemetry initial_telemetry() const override;
 
  private:
   PluginInstance instance_;

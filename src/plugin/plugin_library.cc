@@ -63,6 +63,9 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::filesystem::
     bind(handle, path, "formsim_controller_create", lib->controller_.create);
     bind(handle, path, "formsim_controller_step", lib->controller_.step);
     bind(handle, path, "formsim_controller_destroy", lib->controller_.destroy);
+    lib->controller_.initial_telemetry =
+        reinterpret_cast<decltype(&formsim_controller_initial_telemetry)>(
+            find_symbol(handle, "formsim_controller_initial_telemetry"));
   }
   if (kinds.detector) {
     bind(handle, path, "formsim_detector_create", lib->detector_.create);

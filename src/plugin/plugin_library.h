@@ -25,6 +25,7 @@ struct ControllerApi {
   decltype(&formsim_controller_create) create = nullptr;
   decltype(&formsim_controller_step) step = nullptr;
   decltype(&formsim_controller_destroy) destroy = nullptr;
+  decltype(&formsim_controller_initial_telemetry) initial_telemetry = nullptr;  // optional
 };
 struct DetectorApi {
   decltype(&formsim_detector_create) create = nullptr;

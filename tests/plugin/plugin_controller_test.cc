@@ -94,6 +94,17 @@ TEST(PluginController, EmptyObservation) {
   EXPECT_FALSE(tel.conductor);   // observation's robot_id 0, not 1
 }
 
+TEST(PluginController, InitialTelemetryComesFromTheOptionalFunction) {
+  const PluginController asks(library(), 3, {{"initial_watch", "2"}});
+  const Telemetry t = asks.initial_telemetry();
+  EXPECT_EQ(t.watch_ids, (std::vector<int>{2}));
+  EXPECT_EQ(t.friend_id, 2);
+  EXPECT_FALSE(t.conductor);
+  const PluginController silent(library(), 3, {});  // the function leaves the defaults
+  EXPECT_TRUE(silent.initial_telemetry().watch_ids.empty());
+  EXPECT_EQ(silent.initial_telemetry().friend_id, -1);
+}
+
 TEST(PluginController, ParamsArriveInOrder) {
   PluginController c(library(), 2, {{"b", "1"}, {"a", "two"}});
   Telemetry tel;

@@ -153,6 +153,24 @@ class ObservationTest(unittest.TestCase):
         self.assertEqual(again[2].t, t0)
         self.assertEqual(trial.ground_truth(2).x, x0)
 
+    def test_initial_telemetry_names_the_first_frames_markers(self):
+        class Watcher:
+            def __init__(self, initial):
+                if initial:
+                    self.initial_telemetry = lambda: formsim.Command(watch=[1], friend_id=1)
+
+            def step(self, obs):
+                return formsim.Command(watch=[1], friend_id=1)
+
+        for initial, first_ids in ((True, [1]), (False, [])):
+            trial = formsim.Trial(FOLLOW_N2, seed=1)
+            detector = RecordingDetector()
+            trial.set_controller(2, Watcher(initial))
+            trial.set_detector(2, detector)
+            trial.reset()  # the first frame is taken before any step()
+            self.assertEqual([i for i, _ in detector.targets[0]], first_ids)
+            self.assertEqual(trial.telemetry(2).friend_id, 1 if initial else -1)
+
     def test_commands_drive_the_robot(self):
         trial = formsim.Trial(FOLLOW_N2, seed=1)
         trial.reset()

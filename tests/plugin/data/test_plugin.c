@@ -21,7 +21,7 @@ typedef struct state {
   char params[FORMSIM_MAX_FORMATION_NAME];
   const char* fail_step;
   char fail_step_text[128];
-  int fail_step_quiet, crash, unterminated, watch, blobs, wrong_id;
+  int fail_step_quiet, crash, unterminated, watch, blobs, wrong_id, initial_watch;
   int steps;
 } state;
 
@@ -50,6 +50,7 @@ static void* create(int32_t robot_id, const formsim_param* params, int32_t n_par
     if (strcmp(k, "watch") == 0) s->watch = atoi(v);
     if (strcmp(k, "blobs") == 0) s->blobs = atoi(v);
     if (strcmp(k, "wrong_id") == 0) s->wrong_id = 1;
+    if (strcmp(k, "initial_watch") == 0) s->initial_watch = atoi(v);
     size_t used = strlen(s->params);
     snprintf(s->params + used, sizeof s->params - used, "%s%s=%s", used ? ";" : "", k, v);
   }
@@ -108,6 +109,15 @@ int32_t formsim_controller_step(void* controller, const formsim_observation* o, 
 }
 
 void formsim_controller_destroy(void* controller) { free(controller); }
+
+/* With initial_watch=ID: looks for ID in the first frame and names it its friend. */
+void formsim_controller_initial_telemetry(void* controller, formsim_command* telemetry) {
+  const state* s = controller;
+  if (s->initial_watch <= 0) return;
+  telemetry->watch_ids[0] = s->initial_watch;
+  telemetry->n_watch_ids = 1;
+  telemetry->friend_id = s->initial_watch;
+}
 
 void* formsim_detector_create(int32_t robot_id, const formsim_param* params, int32_t n_params,
                               char* error, size_t error_size) {
