@@ -94,6 +94,36 @@ class CliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("found: A, B", summary(out)["failure_reason"])
 
+    def test_initial_telemetry_through_the_bridge(self):
+        good = self.write("watcher.py", """\
+            import formsim
+            class Watcher:
+                def initial_telemetry(self):
+                    return formsim.Command(watch=[1], friend_id=1)
+                def step(self, obs):
+                    return formsim.Command(watch=[1], friend_id=1)
+            """)
+        out = os.path.join(self.dir, "watcher")
+        r = formsim("run", FOLLOW_N2, "--controller", f"2=python:{good}", "--out", out,
+                    "--set", "duration.max_sim_s=1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        # Robot 2 watched its friend from the first frame: the perception rows start at t=0.
+        with open(os.path.join(out, "perception.csv")) as f:
+            rows = [line.split(",") for line in f.read().splitlines()[1:]]
+        self.assertTrue(rows and float(rows[0][0]) == 0.0, rows[:2])
+        bad = self.write("bad_initial.py", """\
+            class Watcher:
+                def initial_telemetry(self):
+                    return 1
+                def step(self, obs):
+                    pass
+            """)
+        out = os.path.join(self.dir, "bad_initial")
+        r = formsim("run", FOLLOW_N2, "--controller", f"2=python:{bad}", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("initial_telemetry() must return a formsim.Command",
+                      summary(out)["failure_reason"])
+
     def test_battery_one_seed(self):
         if not has_controller_flag("battery"):
             self.skipTest("formsim battery has no --controller")
