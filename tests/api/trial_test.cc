@@ -207,6 +207,22 @@ TEST(ApiTrial, AControllerThatThrowsFailsTheTrialWithItsMessage) {
       << s;
 }
 
+// Each trial has its own EGL context: creating or destroying one must not break another.
+TEST(ApiTrial, SeveralTrialsOnOneThread) {
+  auto a = std::make_unique<formsim::Trial>(kFollow, options(1, {"duration.max_sim_s=2"}));
+  a->observations();
+  a->step();
+  formsim::Trial b(kFollow, options(1, {"duration.max_sim_s=2"}));
+  a->step();  // after b's context became current
+  a.reset();  // destroys a's GL objects, in a's context
+  b.run();
+  EXPECT_FALSE(b.failed());
+  formsim::Trial alone(kFollow, options(1, {"duration.max_sim_s=2"}));
+  alone.run();
+  EXPECT_EQ(b.ground_truth(2).pose_W.x_m, alone.ground_truth(2).pose_W.x_m);  // the same trial
+  EXPECT_EQ(b.ground_truth(2).pose_W.yaw_rad, alone.ground_truth(2).pose_W.yaw_rad);
+}
+
 TEST(ApiTrial, SameSeedSameBytes) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("formsim-api-" + std::to_string(getpid()));
