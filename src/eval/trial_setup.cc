@@ -2,9 +2,11 @@
 // sensors, the world's scripted events, the blow-up check and the final summary.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "control/fredslund_mataric.h"
 #include "core/diagnostics.h"
+#include "core/sha256.h"
 #include "eval/blow_up.h"
 #include "eval/trial_impl.h"
 #include "eval/trial_params.h"
@@ -13,6 +15,21 @@
 #include "vision/blob_detector.h"
 
 namespace formsim::eval {
+namespace {
+
+std::string state_sha256(const sim::PhysicsWorld& physics) {
+  Sha256 h;
+  for (const double v : physics.state_values()) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    std::uint8_t le[8];
+    for (int i = 0; i < 8; ++i) le[i] = static_cast<std::uint8_t>(bits >> (8 * i));
+    h.update(le, sizeof le);
+  }
+  return h.hex_digest();
+}
+
+}  // namespace
 
 int Trial::Impl::index_of(int id) const {
   for (std::size_t i = 0; i < robots.size(); ++i)
@@ -202,6 +219,7 @@ io::TrialRecord Trial::finish() {
       scoring::detection_stats(m.record.perception, scoring::PerceptionPath::vision);
   s.oracle_detection =
       scoring::detection_stats(m.record.perception, scoring::PerceptionPath::oracle);
+  s.state_sha256 = state_sha256(*m.physics);
   s.success = !m.failed && all_phases_formed;
   s.failure_reason =
       m.failed ? m.failure_reason : (all_phases_formed ? "" : "a formation phase never formed");

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "core/diagnostics.h"
+#include "core/sha256.h"
 #include "io/atomic_file.h"
 #include "io/json_num.h"
 
@@ -178,6 +181,10 @@ std::string summary_json(const TrialSummary& s) {
   j["detection"] = detection_json(s.vision_detection);
   j["oracle_detection"] = detection_json(s.oracle_detection);
   j["camera_frames_dropped"] = s.camera_frames_dropped;
+  j["state_sha256"] = s.state_sha256;
+  nlohmann::ordered_json outputs = nlohmann::ordered_json::object();
+  for (const auto& [file, hash] : s.outputs_sha256) outputs[file] = hash;
+  j["outputs_sha256"] = outputs;
   // A string that is not UTF-8 (none should get this far: the loader rejects them) is written
   // with replacement characters rather than throwing after the trial.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
@@ -187,12 +194,24 @@ void write_trial_outputs(const std::filesystem::path& dir, const TrialRecord& re
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error("cannot create '" + dir.string() + "': " + ec.message());
-  write_file_atomic(dir / "trajectory.csv", trajectory_csv(record.trajectory));
-  write_file_atomic(dir / "formation.csv", formation_csv(record.formation));
-  write_file_atomic(dir / "links.csv", links_csv(record.links));
-  write_file_atomic(dir / "perception.csv", perception_csv(record.perception));
+  TrialSummary summary = record.summary;
+  summary.outputs_sha256.clear();
+  // world.json, when the run wrote one before the trial (formsim run, formsim::Trial).
+  if (std::ifstream world(dir / "world.json", std::ios::binary); world) {
+    std::ostringstream text;
+    text << world.rdbuf();
+    summary.outputs_sha256.emplace_back("world.json", sha256_hex(text.str()));
+  }
+  const auto write = [&](const char* name, const std::string& text) {
+    write_file_atomic(dir / name, text);
+    summary.outputs_sha256.emplace_back(name, sha256_hex(text));
+  };
+  write("trajectory.csv", trajectory_csv(record.trajectory));
+  write("formation.csv", formation_csv(record.formation));
+  write("links.csv", links_csv(record.links));
+  write("perception.csv", perception_csv(record.perception));
   // The summary goes last: its presence says the other files are complete.
-  write_file_atomic(dir / "summary.json", summary_json(record.summary));
+  write_file_atomic(dir / "summary.json", summary_json(summary));
 }
 
 }  // namespace formsim::io

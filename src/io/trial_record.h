@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace formsim::io {
@@ -129,6 +130,12 @@ struct TrialSummary {
   DetectionStats vision_detection;  // the pixel pipeline
   DetectionStats oracle_detection;  // the geometric oracle (its recall is 1 by construction)
   long camera_frames_dropped = 0;   // frames the camera model lost or delayed past the end
+  // SHA-256 of the final simulation state (sim::PhysicsWorld::state_values as little-endian
+  // IEEE doubles): equal for the same world and seed, whatever -j, backend or machine runs it.
+  std::string state_sha256;
+  // SHA-256 of each output written beside the summary (write_trial_outputs fills it), in the
+  // order written; what `sha256sum` gives for the file.
+  std::vector<std::pair<std::string, std::string>> outputs_sha256;
 };
 
 struct TrialRecord {

@@ -281,6 +281,22 @@ bool PhysicsWorld::state_finite() const {
   return true;
 }
 
+std::vector<double> PhysicsWorld::state_values() const {
+  std::vector<double> v{time_s()};
+  const auto put = [&v](const btVector3& x) { v.insert(v.end(), {x.x(), x.y(), x.z()}); };
+  for (const auto& b : impl_->bodies) {
+    put(b->getCenterOfMassPosition());
+    const btMatrix3x3& B = b->getCenterOfMassTransform().getBasis();
+    for (int i = 0; i < 3; ++i) put(B[i]);
+    put(b->getLinearVelocity());
+    put(b->getAngularVelocity());
+  }
+  for (const auto& r : impl_->robots)
+    v.insert(v.end(), {r.ptz.pan_rad(), r.ptz.motor_rad(), r.ptz.pan_rate_rad_s(),
+                       r.tspeed_ramped_m_s, r.in_world ? 1.0 : 0.0});
+  return v;
+}
+
 void PhysicsWorld::remove_robot(int robot) {
   Impl& I = *impl_;
   Robot& r = I.robot(robot);

@@ -86,6 +86,10 @@ class PhysicsWorld {
 
   // False once any body's state is not finite (a numerical blow-up).
   bool state_finite() const;
+  // The state the next step starts from, as numbers: the time, every body's centre of mass,
+  // orientation and velocities (in Bullet's body order), each robot's pan unit (head, motor,
+  // rate) and drive ramp. For the summary's state hash.
+  std::vector<double> state_values() const;
 
   // Contacts after the last step between a robot and another robot or an obstacle (the floor and
   // a robot's own parts do not count; an inert robot still counts as a robot). A pair comes into

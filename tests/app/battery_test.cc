@@ -107,6 +107,32 @@ TEST(Battery, SmokeBatteryThenResumeWithoutRerunning) {
       2);
 }
 
+// The state and output hashes a run's summary carries do not depend on how many workers ran it.
+TEST(Battery, StateAndOutputHashesDoNotDependOnTheWorkers) {
+  const fs::path d = scratch("hashes");
+  std::vector<std::string> hashes[2];
+  for (int j = 1; j <= 2; ++j) {
+    const std::string workers = j == 1 ? "1" : "2";
+    const fs::path out = d / workers;
+    std::string cmd = kBin;
+    cmd += " battery " + kSrc + "/worlds/follow-n2.yaml --seeds 3 -q --no-report -j ";
+    cmd += workers;
+    cmd += " --set duration.max_sim_s=3 --out " + out.string();
+    const ShellResult r = sh(cmd);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (int seed = 1; seed <= 3; ++seed) {
+      const std::string s =
+          slurp(out / "runs" / "follow-n2" / ("seed-" + std::to_string(seed)) / "summary.json");
+      const std::size_t a = s.find("\"state_sha256\"");
+      const std::size_t b = s.find('}', s.find("\"outputs_sha256\""));
+      ASSERT_TRUE(a != std::string::npos && b != std::string::npos) << s;
+      hashes[j - 1].push_back(s.substr(a, b - a));
+    }
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+  EXPECT_NE(hashes[0][0], hashes[0][1]);  // the seeds differ, and so do their hashes
+}
+
 TEST(Battery, FailingWorkerIsAFailedRowAndTheBatteryGoesOn) {
   const fs::path d = scratch("fail");
   // A copy of a paper world whose robot model does not exist: its worker exits with status 2.

@@ -151,6 +151,17 @@ diff <(drop_wall local/runs.csv) <(drop_wall slurm/runs.csv) ||
 [ "$(wc -l <slurm/runs.csv)" -eq 9 ] || fail "expected 8 rows in runs.csv"
 diff -r -x summary.json -x worker.log local/runs slurm/runs ||
   fail "a run's outputs differ between the backends"
+# And the hashes each summary carries, of the final simulation state and of every output.
+python3 - local/runs slurm/runs <<'PY' || fail "a run's state or output hashes differ between the backends"
+import json, pathlib, sys
+a, b = (pathlib.Path(p) for p in sys.argv[1:3])
+runs = sorted(p.relative_to(a) for p in a.rglob("summary.json"))
+assert len(runs) == 8, runs
+for r in runs:
+    x, y = (json.loads((d / r).read_text()) for d in (a, b))
+    for key in ("state_sha256", "outputs_sha256"):
+        assert x[key] and x[key] == y[key], (str(r), key, x[key], y[key])
+PY
 # collect writes what the sweep wrote.
 mkdir written && cp slurm/runs.csv slurm/report.json slurm/report.md written/
 "$bin" collect slurm -q >/dev/null

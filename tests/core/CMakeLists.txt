@@ -1,1 +1,2 @@
-formsim_add_test(core_test SOURCES rng_test.cc pose2_test.cc diagnostics_test.cc LIBS formsim_core)
+formsim_add_test(core_test SOURCES rng_test.cc pose2_test.cc diagnostics_test.cc sha256_test.cc
+                 LIBS formsim_core)

@@ -4,8 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
+
+#include "core/sha256.h"
+#include "support/scratch_dir.h"
 
 namespace formsim::io {
 namespace {
@@ -116,6 +121,32 @@ TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
   EXPECT_NE(j.find("\"real_time_factor\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"longest_out_spell_s\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"rms_distance_error_m\": null"), std::string::npos) << j;
+}
+
+TEST(TrialOutputs, TheSummaryCarriesEveryOutputsSha256) {
+  const auto dir = testing::scratch("outputs-sha256");
+  { std::ofstream(dir / "world.json") << "{\"name\": \"w\"}\n"; }
+  TrialRecord r;
+  r.formation.push_back(formation_row("line", 0.5));
+  r.summary.state_sha256 = std::string(64, 'a');
+  write_trial_outputs(dir, r);
+  const auto read = [&](const char* name) {
+    std::ifstream in(dir / name, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string summary = read("summary.json");
+  EXPECT_NE(summary.find("\"state_sha256\": \"" + std::string(64, 'a') + "\""), std::string::npos);
+  std::size_t at = summary.find("\"outputs_sha256\"");
+  ASSERT_NE(at, std::string::npos) << summary;
+  for (const char* f :
+       {"world.json", "trajectory.csv", "formation.csv", "links.csv", "perception.csv"}) {
+    const std::string entry = std::string("\"") + f + "\": \"" + sha256_hex(read(f)) + "\"";
+    const std::size_t next = summary.find(entry, at);
+    EXPECT_NE(next, std::string::npos) << entry << "\n" << summary;  // each, in the order written
+    if (next != std::string::npos) at = next;
+  }
 }
 
 }  // namespace
