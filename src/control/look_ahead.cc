@@ -5,14 +5,8 @@
 
 namespace formsim::control {
 
-LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,
-                           double tspeed, double rspeed, double aheadbuffer_m,
-                           const std::optional<Vec2>& ignore_center_B, double ignore_radius_m,
-                           const LookAheadWidening& widen) {
-  LookAheadResult r{tspeed, rspeed};
-  const std::size_t n = obs.laser_ranges_m.size();
-  if (n < 2 || tspeed <= 0.0) return r;  // the look-ahead guards forward motion only
-
+LookAheadBox look_ahead_box(const BodyGeometry& body, const ControllerDef& p, double tspeed,
+                            double rspeed, double aheadbuffer_m) {
   // Bounding box of the commanded arc over the horizon, in B.
   const double front_m = body.chassis_center_B_m.x() + body.chassis_half_size_m.x();
   double x_max = 0.0, y_min = 0.0, y_max = 0.0;
@@ -27,8 +21,20 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
     y_max = std::max(y_max, y);
   }
   const double half_w = body.chassis_half_size_m.y() + p.lookahead_side_margin_m;
-  const double box_x0 = front_m, box_x1 = front_m + x_max + aheadbuffer_m;
-  const double box_y0 = y_min - half_w - widen.right_m, box_y1 = y_max + half_w + widen.left_m;
+  return {front_m, front_m + x_max + aheadbuffer_m, y_min - half_w, y_max + half_w};
+}
+
+LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,
+                           double tspeed, double rspeed, double aheadbuffer_m,
+                           const std::optional<Vec2>& ignore_center_B, double ignore_radius_m,
+                           const LookAheadWidening& widen) {
+  LookAheadResult r{tspeed, rspeed};
+  const std::size_t n = obs.laser_ranges_m.size();
+  if (n < 2 || tspeed <= 0.0) return r;  // the look-ahead guards forward motion only
+
+  const LookAheadBox band = look_ahead_box(body, p, tspeed, rspeed, aheadbuffer_m);
+  const double box_x0 = band.x0_m, box_x1 = band.x1_m;
+  const double box_y0 = band.y0_m - widen.right_m, box_y1 = band.y1_m + widen.left_m;
 
   const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   double best_prox = -1.0, best_y = 0.0;
@@ -41,7 +47,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
     const Vec2 pt = body.laser_mount_B_m + range * Vec2(std::cos(a), std::sin(a));
     if (pt.x() < box_x0 || pt.x() > box_x1 || pt.y() < box_y0 || pt.y() > box_y1) continue;
     if (ignore_center_B && (pt - *ignore_center_B).norm() < ignore_radius_m) continue;
-    const bool in_band = pt.y() >= y_min - half_w && pt.y() <= y_max + half_w;
+    const bool in_band = pt.y() >= band.y0_m && pt.y() <= band.y1_m;
     if (!in_band && pt.x() < box_x0 + widen.from_m) continue;
     if (in_band) r.obstacle_in_path = true;
     const double prox = std::clamp(1.0 - (pt.x() - box_x0) / (box_x1 - box_x0), 0.0, 1.0);

@@ -32,6 +32,16 @@ struct LookAheadResult {
       0.0;  // of the nearest point in the box: 1 at the robot's front, 0 at the far end
 };
 
+// The box the look-ahead searches before any widening, in B (x forward, y left): from the
+// chassis front to the far end of the commanded arc over the horizon plus the aheadbuffer, and
+// the arc's sideways extent plus half the chassis width and the side margin on each side.
+struct LookAheadBox {
+  double x0_m = 0.0, x1_m = 0.0;
+  double y0_m = 0.0, y1_m = 0.0;
+};
+LookAheadBox look_ahead_box(const BodyGeometry& body, const ControllerDef& p, double tspeed_m_s,
+                            double rspeed_rad_s, double aheadbuffer_m);
+
 // `ignore_center_B` (with ignore_radius_m): laser points there are not obstacles (the friend,
 // which the robot is tracking and must be allowed to approach).
 LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,

@@ -15,10 +15,8 @@
 namespace formsim::scoring {
 namespace {
 
-// The paper's inequalities are strict; a margin this close to zero is on the boundary (e.g.
-// scaling by exactly 1 + 2 eps_d1 / d) and must not pass by round-off.
-constexpr double kBoundaryTol = 1e-9;
-bool positive(double margin) { return margin > kBoundaryTol; }
+// A margin this close to zero is on the boundary (e.g. scaling by exactly 1 + 2 eps_d1 / d).
+bool positive(double margin) { return margin_passes(margin); }
 
 __attribute__((format(printf, 1, 2))) std::string printf_string(const char* fmt, ...) {
   char buf[512];

@@ -53,6 +53,11 @@ struct ShapeRun {
 // Sorted by their first id, then last.
 std::vector<ShapeRun> shape_runs(const std::vector<formation::ChainSlot>& slots, double d_m);
 
+// Whether a criterion's margin passes: positive by more than 1e-9 (the paper's inequalities are
+// strict; a margin on the boundary must not pass by round-off).
+inline constexpr double kMarginBoundaryTol = 1e-9;
+inline bool margin_passes(double margin) { return margin > kMarginBoundaryTol; }
+
 struct DispersionCheck {
   bool passed = false;
   // eps_d1 minus the largest |d - x| over the neighbour distances x and d_desired at the best d.
