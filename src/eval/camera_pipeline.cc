@@ -165,6 +165,7 @@ void CameraPipeline::oracle_and_score(const SensorContext& c) {
 
     // Score the follower's view of its friend (as the controller names it).
     const control::ControllerTelemetry& tel = r.telemetry;
+    if (frame_delivered_[v]) r.friend_marker_truth_px.reset();  // a kept frame keeps its truth
     if (tel.conductor || tel.friend_id < 0) continue;
     io::PerceptionRow row{};
     row.t_s = t;
@@ -214,12 +215,16 @@ void CameraPipeline::oracle_and_score(const SensorContext& c) {
         row.oracle_correct = row.truly_visible && inside_box(*ob, truth->box);
       }
     }
-    if (const auto& captured = history.front(); vb && captured) {
-      // Against the centroid of the marker's visible part (clipped by the image edges and
-      // occluders), which is what pixels can show.
-      const Blob& seen = captured->box;
-      const Vec2 truth_px =
-          seen.area_px > 0.0 ? Vec2(seen.cx_px, seen.cy_px) : captured->centroid_px;
+    // Against the centroid of the marker's visible part (clipped by the image edges and
+    // occluders), which is what pixels can show.
+    const auto truth_px_of = [](const vision::MarkerTruth& tr) {
+      return tr.box.area_px > 0.0 ? Vec2(tr.box.cx_px, tr.box.cy_px) : tr.centroid_px;
+    };
+    const auto& captured = history.front();
+    if (frame_delivered_[v] && captured && captured->in_front)
+      r.friend_marker_truth_px = truth_px_of(*captured);
+    if (vb && captured) {
+      const Vec2 truth_px = truth_px_of(*captured);
       row.centroid_error_px = (Vec2(vb->cx_px, vb->cy_px) - truth_px).norm();
       row.vision_correct = visible(*captured) && inside_box(*vb, captured->box);
     }

@@ -3,12 +3,14 @@
 // output, and the latest reading of each of the robot's sensors (what the next control tick
 // observes).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "control/observation.h"
 #include "control/telemetry.h"
 #include "core/blob.h"
 #include "core/image.h"
+#include "core/math.h"
 #include "core/pose2.h"
 #include "formsim/controller.h"
 #include "formsim/detector.h"
@@ -32,6 +34,10 @@ struct RobotRuntime {
   // the camera writes its next frame elsewhere while someone else holds this one.
   std::shared_ptr<ImageRgba> camera_frame;
   double camera_frame_t_s = -1.0;  // when it was captured
+  // Ground truth for the video, never observed by a controller: the true centroid (pixels) of
+  // the friend's marker in camera_frame, the truth perception.csv judges vision's centroid by;
+  // empty when the robot has no friend or the marker is behind the camera.
+  std::optional<Vec2> friend_marker_truth_px;
   std::vector<double> laser_ranges_m;
   std::vector<double> sonar_ranges_m;
 };
