@@ -41,6 +41,8 @@ struct RunArgs {
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
   std::string video;
+  std::string video_layout = "both";
+  std::string video_size = "default";
   std::string egl = "auto";
   std::string perception;  // empty: the world's
   bool quiet = false;
@@ -124,6 +126,12 @@ int run_command(const RunArgs& a) {
     cfg.make_detector = [&plugins](int id) { return plugins.make_detector(id); };
   }
   if (!a.video.empty()) cfg.video_path = a.video;
+  // The flags' values were checked when parsed.
+  cfg.video_layout.panes = eval::parse_video_panes(a.video_layout).value_or(eval::VideoPanes::both);
+  if (a.video_size == "1080p") {
+    cfg.video_layout.frame_width_px = eval::kVideo1080pWidthPx;
+    cfg.video_layout.frame_height_px = eval::kVideo1080pHeightPx;
+  }
   try {
     io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
     eval::Trial trial(*world, cfg, *gl);
@@ -310,9 +318,23 @@ int main(int argc, char** argv) {
                   "Override a scalar of the world: dotted.key=value (repeatable), e.g. "
                   "--set camera.width=320 --set formation.initial=line")
       ->allow_extra_args(false);  // one value per --set: a later positional is not swallowed
-  cmd->add_option("--video", run.video,
-                  "Write an H.264 MP4 at simulation time: overhead view plus one tile per robot "
-                  "camera with the detected blob drawn");
+  CLI::Option* video_opt = cmd->add_option(
+      "--video", run.video,
+      "Write an H.264 MP4 at simulation time: overhead view (trails, friend links green in "
+      "place / red out, the conductor's look-ahead, Definition 1's verdict and the events as "
+      "captions) plus one tile per robot camera (detected blob, true centroid of the friend's "
+      "marker)");
+  cmd->add_option("--video-layout", run.video_layout,
+                  "What the video shows: both (overhead view and camera tiles), overhead, tiles")
+      ->default_val("both")
+      ->check(CLI::IsMember({"both", "overhead", "tiles"}))
+      ->needs(video_opt);
+  cmd->add_option("--video-size", run.video_size,
+                  "The video's frame: default (a 480 px high overhead view, 160 x 120 tiles) or "
+                  "1080p (1920 x 1080)")
+      ->default_val("default")
+      ->check(CLI::IsMember({"default", "1080p"}))
+      ->needs(video_opt);
   cmd->add_option("--egl", run.egl,
                   "EGL platform: auto (FORMSIM_EGL_PLATFORM, else an NVIDIA device if present, "
                   "else Mesa surfaceless), surfaceless, device")

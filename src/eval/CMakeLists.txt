@@ -8,6 +8,7 @@ add_library(formsim_eval
   trial_events.cc
   control_robots.cc
   trial_video.cc
+  video_layout.cc
   camera_pipeline.cc
   odometry_sensor.cc
   formation_scoring.cc

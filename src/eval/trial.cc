@@ -5,6 +5,7 @@
 // trial_setup.cc.
 #include "eval/trial.h"
 
+#include <span>
 #include <stdexcept>
 
 #include "eval/control_robots.h"
@@ -75,7 +76,14 @@ void Trial::Impl::record_tick() {
 void Trial::Impl::write_video_frame() {
   if (!video) return;
   const auto t0 = StageClock::now();
-  video->write(*renderer, *physics, robots, conductor_travel_m, formation);
+  // record_tick() has just appended this tick's formation row and links.
+  const auto& links = record.links;
+  std::size_t first = links.size();
+  while (first > 0 && links[first - 1].t_s == physics->time_s()) --first;
+  const VideoTick tick{conductor_travel_m, formation,
+                       record.formation.empty() ? nullptr : &record.formation.back(),
+                       std::span(links).subspan(first), record.summary.events};
+  video->write(*renderer, *physics, robots, tick);
   record.summary.stage_times.record_s += seconds_since(t0);
 }
 

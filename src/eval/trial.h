@@ -18,6 +18,7 @@
 #include "core/image.h"
 #include "eval/robot_runtime.h"
 #include "eval/trial_params.h"
+#include "eval/video_layout.h"
 #include "formsim/controller.h"
 #include "formsim/detector.h"
 #include "formsim/ground_truth.h"
@@ -31,8 +32,7 @@ namespace formsim::eval {
 struct TrialConfig {
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> video_path;  // H.264 MP4 at simulation time
-  int video_overhead_px = 480;                      // overhead view is square, this many pixels
-  double video_overhead_width_m = 6.0;
+  VideoLayout video_layout;                         // panes and frame size
   bool record_trajectory = true;
   // A robot's controller and detector: what these return for its id, or the built-in ones when
   // they are empty or return nullptr. Asked once per robot, also for robots an event adds.

@@ -99,8 +99,8 @@ void Trial::Impl::build() {
   substeps = std::max(1, static_cast<int>(std::lround(ratio)));
 
   if (config.video_path)
-    video.emplace(*config.video_path, world, static_cast<int>(robots.size()),
-                  VideoLayout{config.video_overhead_px, config.video_overhead_width_m});
+    video.emplace(*config.video_path, world, params, static_cast<int>(robots.size()),
+                  config.video_layout);
   record.summary.world = world.name;
   record.summary.seed = config.seed;
   record.summary.perception = world.perception == model::Perception::oracle ? "oracle" : "vision";

@@ -27,3 +27,7 @@ target_compile_definitions(app_plugin_run_test PRIVATE FORMSIM_BINARY="$<TARGET_
   TEST_PLUGIN_ABI_MISMATCH="$<TARGET_FILE:formsim_test_abi_mismatch>")
 add_dependencies(app_plugin_run_test formsim formsim_test_plugin formsim_test_missing_step
                  formsim_test_abi_mismatch)
+# --video-layout and --video-size: real MP4s checked with ffprobe.
+formsim_add_test(app_video_test SOURCES video_flags_test.cc LIBS formsim_core LABELS gl)
+target_compile_definitions(app_video_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>")
+add_dependencies(app_video_test formsim)

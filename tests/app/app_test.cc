@@ -30,8 +30,8 @@ const std::string kSrc = FORMSIM_SOURCE_DIR;
 TEST(App, HelpDocumentsEveryFlag) {
   const ShellResult r = sh(kBin + " run --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* flag :
-       {"--out", "--seed", "--set", "--video", "--egl", "--perception", "--report"})
+  for (const char* flag : {"--out", "--seed", "--set", "--video", "--video-layout", "--video-size",
+                           "--egl", "--perception", "--report"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   EXPECT_EQ(sh(kBin + " --help").status, 0);
 }
