@@ -31,12 +31,12 @@ Vec3 marker_rgb(const model::World& world, int id) {
 // cannot be judged fails without a number).
 std::string definition1_status(const io::FormationRow& row) {
   if (row.in_formation) return "Definition 1: in formation";
-  std::string s = "Definition 1: out -";
+  std::string s = "Definition 1 out:";
   char buf[64];
   const auto add = [&](const char* name, double margin, double unit, const char* unit_name) {
     if (scoring::margin_passes(margin)) return;
     if (std::isfinite(margin))
-      std::snprintf(buf, sizeof buf, " %s %.3g %s over;", name, -margin * unit, unit_name);
+      std::snprintf(buf, sizeof buf, " %s %.2g %s over;", name, -margin * unit, unit_name);
     else
       std::snprintf(buf, sizeof buf, " %s not judged;", name);
     s += buf;
