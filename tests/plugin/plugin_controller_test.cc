@@ -6,6 +6,7 @@
 #include <string>
 
 #include "formsim/error.h"
+#include "plugin/error_of.h"
 #include "plugin/active_call.h"
 
 namespace formsim::plugin {
@@ -19,17 +20,6 @@ std::shared_ptr<const PluginLibrary> library() {
 std::string prefix(int id) {
   return "controller plugin " + library()->path().string() + " (robot " + std::to_string(id) +
          "): ";
-}
-
-// The message `f` throws as formsim::Error, or "".
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 Observation observation() {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "formsim/error.h"
+#include "plugin/error_of.h"
 
 namespace formsim::plugin {
 namespace {
@@ -17,16 +18,6 @@ std::shared_ptr<const PluginLibrary> library() {
 
 std::string prefix(int id) {
   return "detector plugin " + library()->path().string() + " (robot " + std::to_string(id) + "): ";
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 ImageView image() {
