@@ -1,6 +1,7 @@
 // The world file's formation and events sections (detail::WorldReader, io/world_reader.h).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "formation/builtin.h"
@@ -154,12 +155,144 @@ void WorldReader::remove_targets(const Node& n, const std::string& path,
   }
 }
 
+using model::kFaultKinds;
+
+// A robot id or a non-empty list of them, each known (the world's or added earlier), none twice.
+bool WorldReader::robot_id_list(const Node& n, const std::string& path, bool scalar_ok,
+                                const std::map<int, SourceLocation>& known, std::vector<int>& out) {
+  bool ok = true;
+  auto one = [&](const Node& item, const std::string& item_path) {
+    const std::optional<long long> id =
+        item.is_scalar() && item.plain ? yaml::parse_integer(item.text) : std::nullopt;
+    if (!id || *id <= 0 || *id > std::numeric_limits<int>::max()) {
+      d.error(item.loc,
+              yaml::quote(item_path) + " must be a robot id > 0, got " + yaml::describe(item));
+      ok = false;
+      return;
+    }
+    const int value = static_cast<int>(*id);
+    if (robots_ok && !known.count(value)) {
+      std::string ids;
+      for (const auto& entry : known)
+        ids += (ids.empty() ? "" : ", ") + std::to_string(entry.first);
+      d.error(item.loc, yaml::quote(item_path) + " names robot " + item.text +
+                            ", which is neither a robot of the world nor added by an earlier "
+                            "event (known ids: " +
+                            ids + ")");
+      ok = false;
+      return;
+    }
+    if (std::find(out.begin(), out.end(), value) != out.end()) {
+      d.error(item.loc, yaml::quote(item_path) + " repeats robot " + item.text);
+      ok = false;
+      return;
+    }
+    out.push_back(value);
+  };
+  if (n.is_sequence()) {
+    if (n.items.empty()) {
+      d.error(n.loc, yaml::quote(path) + " must name at least one robot");
+      return false;
+    }
+    for (std::size_t i = 0; i < n.items.size(); ++i) one(n.items[i], idx_path(path, i));
+  } else if (scalar_ok) {
+    one(n, path);
+  } else {
+    d.error(n.loc,
+            "expected a list of robot ids for " + yaml::quote(path) + ", got " + yaml::describe(n));
+    return false;
+  }
+  return ok;
+}
+
+bool WorldReader::fault(const MapView& f, const std::map<int, SourceLocation>& known,
+                        model::FaultSpec& out) {
+  const std::size_t errors_before = d.items().size();
+  std::string kind_name;
+  bool kind_ok = false;
+  if (f.require("kind") && f.string("kind", kind_name)) {
+    for (const auto& k : kFaultKinds) {
+      if (k.name != kind_name) continue;
+      out.kind = k.kind;
+      kind_ok = true;
+    }
+    if (!kind_ok) {
+      std::string names;
+      for (const auto& k : kFaultKinds) names += (names.empty() ? "" : ", ") + std::string(k.name);
+      d.error(f.loc_of("kind"), "unknown fault kind '" + kind_name + "' for " +
+                                    yaml::quote(f.path_of("kind")) + " (expected one of: " + names +
+                                    ")");
+    }
+  }
+  double duration_s = 0.0;
+  if (f.number("duration_s", duration_s, Range::gt(0))) out.duration_s = duration_s;
+  if (const Node* r = f.get("robots"))
+    robot_id_list(*r, f.path_of("robots"), true, known, out.robots);
+  if (f.has("wheel")) {
+    std::string wheel;
+    if (f.string("wheel", wheel)) {
+      if (wheel == "left")
+        out.wheel = model::Wheel::left;
+      else if (wheel == "right")
+        out.wheel = model::Wheel::right;
+      else
+        d.error(f.loc_of("wheel"), "expected 'left' or 'right' for " +
+                                       yaml::quote(f.path_of("wheel")) + ", got '" + wheel + "'");
+    }
+  }
+  if (const Node* g = f.get("groups")) {
+    const std::string path = f.path_of("groups");
+    if (!g->is_sequence() || g->items.empty()) {
+      d.error(g->loc, "expected a non-empty list of robot id lists for " + yaml::quote(path) +
+                          ", got " + yaml::describe(*g));
+    } else {
+      std::map<int, std::string> seen;  // id -> the group path that named it
+      for (std::size_t i = 0; i < g->items.size(); ++i) {
+        const std::string group_path = idx_path(path, i);
+        std::vector<int> ids;
+        robot_id_list(g->items[i], group_path, false, known, ids);
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          if (const auto [it, inserted] = seen.emplace(ids[k], group_path); !inserted)
+            d.error(g->items[i].items[k].loc, yaml::quote(idx_path(group_path, k)) +
+                                                  " names robot " + std::to_string(ids[k]) +
+                                                  ", already in " + yaml::quote(it->second));
+        }
+        out.groups.push_back(std::move(ids));
+      }
+    }
+  }
+  if (kind_ok) {
+    const std::string what = "a " + kind_name + " fault";
+    const bool motor = out.kind == model::FaultKind::motor_failure;
+    const bool partition = out.kind == model::FaultKind::radio_partition;
+    if (!motor && !f.has("duration_s"))
+      d.error(f.loc(), "missing required key 'duration_s' in " + yaml::quote(f.path()) + " (" +
+                           what + " lasts a given time; only motor_failure may last for good)");
+    if (motor && !f.has("wheel"))
+      d.error(f.loc(), "missing required key 'wheel' in " + yaml::quote(f.path()) +
+                           " (left or right, for a motor_failure fault)");
+    if (!motor && f.has("wheel"))
+      d.error(f.loc_of("wheel"), yaml::quote(f.path_of("wheel")) + " does not apply to " + what +
+                                     " (only to motor_failure)");
+    if (partition && !f.has("groups"))
+      d.error(f.loc(), "missing required key 'groups' in " + yaml::quote(f.path()) +
+                           " (the robot id lists that cannot hear each other)");
+    if (!partition && f.has("groups"))
+      d.error(f.loc_of("groups"), yaml::quote(f.path_of("groups")) + " does not apply to " + what +
+                                      " (only to radio_partition)");
+    if (partition && f.has("robots"))
+      d.error(f.loc_of("robots"), yaml::quote(f.path_of("robots")) + " does not apply to " + what +
+                                      " (its groups name the robots)");
+  }
+  return kind_ok && d.items().size() == errors_before;
+}
+
 void WorldReader::events(const MapView& top, std::vector<model::WorldEvent>& out) {
   const Node* list = top.list("events");
   if (!list) return;
   static constexpr std::string_view kTriggers[] = {"at_conductor_travel_m", "at_time_s"};
   static constexpr std::string_view kActions[] = {"switch_to", "remove", "add",
-                                                  "conductor_speed_m_s"};
+                                                  "conductor_speed_m_s", "fault"};
   std::map<int, SourceLocation> known = robot_ids;  // grows with each add
   for (std::size_t i = 0; i < list->items.size(); ++i) {
     const std::string path = idx_path("events", i);
@@ -185,7 +318,7 @@ void WorldReader::events(const MapView& top, std::vector<model::WorldEvent>& out
     if (n_actions == 0)
       d.error(e.loc(), name +
                            " has no action (expected one of: switch_to, remove, add, "
-                           "conductor_speed_m_s)");
+                           "conductor_speed_m_s, fault)");
     else if (n_actions > 1)
       d.error(e.loc(), name + " has " + std::to_string(n_actions) + " actions (" + actions +
                            "); an event has exactly one");
@@ -213,6 +346,11 @@ void WorldReader::events(const MapView& top, std::vector<model::WorldEvent>& out
       }
     }
     if (e.number("conductor_speed_m_s", v, Range::ge(0))) ev.conductor_speed_m_s = v;
+    if (e.has("fault")) {
+      const MapView fm = e.map("fault", keys_at("events[].fault"));
+      model::FaultSpec spec;
+      if (fm.valid() && fault(fm, known, spec)) ev.fault = std::move(spec);
+    }
     out.push_back(std::move(ev));
   }
 }

@@ -90,6 +90,9 @@ struct WorldReader {
                       std::vector<model::RemoveTarget>& out);
 
   void events(const MapView& top, std::vector<model::WorldEvent>& out);
+  bool fault(const MapView& f, const std::map<int, SourceLocation>& known, model::FaultSpec& out);
+  bool robot_id_list(const Node& n, const std::string& path, bool scalar_ok,
+                     const std::map<int, SourceLocation>& known, std::vector<int>& out);
 
   // `section.robots` (controller or detector): robot id -> a plugin (`plugin`: a shared library;
   // `python`: a Python file, controllers only) and its `params`, the files resolved and checked.

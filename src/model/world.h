@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/blob_detector_params.h"
@@ -162,6 +163,46 @@ struct RemoveTarget {
                   // lowest id first)
 };
 
+// A scheduled fault: a sensor, actuator or the radio misbehaves for duration_s from the event's
+// time (or for good). Controllers meet it only through what their sensors and actuators do.
+enum class FaultKind {
+  camera_blackout,  // frames are rendered but delivered black
+  frozen_frame,     // the camera keeps delivering its last delivered frame
+  laser_failure,    // every beam reads the laser's max range (no returns)
+  pan_stuck,        // pan commands are ignored; the head stays where it is
+  motor_failure,    // one wheel's motor gives no torque (the wheel rolls free)
+  radio_partition,  // robots in different groups do not hear each other
+  radio_jamming,    // nothing is delivered to the robots
+};
+enum class Wheel { left, right };
+
+struct FaultKindName {
+  std::string_view name;  // as in the world file
+  FaultKind kind;
+};
+inline constexpr FaultKindName kFaultKinds[] = {
+    {"camera_blackout", FaultKind::camera_blackout},
+    {"frozen_frame", FaultKind::frozen_frame},
+    {"laser_failure", FaultKind::laser_failure},
+    {"pan_stuck", FaultKind::pan_stuck},
+    {"motor_failure", FaultKind::motor_failure},
+    {"radio_partition", FaultKind::radio_partition},
+    {"radio_jamming", FaultKind::radio_jamming},
+};
+inline std::string_view fault_kind_name(FaultKind kind) {
+  for (const auto& k : kFaultKinds)
+    if (k.kind == kind) return k.name;
+  return "?";
+}
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::camera_blackout;
+  std::vector<int> robots;               // robot ids affected; empty: every robot
+  std::optional<double> duration_s;      // absent: for good (only motor_failure allows it)
+  Wheel wheel = Wheel::left;             // motor_failure
+  std::vector<std::vector<int>> groups;  // radio_partition; unnamed robots form one more group
+};
+
 struct WorldEvent {
   std::optional<double> at_conductor_travel_m;
   std::optional<double> at_time_s;
@@ -169,6 +210,7 @@ struct WorldEvent {
   std::vector<RemoveTarget> remove;           // robots that die
   std::optional<RobotStart> add;              // a late-comer
   std::optional<double> conductor_speed_m_s;  // new default speed of the conductor
+  std::optional<FaultSpec> fault;             // a fault starts
 };
 
 // What becomes of a removed robot: taken out of the physics world, or left as an inert obstacle.

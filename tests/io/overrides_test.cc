@@ -171,7 +171,7 @@ TEST(Overrides, EventsCreatedFromTheCommandLine) {
 TEST(Overrides, EventErrorsNameTheOverride) {
   EXPECT_EQ(load_errors({"events.0.at_conductor_travel_m=8"}),
             "--set events.0.at_conductor_travel_m=8: error: event 0 has no action (expected one "
-            "of: switch_to, remove, add, conductor_speed_m_s)\n");
+            "of: switch_to, remove, add, conductor_speed_m_s, fault)\n");
   EXPECT_EQ(load_errors({"events.0.at_time_s=1", "events.0.remove=7"}),
             "--set events.0.remove=7: error: 'events.0.remove' names robot 7, which is neither a "
             "robot of the world nor added by an earlier event (known ids: 1, 2, 3, 4)\n");

@@ -466,7 +466,7 @@ TEST(WorldLoaderErrors, Events) {
           "one\n" +
           f + ":10:5" + e +
           "event 2 has no action (expected one of: switch_to, remove, add, "
-          "conductor_speed_m_s)\n" +
+          "conductor_speed_m_s, fault)\n" +
           f + ":11:5" + e +
           "event 3 has 2 actions (switch_to, remove); an event has exactly one\n" +
           // Unknown formation (custom names are known).
@@ -499,7 +499,7 @@ TEST(WorldLoaderErrors, Events) {
           f + ":21:26" + e + "missing required key 'id' in 'events.13.add'\n" +            //
           f + ":21:42" + e +
           "unknown key 'when' in 'events.13' (expected one of: at_conductor_travel_m, "
-          "at_time_s, switch_to, remove, add, conductor_speed_m_s)\n" +
+          "at_time_s, switch_to, remove, add, conductor_speed_m_s, fault)\n" +
           f + ":22:5" + e + "expected a map for 'events.14', got '5'\n" +
           // 10 is added only by a later event.
           f + ":23:29" + e +
@@ -677,6 +677,78 @@ TEST(WorldLoaderErrors, ResourceLimitsNameTheFlagThatLiftsThem) {
       << diags.format_all();
   const std::string slow = errors_of("worlds/minimal.yaml", {"camera.rate_hz=0.01"});
   EXPECT_NE(slow.find("'camera.rate_hz' must be >= 0.1, got 0.01"), std::string::npos) << slow;
+}
+
+TEST(WorldLoader, FaultsEveryKind) {
+  Diagnostics diags;
+  const auto w = load_world(data("worlds/faults.yaml"), {}, diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  using K = model::FaultKind;
+  const auto& ev = w->events;
+  ASSERT_EQ(ev.size(), 10u);
+  const K kinds[] = {K::camera_blackout, K::frozen_frame,  K::laser_failure,   K::pan_stuck,
+                     K::motor_failure,   K::motor_failure, K::radio_partition, K::radio_jamming};
+  for (std::size_t i = 0; i < 8; ++i) {
+    ASSERT_TRUE(ev[i].fault.has_value()) << i;
+    EXPECT_EQ(ev[i].fault->kind, kinds[i]) << i;
+  }
+  EXPECT_EQ(ev[0].fault->robots, (std::vector<int>{2, 3}));
+  EXPECT_EQ(ev[0].fault->duration_s, 3.0);
+  EXPECT_EQ(ev[1].at_conductor_travel_m, 2.0);
+  EXPECT_EQ(ev[1].fault->robots, (std::vector<int>{4}));  // one id, not a list
+  EXPECT_TRUE(ev[2].fault->robots.empty());               // every robot
+  EXPECT_EQ(ev[4].fault->wheel, model::Wheel::right);
+  EXPECT_FALSE(ev[4].fault->duration_s.has_value());  // for good
+  EXPECT_EQ(ev[5].fault->wheel, model::Wheel::left);
+  EXPECT_EQ(ev[5].fault->duration_s, 1.5);
+  EXPECT_EQ(ev[6].fault->groups, (std::vector<std::vector<int>>{{1, 2}, {3, 4}}));
+  EXPECT_EQ(ev[9].fault->robots, (std::vector<int>{9}));  // added by an earlier event
+}
+
+TEST(WorldLoader, FaultErrorsAllLocatedInOnePass) {
+  const std::string f = data("worlds/bad/faults.yaml");
+  const std::string e = ": error: ";
+  EXPECT_EQ(
+      errors_of("worlds/bad/faults.yaml"),
+      f + ":5:34" + e +
+          "unknown fault kind 'blackout' for 'events.0.fault.kind' (expected one of: "
+          "camera_blackout, frozen_frame, laser_failure, pan_stuck, motor_failure, "
+          "radio_partition, radio_jamming)\n" +
+          f + ":6:27" + e + "missing required key 'kind' in 'events.1.fault'\n" +  //
+          f + ":7:27" + e +
+          "missing required key 'duration_s' in 'events.2.fault' (a pan_stuck fault lasts a "
+          "given time; only motor_failure may last for good)\n" +
+          f + ":8:27" + e +
+          "missing required key 'wheel' in 'events.3.fault' (left or right, for a motor_failure "
+          "fault)\n" +
+          f + ":9:27" + e +
+          "missing required key 'groups' in 'events.4.fault' (the robot id lists that cannot "
+          "hear each other)\n" +
+          f + ":9:59" + e +
+          "'events.4.fault.robots' does not apply to a radio_partition fault (its groups name "
+          "the robots)\n" +
+          f + ":10:56" + e +
+          "'events.5.fault.wheel' does not apply to a laser_failure fault (only to "
+          "motor_failure)\n" +
+          f + ":10:70" + e +
+          "'events.5.fault.groups' does not apply to a laser_failure fault (only to "
+          "radio_partition)\n" +
+          f + ":10:89" + e + "'events.5.fault.duration_s' must be > 0, got 0\n" + f + ":11:56" + e +
+          "expected 'left' or 'right' for 'events.6.fault.wheel', got 'middle'\n" + f + ":11:73" +
+          e +
+          "'events.6.fault.robots.0' names robot 9, which is neither a robot of the world nor "
+          "added by an earlier event (known ids: 1, 2)\n" +
+          f + ":11:76" + e + "'events.6.fault.robots.1' must be a robot id > 0, got '0'\n" + f +
+          ":11:82" + e + "'events.6.fault.robots.3' repeats robot 1\n" + f + ":12:69" + e +
+          "'events.7.fault.groups.1.0' names robot 1, already in 'events.7.fault.groups.0'\n" + f +
+          ":12:73" + e + "'events.7.fault.groups.2' must name at least one robot\n" + f + ":12:77" +
+          e + "expected a list of robot ids for 'events.7.fault.groups.3', got '3'\n" + f +
+          ":13:57" + e + "'events.8.fault.robots' must name at least one robot\n" + f + ":13:76" +
+          e +
+          "unknown key 'when' in 'events.8.fault' (expected one of: kind, robots, duration_s, "
+          "wheel, groups)\n" +
+          f + ":14:27" + e + "expected a map for 'events.9.fault', got '5'\n" + f + ":15:5" + e +
+          "event 10 has 2 actions (switch_to, fault); an event has exactly one\n");
 }
 
 }  // namespace
