@@ -6,6 +6,7 @@ add_library(formsim_eval
   trial_setup.cc
   trial_params.cc
   trial_events.cc
+  faults.cc
   control_robots.cc
   trial_video.cc
   camera_pipeline.cc

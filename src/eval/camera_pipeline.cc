@@ -37,7 +37,8 @@ void CameraPipeline::add_robot(const sim::PhysicsWorld& physics, int index) {
   const auto& fx = world_.camera.effects;
   per_robot_.push_back({vision::FrameDelayLine(fx.latency_frames, fx.frame_drop_prob),
                         {},
-                        physics.robot_pose_W(index).yaw_rad});
+                        physics.robot_pose_W(index).yaw_rad,
+                        {}});
 }
 
 void CameraPipeline::update(const SensorContext& c) {
@@ -54,6 +55,7 @@ void CameraPipeline::update(const SensorContext& c) {
 
   t0 = StageClock::now();
   apply_camera_model(c);
+  apply_faults(c);
   // A delivered frame was taken latency_frames frames ago.
   const double capture_t_s =
       c.physics.time_s() - world_.camera.effects.latency_frames * schedule().period_s();
@@ -121,6 +123,25 @@ void CameraPipeline::apply_camera_model(const SensorContext& c) {
   }
 }
 
+// Faults act on what the camera delivers, after its model: a blacked-out camera delivers a black
+// frame; a frozen one delivers its last delivered frame again (a dropped frame stays dropped).
+void CameraPipeline::apply_faults(const SensorContext& c) {
+  if (!faults_ || faults_->empty()) return;
+  for (std::size_t v = 0; v < views_.size(); ++v) {
+    if (!frame_delivered_[v]) continue;
+    const RobotRuntime& r = c.robots[static_cast<std::size_t>(view_robot_[v])];
+    if (faults_->affects(model::FaultKind::camera_blackout, r.id)) {
+      ImageRgba& img = images_[v];
+      for (std::size_t p = 0; p < img.pixels.size(); p += 4) {
+        img.pixels[p] = img.pixels[p + 1] = img.pixels[p + 2] = 0;
+        img.pixels[p + 3] = 255;
+      }
+    } else if (faults_->affects(model::FaultKind::frozen_frame, r.id) && r.camera_frame) {
+      images_[v] = *r.camera_frame;
+    }
+  }
+}
+
 // The oracle blobfinder and the ground truth beside the pixel pipeline: the oracle's blobs for
 // the same targets, and one perception row per follower.
 void CameraPipeline::oracle_and_score(const SensorContext& c) {
@@ -162,6 +183,16 @@ void CameraPipeline::oracle_and_score(const SensorContext& c) {
       one[0] = *m;
       vision::oracle_detect(cam, one, {id}, blocked, op, r.oracle_blobs, &truths);
     }
+    // The oracle stands in for a blobfinder on this camera: a dark one sees nothing, a frozen
+    // one keeps reporting what it saw last.
+    auto& last_oracle = per_robot_[static_cast<std::size_t>(i)].last_oracle_blobs;
+    if (faults_ && frame_delivered_[v]) {
+      if (faults_->affects(model::FaultKind::camera_blackout, r.id))
+        r.oracle_blobs.clear();
+      else if (faults_->affects(model::FaultKind::frozen_frame, r.id))
+        r.oracle_blobs = last_oracle;
+    }
+    if (frame_delivered_[v]) last_oracle = r.oracle_blobs;
 
     // Score the follower's view of its friend (as the controller names it).
     const control::ControllerTelemetry& tel = r.telemetry;

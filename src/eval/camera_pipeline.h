@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "eval/faults.h"
 #include "eval/sensor.h"
 #include "model/world.h"
 #include "render/renderer.h"
@@ -31,8 +32,11 @@ class CameraPipeline final : public Sensor {
   CameraPipeline(const model::World& world, std::uint64_t seed, double step_hz,
                  render::Renderer& renderer);
   void add_robot(const sim::PhysicsWorld& physics, int index) override;
+  // The trial's faults (camera_blackout, frozen_frame); must outlive the pipeline.
+  void set_faults(const Faults* faults) { faults_ = faults; }
 
  private:
+  void apply_faults(const SensorContext& c);
   void publish(ImageRgba& frame, RobotRuntime& r);
   void update(const SensorContext& c) override;
   void apply_camera_model(const SensorContext& c);
@@ -49,12 +53,14 @@ class CameraPipeline final : public Sensor {
     // The friend's ground truth at the last latency_frames + 1 frames.
     std::deque<std::optional<vision::MarkerTruth>> capture_truths;
     double last_yaw_rad = 0.0;  // body yaw at the previous frame (for the camera's motion)
+    std::vector<Blob> last_oracle_blobs;  // what a frozen camera's oracle keeps reporting
   };
   std::vector<PerRobot> per_robot_;  // per robot index
   std::vector<render::CameraView> views_;
   std::vector<int> view_robot_;
   std::vector<ImageRgba> images_;  // per view: rendered, corrupted; then swapped with the robot's
   std::vector<bool> frame_delivered_;  // per view, this frame
+  const Faults* faults_ = nullptr;
 };
 
 }  // namespace formsim::eval

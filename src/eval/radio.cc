@@ -30,6 +30,11 @@ void RadioChannel::deliver(double t_s, const std::vector<Receiver>& receivers,
         ++stats_.out_of_range;
         continue;
       }
+      // A blocked reception draws nothing from the loss stream.
+      if (faults_ && faults_->radio_blocked(m.from_id, r.id)) {
+        ++stats_.blocked;
+        continue;
+      }
       if (spec_.loss > 0.0) {
         auto it = loss_rng_.find(r.id);
         if (it == loss_rng_.end())

@@ -9,6 +9,7 @@
 #include "control/observation.h"
 #include "core/math.h"
 #include "core/rng.h"
+#include "eval/faults.h"
 #include "model/world.h"
 
 namespace formsim::eval {
@@ -18,6 +19,7 @@ struct RadioStats {
   long delivered = 0;  // receptions
   long lost = 0;       // receptions dropped by loss
   long out_of_range = 0;
+  long blocked = 0;  // receptions a radio fault (jamming, partition) prevented
 };
 
 class RadioChannel {
@@ -37,6 +39,8 @@ class RadioChannel {
                std::map<int, control::Inbox>& inboxes);
 
   const RadioStats& stats() const { return stats_; }
+  // The trial's faults (radio_jamming, radio_partition); must outlive the channel.
+  void set_faults(const Faults* faults) { faults_ = faults; }
 
  private:
   struct Message {
@@ -51,6 +55,7 @@ class RadioChannel {
   std::vector<Message> queue_;  // in send order (runner sends robots in id order)
   std::map<int, RngStream> loss_rng_;
   RadioStats stats_;
+  const Faults* faults_ = nullptr;
 };
 
 }  // namespace formsim::eval

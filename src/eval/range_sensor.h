@@ -5,6 +5,7 @@
 // held in between.
 #include <vector>
 
+#include "eval/faults.h"
 #include "eval/sensor.h"
 
 namespace formsim::eval {
@@ -18,11 +19,21 @@ class RangeSensor final : public Sensor {
               std::vector<double> RobotRuntime::*ranges_m)
       : Sensor(rate_hz, step_hz), scan_(scan), ranges_m_(ranges_m) {}
   void add_robot(const sim::PhysicsWorld&, int) override {}
+  // While a fault of `kind` holds a robot, its every range reads max_range_m (no returns).
+  // `faults` must outlive the sensor.
+  void set_faults(const Faults* faults, model::FaultKind kind, double max_range_m) {
+    faults_ = faults;
+    fault_kind_ = kind;
+    max_range_m_ = max_range_m;
+  }
 
  private:
   void update(const SensorContext& c) override;
   Scan scan_;
   std::vector<double> RobotRuntime::*ranges_m_;
+  const Faults* faults_ = nullptr;
+  model::FaultKind fault_kind_ = model::FaultKind::laser_failure;
+  double max_range_m_ = 0.0;
 };
 
 }  // namespace formsim::eval

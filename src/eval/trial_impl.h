@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "eval/camera_pipeline.h"
+#include "eval/faults.h"
 #include "eval/formation_scoring.h"
 #include "eval/odometry_sensor.h"
 #include "eval/radio.h"
@@ -46,6 +47,7 @@ struct Trial::Impl {
   int conductor_index = -1;
   Vec2 conductor_last_W = Vec2::Zero();
   EventSchedule events;
+  Faults faults;  // the faults that hold now (started by events, ended by their time)
   bool obstacle_sighted = false;
   control::OperatorOrders pending_orders;          // heard by every robot at the next control tick
   bool at_control_point = false;                   // begin_tick() ran, end_tick() not yet
@@ -66,7 +68,8 @@ struct Trial::Impl {
   void fire_events();
   void apply_event(int index, const model::WorldEvent& e);
   void remove_robot(int index);
-  void sense();  // the sensors due at this physics step
+  void apply_fault_actuators();  // the pan units and motors, as the faults now say
+  void sense();                  // the sensors due at this physics step
   void observe_all();
   void command_all(const std::vector<std::optional<control::Command>>& external);
   void fail(std::string reason);

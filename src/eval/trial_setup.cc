@@ -2,6 +2,7 @@
 // sensors, the world's scripted events, the blow-up check and the final summary.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "control/fredslund_mataric.h"
@@ -109,6 +110,9 @@ void Trial::Impl::build() {
       world.sonar.rate_hz, step_hz, &sim::PhysicsWorld::sonar_scan, &RobotRuntime::sonar_ranges_m);
   odometry = std::make_unique<OdometrySensor>(world, world.odometry.rate_hz, step_hz);
   sensors = {camera.get(), laser.get(), sonar.get(), odometry.get()};
+  camera->set_faults(&faults);
+  laser->set_faults(&faults, model::FaultKind::laser_failure, world.laser.range_m);
+  radio.set_faults(&faults);
   for (const auto& r : world.robots) add_runtime(r.id, 0.0);
   update_true_chain();
   const double ratio = step_hz / world.controller.rate_hz;
@@ -133,6 +137,53 @@ void Trial::Impl::remove_robot(int index) {
     physics->remove_robot(index);
   } else {
     physics->make_inert(index);
+  }
+}
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string fault_text(const model::FaultSpec& f) {
+  std::string s(model::fault_kind_name(f.kind));
+  if (f.kind == model::FaultKind::motor_failure)
+    s += f.wheel == model::Wheel::left ? " left" : " right";
+  auto ids = [](const std::vector<int>& v) {
+    std::string t;
+    for (int id : v) {
+      if (!t.empty()) t += ',';
+      t += std::to_string(id);
+    }
+    return t;
+  };
+  if (f.kind == model::FaultKind::radio_partition) {
+    s += " groups";
+    for (const auto& g : f.groups) {
+      s += " [";
+      s += ids(g);
+      s += ']';
+    }
+  } else {
+    s += " robots ";
+    s += f.robots.empty() ? std::string("all") : ids(f.robots);
+  }
+  return s;
+}
+
+}  // namespace
+
+void Trial::Impl::apply_fault_actuators() {
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const RobotRuntime& r = robots[i];
+    const int k = static_cast<int>(i);
+    if (!r.alive || !physics->robot_in_world(k)) continue;
+    physics->set_pan_stuck(k, faults.affects(model::FaultKind::pan_stuck, r.id));
+    for (const model::Wheel w : {model::Wheel::left, model::Wheel::right})
+      physics->set_motor_failed(k, w, faults.motor_failed(r.id, w));
   }
 }
 
@@ -163,13 +214,31 @@ void Trial::Impl::apply_event(int index, const model::WorldEvent& e) {
     add_runtime(e.add->id, t);
     action = "add " + std::to_string(e.add->id);
   }
+  if (e.fault) {
+    faults.start(index, *e.fault, t);
+    apply_fault_actuators();
+    action = "fault " + fault_text(*e.fault);
+    action += e.fault->duration_s ? " for " + number_text(*e.fault->duration_s) + " s"
+                                  : std::string(" for good");
+  }
   update_true_chain();
   record.summary.events.push_back({index, t, conductor_travel_m, action});
+  // A fault starts no phase: the formation's goal is unchanged, so its cost shows in the running
+  // phase's % in formation after ft2 (and in its ft2 when it strikes before the formation forms).
   if (e.switch_to || !e.remove.empty() || e.add) scoring.start_event_phase();
 }
 
 void Trial::Impl::fire_events() {
-  for (int i : events.take_due(physics->time_s(), conductor_travel_m))
+  const double t = physics->time_s();
+  // Faults whose time is up end before this tick's events start new ones.
+  if (!faults.empty()) {
+    const auto ended = faults.take_ended(t);
+    if (!ended.empty()) apply_fault_actuators();
+    for (const ActiveFault& a : ended)
+      record.summary.events.push_back(
+          {a.event_index, t, conductor_travel_m, "fault ends " + fault_text(a.spec)});
+  }
+  for (int i : events.take_due(t, conductor_travel_m))
     apply_event(i, world.events[static_cast<std::size_t>(i)]);
 }
 

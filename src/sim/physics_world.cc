@@ -190,8 +190,9 @@ void PhysicsWorld::Impl::update_motors(Robot& r) {
   const double w_left = (v - w * half_track) / m.wheel_radius_m;
   const double w_right = (v + w * half_track) / m.wheel_radius_m;
   const btScalar max_impulse = bt(m.wheel_max_torque_nm * dt);
-  r.hinge_left->enableAngularMotor(true, bt(kHingeSign * w_left), max_impulse);
-  r.hinge_right->enableAngularMotor(true, bt(kHingeSign * w_right), max_impulse);
+  // A failed motor's wheel rolls free: no target, no torque.
+  r.hinge_left->enableAngularMotor(!r.motor_failed_left, bt(kHingeSign * w_left), max_impulse);
+  r.hinge_right->enableAngularMotor(!r.motor_failed_right, bt(kHingeSign * w_right), max_impulse);
 }
 
 void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
@@ -200,8 +201,19 @@ void PhysicsWorld::set_pan_target(int robot, double pan_rad) {
 
 void PhysicsWorld::set_pan_command(int robot, const PanCommand& c) {
   Robot& r = impl_->robot(robot);
-  if (!r.in_world || r.inert) return;
+  if (!r.in_world || r.inert || r.pan_stuck) return;
   r.ptz.command(c, time_s());
+}
+
+void PhysicsWorld::set_motor_failed(int robot, model::Wheel wheel, bool failed) {
+  Robot& r = impl_->robot(robot);
+  (wheel == model::Wheel::left ? r.motor_failed_left : r.motor_failed_right) = failed;
+}
+
+void PhysicsWorld::set_pan_stuck(int robot, bool stuck) {
+  Robot& r = impl_->robot(robot);
+  if (stuck && !r.pan_stuck && r.in_world) r.ptz.halt();
+  r.pan_stuck = stuck;
 }
 
 void PhysicsWorld::step() {
@@ -341,6 +353,7 @@ void PhysicsWorld::make_inert(int robot) {
   Robot& r = I.robot(robot);
   if (!r.in_world || r.inert) return;
   r.inert = true;
+  r.motor_failed_left = r.motor_failed_right = false;  // a dead robot's wheels brake, both
   // Brake: zero wheel velocity targets from the next step on (no ramp: a dead robot's wheels
   // lock), at the motors' full torque; the PTZ stops where it is.
   r.tspeed_cmd_m_s = r.rspeed_cmd_rad_s = r.tspeed_ramped_m_s = 0.0;

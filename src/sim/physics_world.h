@@ -50,6 +50,12 @@ class PhysicsWorld {
   void set_pan_target(int robot, double pan_rad);
   void set_pan_command(int robot, const PanCommand& command);
 
+  // Faults. A failed motor gives its wheel neither torque nor a velocity target from the next
+  // step on (the wheel rolls free; the other one still drives). A stuck pan unit stops where it
+  // is at once and ignores pan commands until it is freed. Neither is part of state_values().
+  void set_motor_failed(int robot, model::Wheel wheel, bool failed);
+  void set_pan_stuck(int robot, bool stuck);
+
   // Advances the world by one fixed step.
   void step();
 

@@ -133,6 +133,12 @@ struct Robot {
 
   PtzUnit ptz;  // kinematic pan axis
 
+  // Scheduled faults (eval's events): a failed motor gives its wheel no torque; a stuck pan unit
+  // ignores commands.
+  bool motor_failed_left = false;
+  bool motor_failed_right = false;
+  bool pan_stuck = false;
+
   std::array<const btCollisionObject*, 4> bodies() const {
     return {chassis, wheel_left, wheel_right, caster};
   }

@@ -5,3 +5,4 @@ formsim_add_test(eval_paper_behaviour_test SOURCES paper_behaviour_test.cc LIBS 
 formsim_add_test(eval_metrics_test SOURCES metrics_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_perception_test SOURCES perception_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_sensor_rates_test SOURCES sensor_rates_test.cc LIBS formsim_eval LABELS gl)
+formsim_add_test(eval_faults_test SOURCES faults_test.cc LIBS formsim_eval LABELS gl)
