@@ -16,9 +16,10 @@
 
 namespace formsim {
 
-// The pinhole model of the camera's delivered frames (after the lens is undistorted, if the
-// world's camera has distortion this is the ideal model the renderer used). Pixels: x right,
-// y down, origin at the top-left corner; the bearing of column u is atan((cx_px - u) / fx_px).
+// The pinhole model the camera's frames are rendered with. With the world's lens distortion on
+// (camera.effects), the delivered frames are distorted away from it, as a real lens would.
+// Pixels: x right, y down, origin at the top-left corner; the bearing of column u is
+// atan((cx_px - u) / fx_px).
 struct CameraIntrinsics {
   double fx_px = 0.0;  // focal length in pixels (square pixels)
   double cx_px = 0.0;  // principal point, x right
