@@ -137,6 +137,7 @@ int run_command(const RunArgs& a) {
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
+    app::keep_written_summary();  // a crash while exiting must not replace it
     if (!record.video_error.empty()) {
       // The outputs record the failed trial; the missing video makes the command fail.
       std::cerr << "formsim: error: " << record.video_error << '\n';

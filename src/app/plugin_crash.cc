@@ -20,6 +20,9 @@ struct CrashTemplate {
   std::string tmp_path, final_path;
 };
 CrashTemplate* g_template = nullptr;
+// Set once the run's own summary.json is written: a crash after that (in exit handlers, or the
+// sanitizers' exit-time checks) must not replace it.
+volatile sig_atomic_t g_summary_written = 0;
 
 // Async-signal-safe output: a fixed buffer and write(2).
 struct Out {
@@ -95,7 +98,7 @@ void add_reason(Out& o, int sig, bool json) {
 
 void on_fatal_signal(int sig) {
   const CrashTemplate* t = g_template;
-  if (t) {
+  if (t && !g_summary_written) {
     Out json;
     json.add(t->json_head.data(), t->json_head.size());
     add_reason(json, sig, true);
@@ -135,13 +138,15 @@ std::string crash_summary_json(const std::string& world, std::uint64_t seed,
 
 void install_plugin_crash_handler(const std::filesystem::path& out_dir, const std::string& world,
                                   std::uint64_t seed) {
-  static CrashTemplate t;  // lives until _exit
+  // Never freed: the handler may run during exit, after static objects are destroyed.
+  static CrashTemplate& t = *new CrashTemplate;
   const std::string text = crash_summary_json(world, seed, kPlaceholder);
   const std::size_t at = text.find(kPlaceholder);
   t.json_head = text.substr(0, at);
   t.json_tail = text.substr(at + std::strlen(kPlaceholder));
   t.final_path = (out_dir / "summary.json").string();
   t.tmp_path = t.final_path + ".tmp." + std::to_string(::getpid());
+  g_summary_written = 0;
   g_template = &t;
 
   // Its own stack: a plugin that overflows its stack leaves none for the handler.
@@ -156,5 +161,7 @@ void install_plugin_crash_handler(const std::filesystem::path& out_dir, const st
   sigemptyset(&sa.sa_mask);
   for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::sigaction(sig, &sa, nullptr);
 }
+
+void keep_written_summary() { g_summary_written = 1; }
 
 }  // namespace formsim::app

@@ -16,6 +16,10 @@ namespace formsim::app {
 void install_plugin_crash_handler(const std::filesystem::path& out_dir, const std::string& world,
                                   std::uint64_t seed);
 
+// Once the run has written its own summary.json: a fatal signal after this (exit handlers, a
+// sanitizer's exit-time check) reports on stderr and exits 1 but leaves that summary as it is.
+void keep_written_summary();
+
 // The summary.json text it writes for `reason` (for the tests and the handler's template).
 std::string crash_summary_json(const std::string& world, std::uint64_t seed,
                                const std::string& reason);

@@ -26,10 +26,13 @@ std::string slurp(const std::filesystem::path& p) {
 
 // Forks a child that installs the handler, enters a plugin call labelled `label` (none when
 // null) and raises `sig`; returns its wait status.
-int crash_child(const std::filesystem::path& dir, const char* label, int sig) {
+// With `written`, the run's own summary was written first (keep_written_summary).
+int crash_child(const std::filesystem::path& dir, const char* label, int sig,
+                bool written = false) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     install_plugin_crash_handler(dir, "follow-\"n2\"", 7);
+    if (written) keep_written_summary();
     if (label) {
       const plugin::ActiveCall call(label);
       ::raise(sig);
@@ -73,6 +76,17 @@ TEST(PluginCrash, AbortOutsideAPluginCallSaysSo) {
   const batch::RunRow r = batch::parse_summary(slurp(dir / "summary.json"), "w", 7);
   EXPECT_EQ(r.failure_reason,
             "formsim (outside any plugin call; plugins were loaded) crashed: signal 6 (SIGABRT)");
+}
+
+// A crash after the run wrote its summary (an exit handler, a sanitizer's exit-time check) must
+// not replace it with a crash report.
+TEST(PluginCrash, ACrashAfterTheSummaryIsWrittenLeavesIt) {
+  const auto dir = testing::scratch("plugin_crash_after");
+  { std::ofstream(dir / "summary.json") << "{\"the\": \"run's own\"}\n"; }
+  const int status = crash_child(dir, nullptr, SIGABRT, true);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(slurp(dir / "summary.json"), "{\"the\": \"run's own\"}\n");
 }
 
 }  // namespace
