@@ -1,4 +1,5 @@
 #include "io/world_loader.h"
+#include "io/world_test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -8,19 +9,6 @@
 
 namespace formsim::io {
 namespace {
-
-std::string data(const std::string& rel) {
-  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/" + rel;
-}
-
-// Loads a world that must fail and returns its diagnostics, one per line.
-std::string errors_of(const std::string& rel, const std::vector<std::string>& overrides = {}) {
-  Diagnostics diags;
-  const auto w = load_world(data(rel), overrides, diags);
-  EXPECT_FALSE(w.has_value()) << rel;
-  EXPECT_FALSE(diags.ok()) << rel;
-  return diags.format_all();
-}
 
 constexpr double kTol = 1e-12;
 

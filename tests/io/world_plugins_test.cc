@@ -6,20 +6,10 @@
 #include <vector>
 
 #include "io/world_loader.h"
+#include "io/world_test_data.h"
 
 namespace formsim::io {
 namespace {
-
-std::string data(const std::string& rel) {
-  return std::string(FORMSIM_SOURCE_DIR) + "/tests/io/data/" + rel;
-}
-
-std::string errors_of(const std::string& rel, const std::vector<std::string>& overrides = {}) {
-  Diagnostics diags;
-  const auto w = load_world(data(rel), overrides, diags);
-  EXPECT_FALSE(w.has_value()) << rel;
-  return diags.format_all();
-}
 
 model::World load_ok(const std::string& rel, const std::vector<std::string>& overrides = {}) {
   Diagnostics diags;
