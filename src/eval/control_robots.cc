@@ -8,18 +8,7 @@
 
 namespace formsim::eval {
 
-void observe_robots(const model::World& world, const Intrinsics& k, const BodyGeometry& body,
-                    const control::OperatorOrders& orders, const sim::PhysicsWorld& physics,
-                    RadioChannel& radio, const std::vector<RobotRuntime>& robots,
-                    std::vector<control::Observation>& out) {
-  const double t = physics.time_s();
-  std::vector<RadioChannel::Receiver> receivers;
-  for (std::size_t i = 0; i < robots.size(); ++i)
-    if (robots[i].alive)
-      receivers.push_back({robots[i].id, physics.robot_pose_W(static_cast<int>(i)).position()});
-  std::map<int, control::Inbox> inboxes;
-  radio.deliver(t, receivers, inboxes);
-
+formsim::RobotGeometry robot_geometry(const BodyGeometry& body) {
   formsim::RobotGeometry geometry;
   geometry.camera_mount_x_m = body.camera_mount_B_m.x();
   geometry.camera_mount_y_m = body.camera_mount_B_m.y();
@@ -33,6 +22,21 @@ void observe_robots(const model::World& world, const Intrinsics& k, const BodyGe
   geometry.chassis_half_length_m = body.chassis_half_size_m.x();
   geometry.chassis_half_width_m = body.chassis_half_size_m.y();
   geometry.sonar_yaw_rad = body.sonar_yaw_rad;
+  return geometry;
+}
+
+void observe_robots(const model::World& world, const Intrinsics& k,
+                    const formsim::RobotGeometry& geometry, const control::OperatorOrders& orders,
+                    const sim::PhysicsWorld& physics, RadioChannel& radio,
+                    const std::vector<RobotRuntime>& robots,
+                    std::vector<control::Observation>& out) {
+  const double t = physics.time_s();
+  std::vector<RadioChannel::Receiver> receivers;
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (robots[i].alive)
+      receivers.push_back({robots[i].id, physics.robot_pose_W(static_cast<int>(i)).position()});
+  std::map<int, control::Inbox> inboxes;
+  radio.deliver(t, receivers, inboxes);
 
   out.resize(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) {

@@ -20,8 +20,11 @@ namespace formsim::eval {
 
 // out[i]: robot index i's observation (live robots only; the others' are left as they were).
 // `orders` are heard by every robot this tick.
+// What a robot observes of its own model (formsim/robot_geometry.h), derived once per trial.
+formsim::RobotGeometry robot_geometry(const BodyGeometry& body);
+
 void observe_robots(const model::World& world, const Intrinsics& intrinsics,
-                    const BodyGeometry& body, const control::OperatorOrders& orders,
+                    const formsim::RobotGeometry& geometry, const control::OperatorOrders& orders,
                     const sim::PhysicsWorld& physics, RadioChannel& radio,
                     const std::vector<RobotRuntime>& robots,
                     std::vector<control::Observation>& out);

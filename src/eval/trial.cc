@@ -20,7 +20,7 @@ void Trial::Impl::sense() {
 
 void Trial::Impl::observe_all() {
   const auto t0 = StageClock::now();
-  observe_robots(world, intrinsics, params.body, pending_orders, *physics, radio, robots,
+  observe_robots(world, intrinsics, geometry, pending_orders, *physics, radio, robots,
                  observations);
   pending_orders = {};
   record.summary.stage_times.control_s += seconds_since(t0);

@@ -27,6 +27,7 @@ struct Trial::Impl {
   std::unique_ptr<render::Renderer> renderer;
   control::ControllerParams params;
   Intrinsics intrinsics;
+  formsim::RobotGeometry geometry;   // what every robot observes of its model
   std::vector<RobotRuntime> robots;  // index = physics robot index
   // The sensors, in the order they update when several are due at one physics step.
   std::unique_ptr<CameraPipeline> camera;

@@ -9,6 +9,7 @@
 #include "core/diagnostics.h"
 #include "core/sha256.h"
 #include "eval/blow_up.h"
+#include "eval/control_robots.h"
 #include "eval/trial_impl.h"
 #include "eval/trial_params.h"
 #include "formation/chain.h"
@@ -85,6 +86,7 @@ void Trial::Impl::build() {
   vision::use_single_threaded_opencv();
   params = controller_params_for(world);
   intrinsics = world.camera.intrinsics();
+  geometry = robot_geometry(params.body);
   formation = world.formation.initial;
   const int n = static_cast<int>(world.robots.size());
   std::vector<int> ids;
