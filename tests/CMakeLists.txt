@@ -10,7 +10,7 @@ function(formsim_add_test name)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m core formation model plugin io video batch sim render vision control scoring eval api app report python)
+foreach(m core formation model plugin io video batch sim render vision control scoring eval record api app report python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})
   endif()

@@ -15,7 +15,15 @@ target_link_libraries(formsim_app_plugin
   PUBLIC formsim_batch formsim_plugin CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json formsim_warnings)
 
+# --record and `formsim replay`.
+add_library(formsim_app_record STATIC record_replay.cc)
+target_include_directories(formsim_app_record PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formsim_app_record
+  PUBLIC formsim_record formsim_eval formsim_app_plugin CLI11::CLI11
+  PRIVATE formsim_control formsim_warnings)
+
 add_executable(formsim main.cc batch_flags.cc)
 target_link_libraries(formsim PRIVATE formsim_app_worker formsim_app_report formsim_app_plugin
+                                      formsim_app_record
                                       formsim_batch formsim_eval formsim_io formsim_plugin
                                       CLI11::CLI11 formsim_warnings)

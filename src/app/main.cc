@@ -12,6 +12,7 @@
 #include "app/batch_flags.h"
 #include "app/plugin_crash.h"
 #include "app/plugin_flags.h"
+#include "app/record_replay.h"
 #include "app/report_command.h"
 #include "app/worker_command.h"
 #include "batch/paper_tables.h"
@@ -41,6 +42,7 @@ struct RunArgs {
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
   std::string video;
+  std::string record;  // --record FILE
   std::string video_layout = "both";
   std::string video_size = "default";
   std::string egl = "auto";
@@ -57,11 +59,12 @@ render::EglPlatform parse_platform(const std::string& s) {
   return render::EglPlatform::automatic;
 }
 
-// The video's target must be a file (or nothing yet) in a directory we can write: the writer
-// renames its temporary onto it at the end, which would replace a device or fail on a directory.
-void check_video_target(const std::filesystem::path& path) {
+// A video's or recording's target must be a file (or nothing yet) in a directory we can write:
+// the writer renames its temporary onto it at the end, which would replace a device or fail on
+// a directory. `what`: "the video", "the recording".
+void check_file_target(const std::filesystem::path& path, const std::string& what) {
   namespace fs = std::filesystem;
-  const std::string head = "cannot write the video to '" + path.string() + "': ";
+  const std::string head = "cannot write " + what + " to '" + path.string() + "': ";
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (fs::is_directory(st)) throw Error(head + "it is a directory");
@@ -102,7 +105,8 @@ int run_command(const RunArgs& a) {
   // simulation and exits as bad input.
   try {
     io::prepare_output_dir(a.out);
-    if (!a.video.empty()) check_video_target(a.video);
+    if (!a.video.empty()) check_file_target(a.video, "the video");
+    if (!a.record.empty()) check_file_target(a.record, "the recording");
   } catch (const Error& e) {
     std::cerr << "formsim: error: " << io::yaml::escape(e.what()) << '\n';
     return kExitBadInput;
@@ -133,11 +137,18 @@ int run_command(const RunArgs& a) {
     cfg.video_layout.frame_height_px = eval::kVideo1080pHeightPx;
   }
   try {
+    std::unique_ptr<record::RecordingWriter> recording;
+    if (!a.record.empty()) {
+      recording = std::make_unique<record::RecordingWriter>(
+          a.record, app::recording_header(a.world, sets, a.seed));
+      cfg.tap = app::recording_tap(*recording);
+    }
     io::write_world_json(a.out, *world);  // before the run: summary.json still comes last
     eval::Trial trial(*world, cfg, *gl);
     io::TrialRecord record = trial.run();
     io::write_trial_outputs(a.out, record);
-    app::keep_written_summary();  // a crash while exiting must not replace it
+    app::keep_written_summary();         // a crash while exiting must not replace it
+    if (recording) recording->finish();  // also of a failed trial: it replays up to the failure
     if (!record.video_error.empty()) {
       // The outputs record the failed trial; the missing video makes the command fail.
       std::cerr << "formsim: error: " << record.video_error << '\n';
@@ -325,6 +336,10 @@ int main(int argc, char** argv) {
       "place / red out, the conductor's look-ahead, Definition 1's verdict and the events as "
       "captions) plus one tile per robot camera (detected blob, true centroid of the friend's "
       "marker)");
+  cmd->add_option("--record", run.record,
+                  "Record every robot's observations (camera frames as PNG) and its controller's "
+                  "Commands and Telemetry at every control tick into this file, for formsim "
+                  "replay (docs/record-format.md)");
   cmd->add_option("--video-layout", run.video_layout,
                   "What the video shows: both (overhead view and camera tiles), overhead, tiles")
       ->default_val("both")
@@ -437,6 +452,9 @@ int main(int argc, char** argv) {
   col->add_option("dir", collect.out, "The battery's or sweep's output directory")->required();
   col->add_flag("--quiet,-q", collect.quiet, "No summary line");
 
+  app::ReplayArgs replay;
+  CLI::App* rpl = app::add_replay_command(app, replay);
+
   std::string report_dir;
   bool report_quiet = false;
   CLI::App* rep = app.add_subcommand(
@@ -468,6 +486,7 @@ int main(int argc, char** argv) {
                         sweep.out, sweep.quiet, "formsim sweep");
   if (tsk->parsed()) return app::run_task_command(task);
   if (col->parsed()) return app::collect_command(collect);
+  if (rpl->parsed()) return app::replay_command(replay);
   if (rep->parsed()) return formsim::app::make_report(report_dir, report_quiet, "formsim report");
   return 0;
 }

@@ -74,12 +74,16 @@ void translate(const std::vector<std::string>& values, const char* name, bool py
 
 }  // namespace
 
-void add_plugin_flags(CLI::App* cmd, PluginFlags& f) {
+void add_controller_flag(CLI::App* cmd, PluginFlags& f) {
   cmd->add_option("--controller", f.controllers,
                   "Robots IDS (2, or 2,3) run a controller of their own: IDS=plugin:LIB.so (C ABI, "
                   "formsim/plugin.h) or IDS=python:FILE.py (repeatable); the same as "
                   "--set controller.robots.ID={plugin: ABSPATH}")
       ->allow_extra_args(false);
+}
+
+void add_plugin_flags(CLI::App* cmd, PluginFlags& f) {
+  add_controller_flag(cmd, f);
   cmd->add_option("--detector", f.detectors,
                   "Robots IDS run a marker detector of their own: IDS=plugin:LIB.so (repeatable)")
       ->allow_extra_args(false);

@@ -17,6 +17,8 @@ struct PluginFlags {
 };
 // --controller and --detector (repeatable) on `cmd`.
 void add_plugin_flags(CLI::App* cmd, PluginFlags& f);
+// --controller alone (formsim replay).
+void add_controller_flag(CLI::App* cmd, PluginFlags& f);
 
 // The overrides of the flags' values, in flag order. Throws batch::ArgError naming the flag and
 // what is wrong (no '=', an id that is not a positive whole number, an unknown kind, a missing

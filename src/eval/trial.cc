@@ -30,6 +30,15 @@ void Trial::Impl::command_all(const std::vector<std::optional<control::Command>>
   const auto t0 = StageClock::now();
   const double t = physics->time_s();
   command_robots(observations, external, *physics, radio, robots);
+  if (config.tap.tick) {
+    std::vector<RobotControl> controls;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (!robots[i].alive) continue;
+      controls.push_back({&observations[i], &robots[i].command, &robots[i].telemetry,
+                          i < external.size() && external[i].has_value()});
+    }
+    config.tap.tick(t, controls);
+  }
   // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
   // when the conductor's look-ahead first sights one.
   if (!obstacle_sighted && conductor_index >= 0 &&

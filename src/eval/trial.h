@@ -16,6 +16,7 @@
 
 #include "control/controller.h"
 #include "core/image.h"
+#include "eval/control_tap.h"
 #include "eval/robot_runtime.h"
 #include "eval/trial_params.h"
 #include "eval/video_layout.h"
@@ -38,6 +39,8 @@ struct TrialConfig {
   // they are empty or return nullptr. Asked once per robot, also for robots an event adds.
   std::function<std::unique_ptr<formsim::Controller>(int id)> make_controller;
   std::function<std::unique_ptr<formsim::Detector>(int id)> make_detector;
+  // Sees the controllers' inputs and outputs (formsim run --record); empty parts are not called.
+  ControlTap tap;
 };
 
 class Trial {

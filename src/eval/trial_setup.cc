@@ -78,6 +78,7 @@ void Trial::Impl::add_runtime(int id, double t_s) {
     rt.controller.reset();
   }
   if (!rt.controller) use_builtin_controller(rt, t_s);
+  if (config.tap.robot_added) config.tap.robot_added(id, t_s, geometry);
   robots.push_back(std::move(rt));
   for (Sensor* s : sensors) s->add_robot(*physics, static_cast<int>(robots.size()) - 1);
 }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 
 #include "core/diagnostics.h"
 
@@ -70,34 +71,53 @@ void prepare_output_dir(const std::filesystem::path& dir) {
   remove_stale_temp_files(dir);
 }
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
-  const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, errno);
-  const char* p = content.data();
-  std::size_t left = content.size();
+AtomicFileWriter::AtomicFileWriter(std::filesystem::path path)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp." + std::to_string(::getpid())) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail(path_, errno);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+}
+
+void AtomicFileWriter::append(std::string_view bytes) {
+  if (fd_ < 0) throw Error("cannot write '" + path_.string() + "': already committed");
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
   while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
+    const ssize_t n = ::write(fd_, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      fail(path, err);
+      fail(path_, errno);  // the destructor removes the temporary
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
+}
+
+void AtomicFileWriter::commit() {
+  if (fd_ < 0) throw Error("cannot write '" + path_.string() + "': already committed");
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, err);
+    ::unlink(tmp_.c_str());
+    fail(path_, err);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(path, err);
+    ::unlink(tmp_.c_str());
+    fail(path_, err);
   }
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  AtomicFileWriter out(path);
+  out.append(content);
+  out.commit();
 }
 
 }  // namespace formsim::io

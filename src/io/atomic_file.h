@@ -10,6 +10,25 @@
 
 namespace formsim::io {
 
+// A file written piece by piece into its temporary and renamed onto `path` by commit(); until
+// then `path` is untouched, and a writer destroyed without commit() removes its temporary.
+// Every method throws formsim::Error with the path and errno text on failure.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::filesystem::path path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void append(std::string_view bytes);
+  void commit();
+
+ private:
+  std::filesystem::path path_;
+  std::string tmp_;
+  int fd_ = -1;
+};
+
 // Throws formsim::Error with the path and errno text on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 

@@ -142,5 +142,27 @@ TEST_F(AtomicFile, PrepareOutputDirCreatesOrRefuses) {
   EXPECT_NE(message(dir_ / std::string(300, 'n')).find("File name too long"), std::string::npos);
 }
 
+// Written piece by piece: the old file stays until commit(), then the new one is whole; a writer
+// given up leaves the old file and no temporary.
+TEST_F(AtomicFile, StreamedWriterReplacesOnlyOnCommit) {
+  const fs::path p = dir_ / "rec.bin";
+  write_file_atomic(p, "old");
+  {
+    AtomicFileWriter w(p);
+    w.append("new ");
+    w.append("bytes");
+    EXPECT_EQ(read(p), "old");
+    w.commit();
+    EXPECT_THROW(w.append("more"), Error);
+  }
+  EXPECT_EQ(read(p), "new bytes");
+  {
+    AtomicFileWriter w(p);
+    w.append("lost");
+  }
+  EXPECT_EQ(read(p), "new bytes");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
 }  // namespace
 }  // namespace formsim::io
