@@ -9,6 +9,8 @@
 #include <EGL/eglext.h>
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
+#include <dlfcn.h>
+#include <link.h>
 #include <malloc.h>
 
 #include <algorithm>
@@ -91,6 +93,30 @@ F egl_proc(const char* name) {
   return reinterpret_cast<F>(eglGetProcAddress(name));
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FORMSIM_PIN_GL_LIBRARIES 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FORMSIM_PIN_GL_LIBRARIES 1
+#endif
+#endif
+
+#ifdef FORMSIM_PIN_GL_LIBRARIES
+// ASan builds only. LeakSanitizer finds live blocks by scanning the globals of the libraries
+// still mapped at exit; Mesa unloads its DRI driver at eglTerminate, after which the blocks
+// that only the driver's globals point to read as leaked (two 56-byte callocs, unsymbolised).
+// Marking every library loaded so far as RTLD_NODELETE keeps them mapped, and scanned.
+void pin_loaded_libraries() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void*) {
+        if (info->dlpi_name && info->dlpi_name[0] != '\0')
+          dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // handle not kept
+        return 0;
+      },
+      nullptr);
+}
+#endif
+
 // EGL displays are per-process singletons: two GlContexts on the same platform share one
 // EGLDisplay, and eglTerminate would pull it from under the other. Count users per display.
 std::mutex g_display_mutex;
@@ -105,6 +131,9 @@ bool acquire_display(EGLDisplay d) {
       g_display_users.erase(d);
       return false;
     }
+#ifdef FORMSIM_PIN_GL_LIBRARIES
+    pin_loaded_libraries();
+#endif
   }
   ++users;
   return true;
