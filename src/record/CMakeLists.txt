@@ -4,4 +4,4 @@ add_library(formsim_record STATIC recording.cc replay.cc)
 target_include_directories(formsim_record PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_record
   PUBLIC formsim_core formsim_io
-  PRIVATE opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json formsim_warnings)
+  PRIVATE formsim_vision nlohmann_json::nlohmann_json formsim_warnings)

@@ -5,11 +5,10 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "formsim/error.h"
+#include "vision/png_codec.h"
 
 namespace formsim::record {
 
@@ -183,17 +182,10 @@ void RecordingWriter::add_tick(const Tick& tick) {
       if (rgba == last) {
         o.u8(kFrameRepeat);
       } else {
-        // RGBA bytes in, the same bytes out: OpenCV's BGRA order swaps on encode and back on
-        // decode.
-        const cv::Mat m(ob.image.height_px, ob.image.width_px, CV_8UC4, rgba.data());
-        std::vector<std::uint8_t> png;
-        if (!cv::imencode(".png", m, png, {cv::IMWRITE_PNG_COMPRESSION, 3}))
-          throw Error("recording: the PNG encoder failed");
         o.u8(kFramePng);
         o.i32(ob.image.width_px);
         o.i32(ob.image.height_px);
-        o.count(png.size());
-        o.bytes().append(reinterpret_cast<const char*>(png.data()), png.size());
+        o.str(vision::encode_png_rgba(rgba.data(), ob.image.width_px, ob.image.height_px));
         last = std::move(rgba);
       }
     }
@@ -367,21 +359,12 @@ Frame decode_png(In& in) {
     in.fail("a frame of " + std::to_string(f.width_px) + " x " + std::to_string(f.height_px) +
             " px");
   const std::size_t n = in.count(1);
-  const cv::Mat png(1, static_cast<int>(n), CV_8UC1, const_cast<char*>(in.here()));
-  cv::Mat m;
-  try {
-    m = cv::imdecode(png, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    m = cv::Mat();
-  }
-  if (m.empty() || m.type() != CV_8UC4 || m.cols != f.width_px || m.rows != f.height_px)
+  auto decoded = vision::decode_png_rgba(in.here(), n, f.width_px, f.height_px);
+  if (!decoded)
     in.fail("a frame that is not a " + std::to_string(f.width_px) + " x " +
             std::to_string(f.height_px) + " RGBA PNG");
   in.skip(n);
-  const std::size_t row = static_cast<std::size_t>(f.width_px) * 4;
-  f.rgba = std::make_shared<std::vector<std::uint8_t>>(row * static_cast<std::size_t>(m.rows));
-  for (int y = 0; y < m.rows; ++y)
-    std::memcpy(f.rgba->data() + row * static_cast<std::size_t>(y), m.ptr(y), row);
+  f.rgba = std::make_shared<std::vector<std::uint8_t>>(std::move(*decoded));
   return f;
 }
 
