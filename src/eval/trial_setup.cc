@@ -287,6 +287,7 @@ io::TrialRecord Trial::finish() {
   s.radio_sent = m.radio.stats().sent;
   s.radio_delivered = m.radio.stats().delivered;
   s.radio_lost = m.radio.stats().lost;
+  s.radio_blocked = m.radio.stats().blocked;
   s.vision_detection =
       scoring::detection_stats(m.record.perception, scoring::PerceptionPath::vision);
   s.oracle_detection =

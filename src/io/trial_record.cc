@@ -168,7 +168,10 @@ std::string summary_json(const TrialSummary& s) {
   j["robot_errors"] = errors;
   j["contacts"] = {{"robot_robot", s.robot_robot_contacts},
                    {"robot_obstacle", s.robot_obstacle_contacts}};
-  j["radio"] = {{"sent", s.radio_sent}, {"delivered", s.radio_delivered}, {"lost", s.radio_lost}};
+  j["radio"] = {{"sent", s.radio_sent},
+                {"delivered", s.radio_delivered},
+                {"lost", s.radio_lost},
+                {"blocked", s.radio_blocked}};
   const double ticks = s.control_ticks > 0 ? s.control_ticks : 1;
   j["ms_per_tick"] = {{"physics", 1e3 * s.stage_times.physics_s / ticks},
                       {"render", 1e3 * s.stage_times.render_s / ticks},

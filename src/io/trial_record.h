@@ -125,6 +125,7 @@ struct TrialSummary {
   int robot_robot_contacts = 0;           // contact onsets reported by Bullet
   int robot_obstacle_contacts = 0;
   long radio_sent = 0, radio_delivered = 0, radio_lost = 0;
+  long radio_blocked = 0;  // receptions a radio fault (jamming, partition) prevented
   std::string gl_renderer;
   std::string gl_platform;
   DetectionStats vision_detection;  // the pixel pipeline

@@ -260,6 +260,19 @@ TEST(Faults, RadioPartitionSeparatesTheGroups) {
   }
 }
 
+// The summary counts what the faults kept from arriving (summary.json's radio.blocked).
+TEST(Faults, BlockedReceptionsAreCounted) {
+  auto blocked = [](const std::string& fault) {
+    const model::World world = world_with(fault);  // the trial keeps a reference
+    Trial trial(world, {}, testing::gl_context());
+    return trial.run().summary.radio_blocked;
+  };
+  EXPECT_EQ(blocked(timed("camera_blackout", "robots: [1]")), 0);
+  // 3 s of 5 Hz heartbeats each way at least.
+  EXPECT_GE(blocked(timed("radio_jamming", "robots: [1, 2]")), 30);
+  EXPECT_GE(blocked(timed("radio_partition", "groups: [[1]]")), 30);
+}
+
 TEST(Faults, SameWorldAndSeedSameRecords) {
   const model::World world = world_with(timed("radio_jamming", "robots: [2]"));
   auto run = [&] {
