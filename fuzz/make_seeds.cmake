@@ -21,6 +21,16 @@ file(WRITE ${OUT}/world_loader_fuzz/follow-n2-set.txt
      "perception=oracle\nformation.custom.0.right_camangles_deg.0=45\nrobots.list.2.pose.x=-6\n"
      "detector.median_px=3\nlights.point.0={position_m: [0, 0, 3], intensity: 2}\n")
 
+# Every fault kind scheduled by overrides (docs/world-format.md, events[].fault).
+file(WRITE ${OUT}/world_loader_fuzz/follow-n2-faults.txt
+     "${follow}${sep}events.0.at_time_s=1\nevents.0.fault={kind: camera_blackout, robots: [2], duration_s: 2}\n"
+     "events.1.at_time_s=2\nevents.1.fault={kind: frozen_frame, robots: [2], duration_s: 1}\n"
+     "events.2.at_conductor_travel_m=1\nevents.2.fault={kind: laser_failure, robots: [1, 2], duration_s: 1.5}\n"
+     "events.3.at_time_s=3\nevents.3.fault={kind: pan_stuck, robots: [2], duration_s: 0.5}\n"
+     "events.4.at_time_s=4\nevents.4.fault={kind: motor_failure, robots: [2], wheel: left}\n"
+     "events.5.at_time_s=5\nevents.5.fault={kind: radio_partition, groups: [[1]], duration_s: 1}\n"
+     "events.6.at_time_s=6\nevents.6.fault={kind: radio_jamming, robots: [1], duration_s: 1}\n")
+
 # Robots with their meshes: the robot's visual_mesh renamed to the file the fuzzer writes.
 function(robot_seed out yaml obj mtl)
   file(READ ${yaml} y)
