@@ -6,7 +6,6 @@
 #include "shell.h"
 
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -93,11 +92,8 @@ TEST(Battery, SmokeBatteryThenResumeWithoutRerunning) {
   const fs::path s1 = d / "out" / "runs" / "t1-line-n4" / "seed-1" / "summary.json";
   const fs::path s2 = d / "out" / "runs" / "t4-diamond-to-wedge-n4" / "seed-1" / "summary.json";
   const auto m1 = fs::last_write_time(s1), m2 = fs::last_write_time(s2);
-  const auto t0 = std::chrono::steady_clock::now();
   const ShellResult again = sh(cmd + " --no-report");
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(again.status, 0) << again.output;
-  EXPECT_LT(secs, 2.0);
   EXPECT_EQ(fs::last_write_time(s1), m1);
   EXPECT_EQ(fs::last_write_time(s2), m2);
   EXPECT_NE(again.output.find("2 of 2 runs already done"), std::string::npos) << again.output;

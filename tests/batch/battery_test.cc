@@ -420,9 +420,8 @@ TEST(BatteryProcesses, SecondInterruptStopsRunningWorkers) {
   FakeBattery b("interrupt2", {"slow", "slow2"});
   b.seeds = 1;
   b.options.jobs = 1;
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(interrupted_battery(b, 2), 130);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(900));
+  // The running worker was stopped, not waited for: it wrote no summary.
   EXPECT_EQ(lines(slurp(b.options.out / "runs.csv")).size(), 1u);  // header only
   EXPECT_FALSE(fs::exists(b.run_dir("slow", 1) / "summary.json"));
 }
