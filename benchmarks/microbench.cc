@@ -103,6 +103,20 @@ void BM_LaserScan(benchmark::State& state) {
 }
 BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
 
+// The same scan through Bullet's rayTest over the whole world (the reference the filtered query
+// matches bit for bit).
+void BM_LaserScanBullet(benchmark::State& state) {
+  Scene& s = Scene::get();
+  std::vector<double> ranges;
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::bullet);
+  for (auto _ : state) {
+    s.physics->laser_scan(0, ranges);
+    benchmark::DoNotOptimize(ranges.data());
+  }
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+}
+BENCHMARK(BM_LaserScanBullet)->Unit(benchmark::kMicrosecond);
+
 // The CPU camera corruption model with a typical noisy camera on one 160 x 120 frame (the
 // Pioneer camera of the demo world). The frame is synthetic (floor-like gradient, a coloured
 // marker) so the case needs no GL.

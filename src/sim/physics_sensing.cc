@@ -57,18 +57,28 @@ bool contact_equal(const PhysicsWorld::Contact& x, const PhysicsWorld::Contact& 
 
 // One ray from a point of B along a unit direction of B (both taken through the current 3-D
 // X_W_B), cast from backoff_m behind the point; out_m (the distance from the point, negative for
-// a hit behind it) is left unchanged on a miss.
-void PhysicsWorld::Impl::scan(const Robot& r, const Vec3& from_B, const Vec3& dir_B, double range_m,
-                              double backoff_m, double& out_m) const {
-  const Isometry3 X = X_W_B(r);
+// a hit behind it) is left unchanged on a miss. With `subset` the filtered query (ray_filter.h)
+// over those targets of ray_filter answers, else Bullet's rayTest over the whole world: the same
+// number either way.
+void PhysicsWorld::Impl::scan(const Robot& r, const Isometry3& X, const Vec3& from_B,
+                              const Vec3& dir_B, double range_m, double backoff_m,
+                              const std::vector<int>* subset, double& out_m) const {
   const Vec3 dir = X.linear() * dir_B;
   const Vec3 from = X * from_B - dir * backoff_m;
   const double length = range_m + backoff_m;
   const btVector3 from_b = to_bt(from);
   const btVector3 to_b = to_bt(Vec3(from + dir * length));
-  IgnoringRayCallback cb(from_b, to_b, r.bodies());
-  dyn->rayTest(from_b, to_b, cb);
-  if (cb.hasHit()) out_m = static_cast<double>(cb.m_closestHitFraction) * length - backoff_m;
+  btScalar fraction = 1;
+  bool hit = false;
+  if (ray_query == RayQuery::filtered) {
+    hit = ray_filter.cast(from_b, to_b, subset, fraction);
+  } else {
+    IgnoringRayCallback cb(from_b, to_b, r.bodies());
+    dyn->rayTest(from_b, to_b, cb);
+    hit = cb.hasHit();
+    fraction = cb.m_closestHitFraction;
+  }
+  if (hit) out_m = static_cast<double>(fraction) * length - backoff_m;
 }
 
 void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
@@ -78,11 +88,24 @@ void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
   const int n = std::max(0, L.beams);
   ranges_m.assign(static_cast<std::size_t>(n), L.range_m);
   if (n == 0 || !r.in_world) return;
-  for (int i = 0; i < n; ++i) {
-    const double a = n == 1 ? 0.0 : -0.5 * L.fov_rad + L.fov_rad * i / (n - 1);
-    I.scan(r, I.world.robot.laser_mount_B_m, Vec3(std::cos(a), std::sin(a), 0.0), L.range_m, 0.0,
-           ranges_m[static_cast<std::size_t>(i)]);
+  const Isometry3 X = I.X_W_B(r);
+  const bool filtered = I.ray_query == RayQuery::filtered;
+  if (filtered) {
+    I.ray_filter.collect(*I.dyn, r.bodies());
+    I.ray_filter.fan_windows(X * I.world.robot.laser_mount_B_m, X.linear(), L.fov_rad, n,
+                             L.range_m);
   }
+  if (I.laser_dirs_B.size() != static_cast<std::size_t>(n)) {  // the fan is fixed per world
+    I.laser_dirs_B.clear();
+    for (int i = 0; i < n; ++i) {
+      const double a = n == 1 ? 0.0 : -0.5 * L.fov_rad + L.fov_rad * i / (n - 1);
+      I.laser_dirs_B.emplace_back(std::cos(a), std::sin(a), 0.0);
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    I.scan(r, X, I.world.robot.laser_mount_B_m, I.laser_dirs_B[static_cast<std::size_t>(i)],
+           L.range_m, 0.0, filtered ? &I.ray_filter.beam_targets(i) : nullptr,
+           ranges_m[static_cast<std::size_t>(i)]);
 }
 
 void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
@@ -91,15 +114,20 @@ void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
   const model::RobotModel& m = I.world.robot;
   const double lo = m.sonar_range_min_m, hi = m.sonar_range_max_m;
   ranges_m.assign(m.sonars.size(), hi);
-  if (!r.in_world) return;
+  if (!r.in_world || m.sonars.empty()) return;
+  const Isometry3 X = I.X_W_B(r);
+  if (I.ray_query == RayQuery::filtered) I.ray_filter.collect(*I.dyn, r.bodies());
   for (std::size_t i = 0; i < m.sonars.size(); ++i) {
     const auto& s = m.sonars[i];
     double d = hi;
-    I.scan(r, s.position_B_m, Vec3(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0.0), hi,
-           kSonarRayBackoff_m, d);
+    I.scan(r, X, s.position_B_m, Vec3(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0.0), hi,
+           kSonarRayBackoff_m, nullptr, d);
     ranges_m[i] = std::clamp(d, std::min(lo, hi), hi);
   }
 }
+
+void PhysicsWorld::set_ray_query(RayQuery query) { impl_->ray_query = query; }
+PhysicsWorld::RayQuery PhysicsWorld::ray_query() const { return impl_->ray_query; }
 
 bool PhysicsWorld::segment_blocked(const Vec3& from_W, const Vec3& to_W,
                                    const std::vector<int>& ignore_robots) const {

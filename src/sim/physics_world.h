@@ -81,6 +81,15 @@ class PhysicsWorld {
   // the cone is not modelled), clamped to [sonar_range_min_m, sonar_range_max_m]; max on a miss.
   void sonar_scan(int robot, std::vector<double>& ranges_m) const;
 
+  // How laser_scan and sonar_scan find their hits. filtered (the default) bounds each ray's hit
+  // on every object analytically and runs Bullet's own per-object ray test only on the objects
+  // that could give the closest hit (sim/ray_filter.h); bullet runs Bullet's rayTest over the
+  // whole world. Both give the same ranges bit for bit (tests/sim/ray_filter_test.cc); bullet is
+  // kept as the reference for tests and benchmarks.
+  enum class RayQuery { filtered, bullet };
+  void set_ray_query(RayQuery query);
+  RayQuery ray_query() const;
+
   // Line of sight: true if the segment from_W -> to_W passes through any collision object (floor,
   // obstacles, robot chassis, wheels and casters) other than the parts of the robots listed in
   // ignore_robots (robot indices; unknown ones are skipped). Only collision geometry counts: the

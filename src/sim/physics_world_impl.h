@@ -13,6 +13,7 @@
 
 #include "sim/physics_world.h"
 #include "sim/ptz_unit.h"
+#include "sim/ray_filter.h"
 
 namespace formsim::sim {
 
@@ -172,6 +173,10 @@ struct PhysicsWorld::Impl {
   int robot_robot_onsets = 0;
   int robot_obstacle_onsets = 0;
 
+  PhysicsWorld::RayQuery ray_query = PhysicsWorld::RayQuery::filtered;
+  mutable RayFilter ray_filter;            // scratch of the filtered ray query, refilled per scan
+  mutable std::vector<Vec3> laser_dirs_B;  // the laser's beam directions, computed once
+
   btCollisionShape* chassis_shape = nullptr;
   btCollisionShape* wheel_shape = nullptr;
   btCollisionShape* caster_shape = nullptr;
@@ -205,8 +210,8 @@ struct PhysicsWorld::Impl {
   void update_motors(Robot& r);
   void add_robot(const RobotInit& init);
   void update_contacts();
-  void scan(const Robot& r, const Vec3& from_B, const Vec3& dir_B, double range_m, double backoff_m,
-            double& out_m) const;
+  void scan(const Robot& r, const Isometry3& X_W_B, const Vec3& from_B, const Vec3& dir_B,
+            double range_m, double backoff_m, const std::vector<int>* subset, double& out_m) const;
   const Robot& robot(int i) const {
     if (i < 0 || i >= static_cast<int>(robots.size()))
       throw std::out_of_range("sim: robot index " + std::to_string(i) + " out of range");

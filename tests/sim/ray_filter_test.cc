@@ -1,0 +1,186 @@
+// The filtered laser and sonar query (sim/ray_filter.h) against Bullet's own rayTest over the
+// whole world, on random scenes: every range must be the same double, bit for bit. The scenes
+// mix boxes, cylinders and a triangle mesh with robots at random poses, close to each other and
+// to the obstacles, scanned before the first step and while driving (the chassis pitches and
+// rolls, so the scan plane tilts and some beams reach the floor), with several laser fans.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/rng.h"
+#include "sim/physics_world.h"
+
+namespace formsim::sim {
+namespace {
+
+model::World base_world() {
+  model::World w;
+  w.name = "ray-filter-test";
+  // A 16-transducer ring around the chassis, at two heights (one below the wheel tops).
+  w.robot.sonars.clear();
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * kPi * k / 16.0;
+    w.robot.sonars.push_back({{0.19 * std::cos(a), 0.17 * std::sin(a), k % 2 ? 0.18 : 0.12}, a});
+  }
+  return w;
+}
+
+model::Obstacle random_obstacle(RngStream& rng, double x, double y) {
+  model::Obstacle o;
+  o.pose_W = {x, y, rng.uniform(-kPi, kPi)};
+  const double u = rng.uniform01();
+  if (u < 0.45) {
+    o.shape = model::ObstacleShape::box;
+    o.box_size_m = {rng.uniform(0.05, 2.0), rng.uniform(0.05, 2.0), rng.uniform(0.05, 0.6)};
+  } else if (u < 0.85) {
+    o.shape = model::ObstacleShape::cylinder;
+    o.cylinder_radius_m = rng.uniform(0.03, 0.6);
+    o.cylinder_height_m = rng.uniform(0.1, 0.6);
+  } else {
+    // A tetrahedron-topped prism as a triangle mesh (Bullet's BVH mesh ray test).
+    o.shape = model::ObstacleShape::mesh;
+    model::MeshPart p;
+    const float s = static_cast<float>(rng.uniform(0.1, 0.6));
+    const float h = static_cast<float>(rng.uniform(0.15, 0.5));
+    p.positions_m = {{-s, -s, 0}, {s, -s, 0}, {0, s, 0}, {0, 0, h}};
+    p.indices = {0, 1, 3, 1, 2, 3, 2, 0, 3, 0, 2, 1};
+    o.mesh.parts.push_back(p);
+  }
+  return o;
+}
+
+struct Scene {
+  model::World world;
+  std::vector<RobotInit> robots;
+};
+
+// Robots on a jittered grid of `spacing_m` (close enough to touch now and then), obstacles in
+// some of the gaps and along the edges.
+Scene random_scene(std::uint64_t seed, int n_robots, double spacing_m) {
+  RngStream rng(hash_combine(0x7a11, seed));
+  Scene s{base_world(), {}};
+  const int side = static_cast<int>(std::ceil(std::sqrt(n_robots)));
+  for (int i = 0; i < n_robots; ++i) {
+    const double x = (i % side) * spacing_m + rng.uniform(-0.1, 0.1);
+    const double y = (i / side) * spacing_m + rng.uniform(-0.1, 0.1);
+    s.robots.push_back({i + 1, {x, y, rng.uniform(-kPi, kPi)}});
+  }
+  const int n_obstacles = 3 + static_cast<int>(rng.uniform(0.0, 8.0));
+  for (int k = 0; k < n_obstacles; ++k) {
+    // Between grid cells (clear of the robots' starting spots) or out beyond the grid.
+    const double gx = std::floor(rng.uniform(-1.0, side + 1.0)) + 0.5;
+    const double gy = std::floor(rng.uniform(-1.0, side + 1.0)) + 0.5;
+    auto o = random_obstacle(rng, gx * spacing_m, gy * spacing_m);
+    // Keep it from overlapping a robot's start (the robot would be thrown out of it).
+    if (o.shape == model::ObstacleShape::box)
+      o.box_size_m.head<2>() = o.box_size_m.head<2>().cwiseMin(spacing_m - 0.65);
+    else if (o.shape == model::ObstacleShape::cylinder)
+      o.cylinder_radius_m = std::min(o.cylinder_radius_m, 0.5 * spacing_m - 0.33);
+    if (o.box_size_m.x() > 0.02 && o.cylinder_radius_m > 0.02) s.world.obstacles.push_back(o);
+  }
+  // A long wall along one side.
+  model::Obstacle wall;
+  wall.box_size_m = {0.2, side * spacing_m + 2.0, 0.5};
+  wall.pose_W = {-0.5 * spacing_m - 0.1, 0.5 * (side - 1) * spacing_m, rng.uniform(-0.05, 0.05)};
+  s.world.obstacles.push_back(wall);
+  return s;
+}
+
+struct Tally {
+  long rays = 0, hits = 0;
+};
+
+void expect_same_scans(PhysicsWorld& pw, const model::World& w, Tally& tally, const char* what) {
+  std::vector<double> fast, ref;
+  for (int i = 0; i < pw.robot_count(); ++i) {
+    if (!pw.robot_in_world(i)) continue;
+    for (int kind = 0; kind < 2; ++kind) {
+      pw.set_ray_query(PhysicsWorld::RayQuery::filtered);
+      kind == 0 ? pw.laser_scan(i, fast) : pw.sonar_scan(i, fast);
+      pw.set_ray_query(PhysicsWorld::RayQuery::bullet);
+      kind == 0 ? pw.laser_scan(i, ref) : pw.sonar_scan(i, ref);
+      ASSERT_EQ(fast.size(), ref.size());
+      for (std::size_t b = 0; b < ref.size(); ++b) {
+        // Bit for bit: the same double, not merely close.
+        ASSERT_EQ(fast[b], ref[b]) << what << ": robot " << i << (kind == 0 ? " laser" : " sonar")
+                                   << " beam " << b << " at t = " << pw.time_s();
+        ++tally.rays;
+        if (ref[b] < (kind == 0 ? w.laser.range_m : w.robot.sonar_range_max_m)) ++tally.hits;
+      }
+    }
+  }
+}
+
+void drive_randomly(PhysicsWorld& pw, RngStream& rng) {
+  for (int i = 0; i < pw.robot_count(); ++i)
+    pw.set_drive(i, rng.uniform(-0.8, 0.8), rng.uniform(-1.5, 1.5));
+}
+
+TEST(RayFilter, SameRangesAsBulletOnRandomScenes) {
+  Tally tally;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    Scene s = random_scene(seed, 2 + static_cast<int>(seed % 7),
+                           0.75 + 0.1 * static_cast<double>(seed % 5));
+    // Several fans: the default, a dense wrap-around one, a coarse one, a single beam.
+    const int fan = static_cast<int>(seed % 4);
+    s.world.laser.beams = std::array{181, 361, 17, 1}[fan];
+    s.world.laser.fov_rad = std::array{kPi, 2.0 * kPi, 1.5 * kPi, 0.3}[fan];
+    s.world.laser.range_m = std::array{8.0, 30.0, 4.0, 8.0}[fan];
+    PhysicsWorld pw(s.world, s.robots);
+    expect_same_scans(pw, s.world, tally,
+                      "before the first step");  // the static boxes are still tight
+    RngStream rng(hash_combine(0xd21e, seed));
+    for (int k = 0; k < 6; ++k) {
+      drive_randomly(pw, rng);
+      for (int j = 0; j < 60; ++j) pw.step();
+      ASSERT_TRUE(pw.state_finite());
+      expect_same_scans(pw, s.world, tally, "driving");
+      if (HasFatalFailure()) return;
+    }
+  }
+  // The scenes must exercise hits, not only misses.
+  EXPECT_GT(tally.rays, 50000);
+  EXPECT_GT(tally.hits, tally.rays / 10) << tally.hits << " of " << tally.rays;
+}
+
+// Hard brakes and fast turns pitch and roll the chassis; the laser's fan then reaches the floor
+// (the floor plane's own triangle test) for some beams.
+TEST(RayFilter, SameRangesWhenTheScanPlaneTilts) {
+  Tally tally;
+  Scene s = random_scene(99, 4, 1.2);
+  PhysicsWorld pw(s.world, s.robots);
+  for (int k = 0; k < 40; ++k) {
+    for (int i = 0; i < pw.robot_count(); ++i) pw.set_drive(i, k % 2 ? 1.5 : -1.5, 0.0);
+    for (int j = 0; j < 12; ++j) {
+      pw.step();
+      expect_same_scans(pw, s.world, tally, "braking");
+      if (HasFatalFailure()) return;
+    }
+  }
+  EXPECT_GT(tally.hits, 0);
+}
+
+// Drop-outs: a removed robot's bodies leave the world (and its scans read max range), an inert
+// one stays an obstacle.
+TEST(RayFilter, SameRangesAfterDropOuts) {
+  Tally tally;
+  Scene s = random_scene(7, 6, 0.9);
+  PhysicsWorld pw(s.world, s.robots);
+  RngStream rng(5);
+  drive_randomly(pw, rng);
+  for (int j = 0; j < 120; ++j) pw.step();
+  pw.remove_robot(1);
+  pw.make_inert(2);
+  for (int j = 0; j < 60; ++j) pw.step();
+  expect_same_scans(pw, s.world, tally, "after drop-outs");
+  std::vector<double> r;
+  pw.laser_scan(1, r);
+  for (double v : r) EXPECT_EQ(v, s.world.laser.range_m);
+}
+
+}  // namespace
+}  // namespace formsim::sim
