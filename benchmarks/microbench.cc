@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_world.h"
+#include "calibration.h"
 #include "model/marker_color.h"
 #include "render/renderer.h"
 #include "sim/physics_world.h"
@@ -38,6 +39,39 @@ struct Scene {
   }
   static Scene& get() {
     static Scene s;
+    return s;
+  }
+};
+
+// Physics alone on a paper world and on the 32-robot scale world: the robots start where the
+// world puts them and drive a steady arc (the first second settles them on the floor), so the
+// step holds what a trial's step holds: wheel and caster contacts, hinges, motors, neighbours.
+struct PhysicsScene {
+  model::World world;
+  std::unique_ptr<sim::PhysicsWorld> physics;
+  explicit PhysicsScene(const std::string& rel) : world(bench::load(rel)) {
+    std::vector<sim::RobotInit> inits;
+    for (const auto& r : world.robots) inits.push_back({r.id, r.pose_W});
+    physics = std::make_unique<sim::PhysicsWorld>(world, inits);
+    for (int i = 0; i < physics->robot_count(); ++i) physics->set_drive(i, 0.3, 0.05 * (i % 3));
+    for (int k = 0; k < 240; ++k) physics->step();
+  }
+  // Stepped by the step benchmarks (their scene drifts with the iteration count).
+  static PhysicsScene& circle6() {
+    static PhysicsScene s("worlds/paper/t2-circle-n6.yaml");
+    return s;
+  }
+  static PhysicsScene& column32() {
+    static PhysicsScene s("worlds/scale/column-n32.yaml");
+    return s;
+  }
+  // Never stepped after the settling second: the scan benchmarks see the same scene every run.
+  static PhysicsScene& circle6_frozen() {
+    static PhysicsScene s("worlds/paper/t2-circle-n6.yaml");
+    return s;
+  }
+  static PhysicsScene& demo_frozen() {
+    static PhysicsScene s("worlds/demo-diamond-n4.yaml");
     return s;
   }
 };
@@ -93,8 +127,10 @@ void BM_PhysicsStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
 
+// Robot 0 of the demo world, in a scene that nothing steps (BM_PhysicsStep moves Scene's robots
+// by however many iterations it ran).
 void BM_LaserScan(benchmark::State& state) {
-  Scene& s = Scene::get();
+  PhysicsScene& s = PhysicsScene::demo_frozen();
   std::vector<double> ranges;
   for (auto _ : state) {
     s.physics->laser_scan(0, ranges);
@@ -106,7 +142,7 @@ BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
 // The same scan through Bullet's rayTest over the whole world (the reference the filtered query
 // matches bit for bit).
 void BM_LaserScanBullet(benchmark::State& state) {
-  Scene& s = Scene::get();
+  PhysicsScene& s = PhysicsScene::demo_frozen();
   std::vector<double> ranges;
   s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::bullet);
   for (auto _ : state) {
@@ -116,6 +152,45 @@ void BM_LaserScanBullet(benchmark::State& state) {
   s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
 }
 BENCHMARK(BM_LaserScanBullet)->Unit(benchmark::kMicrosecond);
+
+void physics_step(benchmark::State& state, PhysicsScene& s) {
+  for (auto _ : state) s.physics->step();
+  state.counters["us_per_robot_step"] = benchmark::Counter(
+      static_cast<double>(s.physics->robot_count()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_PhysicsStepCircle6(benchmark::State& state) { physics_step(state, PhysicsScene::circle6()); }
+BENCHMARK(BM_PhysicsStepCircle6)->Unit(benchmark::kMicrosecond);
+void BM_PhysicsStepColumn32(benchmark::State& state) {
+  physics_step(state, PhysicsScene::column32());
+}
+BENCHMARK(BM_PhysicsStepColumn32)->Unit(benchmark::kMicrosecond);
+
+// Every robot's laser and sonar once (what one 10 Hz sensor tick costs), filtered or Bullet's.
+void range_scans(benchmark::State& state, PhysicsScene& s, sim::PhysicsWorld::RayQuery q) {
+  s.physics->set_ray_query(q);
+  std::vector<double> ranges;
+  for (auto _ : state) {
+    for (int i = 0; i < s.physics->robot_count(); ++i) {
+      s.physics->laser_scan(i, ranges);
+      benchmark::DoNotOptimize(ranges.data());
+      s.physics->sonar_scan(i, ranges);
+      benchmark::DoNotOptimize(ranges.data());
+    }
+  }
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+  state.counters["us_per_robot"] = benchmark::Counter(
+      static_cast<double>(s.physics->robot_count()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_RangeScansCircle6(benchmark::State& state) {
+  range_scans(state, PhysicsScene::circle6_frozen(), sim::PhysicsWorld::RayQuery::filtered);
+}
+BENCHMARK(BM_RangeScansCircle6)->Unit(benchmark::kMicrosecond);
+void BM_RangeScansCircle6Bullet(benchmark::State& state) {
+  range_scans(state, PhysicsScene::circle6_frozen(), sim::PhysicsWorld::RayQuery::bullet);
+}
+BENCHMARK(BM_RangeScansCircle6Bullet)->Unit(benchmark::kMicrosecond);
 
 // The CPU camera corruption model with a typical noisy camera on one 160 x 120 frame (the
 // Pioneer camera of the demo world). The frame is synthetic (floor-like gradient, a coloured
@@ -151,6 +226,13 @@ void BM_CameraModel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CameraModel)->Unit(benchmark::kMicrosecond);
+
+// The calibration workload (calibration.h), for scripts/bench-compare's ratios.
+void BM_Calibration(benchmark::State& state) {
+  std::vector<double> buffer(1 << 20, 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(bench::calibration_round(buffer));
+}
+BENCHMARK(BM_Calibration)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace formsim

@@ -128,6 +128,7 @@ void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
 
 void PhysicsWorld::set_ray_query(RayQuery query) { impl_->ray_query = query; }
 PhysicsWorld::RayQuery PhysicsWorld::ray_query() const { return impl_->ray_query; }
+long long PhysicsWorld::filtered_ray_tests() const { return impl_->ray_filter.tests_asked(); }
 
 bool PhysicsWorld::segment_blocked(const Vec3& from_W, const Vec3& to_W,
                                    const std::vector<int>& ignore_robots) const {
@@ -143,7 +144,9 @@ void PhysicsWorld::Impl::update_contacts() {
   using Kind = PhysicsWorld::Contact::Kind;
   // Candidate pairs with the closest point over all their manifolds (a robot pair may touch
   // through several body pairs, e.g. chassis-chassis and chassis-wheel).
-  std::vector<std::pair<PhysicsWorld::Contact, double>> cand;
+  // The buffers are members, kept between steps: no allocation per step once they have grown.
+  auto& cand = contact_candidates;
+  cand.clear();
   const int n = dispatcher->getNumManifolds();
   for (int i = 0; i < n; ++i) {
     const btPersistentManifold* mf = dispatcher->getManifoldByIndexInternal(i);
@@ -179,8 +182,10 @@ void PhysicsWorld::Impl::update_contacts() {
     return x.second < y.second;
   });
   // Merge the pairs touching this step with those in contact before (both sorted).
-  std::vector<PhysicsWorld::Contact> now;
-  std::vector<long long> now_touch;
+  auto& now = contacts_next;
+  auto& now_touch = contact_last_touch_next;
+  now.clear();
+  now_touch.clear();
   std::size_t j = 0;  // into contacts
   const auto keep_old_until = [&](const PhysicsWorld::Contact* c) {
     for (; j < contacts.size() && (c == nullptr || contact_less(contacts[j], *c)); ++j) {
@@ -213,8 +218,8 @@ void PhysicsWorld::Impl::update_contacts() {
     }
   }
   keep_old_until(nullptr);
-  contacts = std::move(now);
-  contact_last_touch = std::move(now_touch);
+  contacts.swap(now);
+  contact_last_touch.swap(now_touch);
 }
 
 const std::vector<PhysicsWorld::Contact>& PhysicsWorld::contacts() const { return impl_->contacts; }

@@ -89,6 +89,9 @@ class PhysicsWorld {
   enum class RayQuery { filtered, bullet };
   void set_ray_query(RayQuery query);
   RayQuery ray_query() const;
+  // Bullet per-object ray tests the filtered query has run since construction (a statistic for
+  // benchmarks/roofline.cc).
+  long long filtered_ray_tests() const;
 
   // Line of sight: true if the segment from_W -> to_W passes through any collision object (floor,
   // obstacles, robot chassis, wheels and casters) other than the parts of the robots listed in

@@ -170,6 +170,10 @@ struct PhysicsWorld::Impl {
   std::vector<PhysicsWorld::Contact> contacts;
   std::vector<long long> contact_last_touch;  // parallel to contacts
   long long contact_hold_steps = 1;
+  // update_contacts' scratch (swapped with the two above each step).
+  std::vector<std::pair<PhysicsWorld::Contact, double>> contact_candidates;
+  std::vector<PhysicsWorld::Contact> contacts_next;
+  std::vector<long long> contact_last_touch_next;
   int robot_robot_onsets = 0;
   int robot_obstacle_onsets = 0;
 

@@ -107,6 +107,7 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
       to_T.setOrigin(to);
     }
     auto* o = const_cast<btCollisionObject*>(g.object);
+    ++tests_asked_;
     btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(), o->getWorldTransform(),
                                     *cb);
   }

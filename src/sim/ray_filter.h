@@ -57,6 +57,9 @@ class RayFilter {
   // The targets whose fan window holds beam i (after fan_windows).
   const std::vector<int>& beam_targets(int i);
 
+  // rayTestSingle calls made by cast() since construction (for the roofline report).
+  long long tests_asked() const { return tests_asked_; }
+
  private:
   std::vector<RayTarget> targets_;
   struct Window {
@@ -65,6 +68,7 @@ class RayFilter {
   };
   std::vector<Window> windows_;
   std::vector<int> beam_;  // scratch for beam_targets
+  mutable long long tests_asked_ = 0;
 };
 
 }  // namespace formsim::sim
