@@ -159,7 +159,9 @@ void physics_step(benchmark::State& state, PhysicsScene& s) {
       static_cast<double>(s.physics->robot_count()) * 1e-6,
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-void BM_PhysicsStepCircle6(benchmark::State& state) { physics_step(state, PhysicsScene::circle6()); }
+void BM_PhysicsStepCircle6(benchmark::State& state) {
+  physics_step(state, PhysicsScene::circle6());
+}
 BENCHMARK(BM_PhysicsStepCircle6)->Unit(benchmark::kMicrosecond);
 void BM_PhysicsStepColumn32(benchmark::State& state) {
   physics_step(state, PhysicsScene::column32());
