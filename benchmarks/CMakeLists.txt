@@ -29,3 +29,8 @@ if(TARGET formsim_python_bridge AND TARGET _formsim)
     FORMSIM_PYTHON_BRIDGE="$<TARGET_FILE:formsim_python_bridge>")
   add_dependencies(formsim_python_bridge_bench formsim_python_bridge _formsim)
 endif()
+
+# The roofline report: the machine's limits and each stage's fraction of them (see roofline.cc).
+add_executable(formsim_roofline roofline.cc)
+target_link_libraries(formsim_roofline PRIVATE formsim_eval formsim_warnings)
+target_compile_definitions(formsim_roofline PRIVATE FORMSIM_SOURCE_DIR="${FORMSIM_SOURCE_DIR}")

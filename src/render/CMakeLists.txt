@@ -20,6 +20,7 @@ add_library(formsim_render STATIC
   renderer.cc
   gl_helpers.cc
   scene_geometry.cc
+  raster_probe.cc
   ${FORMSIM_SHADER_CC}
 )
 target_include_directories(formsim_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
