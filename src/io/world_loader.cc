@@ -108,6 +108,8 @@ void WorldReader::obstacles(const MapView& top, std::vector<model::Obstacle>& ou
       o.shape = model::ObstacleShape::box;
       const MapView b = e.map("box", keys_at("obstacles[].box"));
       b.vec3("size_m", o.box_size_m, Range::gt(0));
+      if (Vec2 f; b.vec2("footprint_robot_sizes", f, Range::gt(0)))
+        robot_sized_boxes.emplace_back(out.size(), f);
       read_pose(b, "obstacles[].box", o.pose_W);
       b.vec3("albedo", o.albedo, Range::closed(0, 1));
     } else if (e.has("cylinder")) {
@@ -285,6 +287,10 @@ void WorldReader::read(const Node& root, model::World& w) {
   lights(top, w.lights);
   obstacles(top, w.obstacles);
   robot_model(top, w.robot);
+  // Robot-sized obstacles follow the robot model, whichever the world (or --set) names.
+  const double robot_size_m = model::body_geometry(w.robot).robot_size_m;
+  for (const auto& [i, f] : robot_sized_boxes)
+    w.obstacles[i].box_size_m.head<2>() = f * robot_size_m;
   const std::size_t errors_before_robots = d.items().size();
   robots(top, w.robots);
   robots_ok = d.items().size() == errors_before_robots && !w.robots.empty();
@@ -465,7 +471,7 @@ std::optional<model::World> load_world(const std::filesystem::path& path,
       for (const auto& o : overrides)
         yaml::apply_override(*root, o, local, schema::id_keyed_maps());
     }
-    WorldReader reader{path.parent_path(), local, {}, false, {}, {}, limits};
+    WorldReader reader{path.parent_path(), local, {}, false, {}, {}, limits, {}};
     reader.read(*root, w);
     reader.check_limits(*root, w);
   } else {

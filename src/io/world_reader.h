@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/diagnostics.h"
@@ -56,6 +57,9 @@ struct WorldReader {
   std::set<int> added_ids;                   // robots that events add
   std::vector<std::string> formation_names;  // built-ins and valid custom names
   InputLimits limits;
+  // Robot-sized boxes (obstacles[].box.footprint_robot_sizes): obstacle index -> length and
+  // width in robot-sizes, resolved once the robot model is read.
+  std::vector<std::pair<std::size_t, Vec2>> robot_sized_boxes;
 
   std::filesystem::path resolve(const std::string& rel) const {
     return (dir / rel).lexically_normal();

@@ -310,7 +310,7 @@ const std::vector<Section>& sections() {
       {"lights.directional[]", keys_of(directional_light_fields())},
       {"lights.point[]", keys_of(point_light_fields())},
       {"obstacles[]", {"box", "cylinder", "mesh"}},
-      {"obstacles[].box", {"size_m", "pose", "albedo"}},
+      {"obstacles[].box", {"size_m", "footprint_robot_sizes", "pose", "albedo"}},
       {"obstacles[].box.pose", pose},
       {"obstacles[].cylinder", {"radius_m", "height_m", "pose", "albedo"}},
       {"obstacles[].cylinder.pose", pose},

@@ -161,6 +161,59 @@ TEST(RobotModel, Pioneer2dx) {
   EXPECT_TRUE(has_ptz);
 }
 
+// The paper's 25 x 25 cm Stage robot: the Pioneer's sensors, sensor heights, marker and limits
+// on the paper's footprint, its mesh inside that footprint (but for the marker and camera head,
+// which may overhang as on the Pioneer), its sensors on or inside the body.
+TEST(RobotModel, Paper25cmIsThePioneersSensorsOnThePapersFootprint) {
+  const std::string dir = std::string(FORMSIM_SOURCE_DIR) + "/models/";
+  Diagnostics diags;
+  const auto pioneer = load_robot_model(dir + "pioneer2dx/pioneer2dx.yaml", diags);
+  const auto paper = load_robot_model(dir + "paper-25cm/paper-25cm.yaml", diags);
+  ASSERT_TRUE(pioneer && paper) << diags.format_all();
+  EXPECT_EQ(paper->name, "paper-25cm");
+  EXPECT_EQ(paper->chassis_size_m.head<2>(), Vec2(0.25, 0.25));
+  EXPECT_EQ(model::body_geometry(*paper).robot_size_m, 0.25);
+  EXPECT_EQ(paper->max_speed_m_s, pioneer->max_speed_m_s);
+  EXPECT_EQ(paper->max_rspeed_rad_s, pioneer->max_rspeed_rad_s);
+  EXPECT_EQ(paper->camera_mount_B_m.z(), pioneer->camera_mount_B_m.z());
+  EXPECT_EQ(paper->laser_mount_B_m.z(), pioneer->laser_mount_B_m.z());
+  EXPECT_EQ(paper->sonar_range_min_m, pioneer->sonar_range_min_m);
+  EXPECT_EQ(paper->sonar_range_max_m, pioneer->sonar_range_max_m);
+  ASSERT_EQ(paper->sonars.size(), pioneer->sonars.size());
+  for (std::size_t i = 0; i < paper->sonars.size(); ++i)
+    EXPECT_EQ(paper->sonars[i].yaw_rad, pioneer->sonars[i].yaw_rad) << i;
+  EXPECT_NEAR(paper->marker_radius_m, pioneer->marker_radius_m, kTol);
+  EXPECT_NEAR(paper->marker_height_m, pioneer->marker_height_m, kTol);
+  EXPECT_NEAR(paper->marker_center_B_m.z(), pioneer->marker_center_B_m.z(), kTol);
+  // The marker stands on the chassis centre, above the camera (seen from all sides).
+  EXPECT_NEAR(paper->marker_center_B_m.x(), paper->chassis_center_B_m.x(), kTol);
+  EXPECT_GT(paper->marker_center_B_m.z() - 0.5 * paper->marker_height_m,
+            paper->camera_mount_B_m.z());
+
+  const Vec2 lo = paper->chassis_center_B_m.head<2>() - 0.5 * paper->chassis_size_m.head<2>();
+  const Vec2 hi = paper->chassis_center_B_m.head<2>() + 0.5 * paper->chassis_size_m.head<2>();
+  auto inside = [&](const Vec3& q) {
+    return q.x() >= lo.x() - kTol && q.x() <= hi.x() + kTol && q.y() >= lo.y() - kTol &&
+           q.y() <= hi.y() + kTol;
+  };
+  EXPECT_TRUE(inside(paper->camera_mount_B_m));
+  EXPECT_TRUE(inside(paper->laser_mount_B_m));
+  EXPECT_TRUE(inside(paper->caster_center_B_m));
+  for (const auto& s : paper->sonars) EXPECT_TRUE(inside(s.position_B_m));
+  // The laser's scan plane cuts the chassis box, so that other robots' lasers see it.
+  const double z0 = paper->chassis_center_B_m.z() - 0.5 * paper->chassis_size_m.z();
+  const double z1 = paper->chassis_center_B_m.z() + 0.5 * paper->chassis_size_m.z();
+  EXPECT_GT(paper->laser_mount_B_m.z(), z0);
+  EXPECT_LT(paper->laser_mount_B_m.z(), z1);
+  // Wheels within the footprint's width.
+  EXPECT_LE(0.5 * paper->track_m + 0.5 * paper->wheel_width_m, 0.5 * paper->chassis_size_m.y());
+  for (const auto& part : paper->visual.parts) {
+    if (part.role == model::PartRole::marker) continue;
+    for (const auto& p : part.positions_m)
+      EXPECT_TRUE(inside(p.cast<double>())) << part.name << " at " << p.transpose();
+  }
+}
+
 // Geometry that no small robot has (a 100 m chassis, a 1 m caster, a 1e-6 m wheel) made the physics
 // blow up; it is a located error of the robot file.
 TEST(RobotModel, AbsurdBodyGeometryIsALocatedError) {

@@ -188,6 +188,46 @@ TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
   }
 }
 
+// A robot-sized box follows the robot model, also one that an override picks; its height stays.
+TEST(WorldLoader, RobotSizedBoxFollowsTheRobotModel) {
+  const std::vector<std::string> box = {"obstacles.0.box.size_m=[2, 3, 0.5]",
+                                        "obstacles.0.box.footprint_robot_sizes=[1, 0.5]",
+                                        "obstacles.1.box.size_m=[2, 3, 0.5]"};
+  Diagnostics diags;
+  const auto test_bot = load_world(data("worlds/minimal.yaml"), box, diags);
+  ASSERT_TRUE(test_bot.has_value()) << diags.format_all();
+  EXPECT_EQ(test_bot->obstacles[0].box_size_m, Vec3(0.40, 0.20, 0.5));  // robot-size 0.40 m
+  EXPECT_EQ(test_bot->obstacles[1].box_size_m, Vec3(2, 3, 0.5));        // not robot-sized
+  auto with_paper = box;
+  with_paper.push_back("robot_model=" + std::string(FORMSIM_SOURCE_DIR) +
+                       "/models/paper-25cm/paper-25cm.yaml");
+  const auto paper = load_world(data("worlds/minimal.yaml"), with_paper, diags);
+  ASSERT_TRUE(paper.has_value()) << diags.format_all();
+  EXPECT_EQ(paper->obstacles[0].box_size_m, Vec3(0.25, 0.125, 0.5));
+  EXPECT_EQ(paper->obstacles[1].box_size_m, Vec3(2, 3, 0.5));
+  EXPECT_NE(errors_of("worlds/minimal.yaml", {"obstacles.0.box.footprint_robot_sizes=[1, 0]"})
+                .find("footprint_robot_sizes"),
+            std::string::npos);
+}
+
+// The paper's obstacle field is the same 0.4 m boxes for the Pioneer as before they followed the
+// robot (so that the Pioneer's runs stay the same), and 10/11 of 0.25 m for the 25 cm robot.
+TEST(WorldLoader, PaperObstacleFieldFollowsTheRobot) {
+  const std::string world =
+      std::string(FORMSIM_SOURCE_DIR) + "/worlds/paper/t5-diamond-obstacles-n4.yaml";
+  Diagnostics diags;
+  const auto pioneer = load_world(world, {}, diags);
+  const auto paper =
+      load_world(world, {"robot_model=../../models/paper-25cm/paper-25cm.yaml"}, diags);
+  ASSERT_TRUE(pioneer && paper) << diags.format_all();
+  ASSERT_EQ(pioneer->obstacles.size(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(pioneer->obstacles[i].box_size_m, Vec3(0.4, 0.4, 0.5)) << i;
+    EXPECT_NEAR(paper->obstacles[i].box_size_m.x(), 0.25 * 10 / 11, 1e-12) << i;
+    EXPECT_NEAR(paper->obstacles[i].box_size_m.y(), 0.25 * 10 / 11, 1e-12) << i;
+  }
+}
+
 TEST(WorldLoader, ColumnLayout) {
   Diagnostics diags;
   const auto w = load_world(data("worlds/column.yaml"), {}, diags);

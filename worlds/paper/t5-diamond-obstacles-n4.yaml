@@ -11,15 +11,18 @@ lights:
   directional:
     - {direction: [-0.3, 0.2, -1.0], color: [1, 0.97, 0.9], intensity: 0.9, shadows: false}
 obstacles:
-  # 7 robot-sized boxes (0.4 x 0.4 x 0.5 m) at fixed, irregular places between x = -3 and +3,
-  # |y| <= 1.2, centres at least 1.0 m apart; two of them close to the conductor's path (y = 0)
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: -2.8, y: 0.9, yaw_deg: 15}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: -2.0, y: -0.1, yaw_deg: 40}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: -1.1, y: 1.0, yaw_deg: 0}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: -0.6, y: -0.9, yaw_deg: 25}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: 0.4, y: 0.2, yaw_deg: 60}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: 1.5, y: -0.6, yaw_deg: 10}, albedo: [0.8, 0.8, 0.75]}
-  - box: {size_m: [0.4, 0.4, 0.5], pose: {x: 2.6, y: 0.8, yaw_deg: 35}, albedo: [0.8, 0.8, 0.75]}
+  # 7 robot-sized boxes, 0.5 m tall, at fixed, irregular places between x = -3 and +3,
+  # |y| <= 1.2, centres at least 1.0 m apart; two of them close to the conductor's path (y = 0).
+  # Their footprint follows the robot model: 10/11 of its robot-size, i.e. 0.4 x 0.4 m for the
+  # Pioneer (robot-size 0.44 m; the size these boxes had before they followed the robot) and
+  # 0.227 x 0.227 m for the paper's 25 cm robot (--set robot_model=../../models/paper-25cm/paper-25cm.yaml).
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: -2.8, y: 0.9, yaw_deg: 15}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: -2.0, y: -0.1, yaw_deg: 40}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: -1.1, y: 1.0, yaw_deg: 0}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: -0.6, y: -0.9, yaw_deg: 25}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: 0.4, y: 0.2, yaw_deg: 60}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: 1.5, y: -0.6, yaw_deg: 10}, albedo: [0.8, 0.8, 0.75]}
+  - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: 2.6, y: 0.8, yaw_deg: 35}, albedo: [0.8, 0.8, 0.75]}
 robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
 # In chain order, abreast: ids 1..4 from left (+y) to right, 0.8 m apart. The conductor
 # (id 3, the middle robot) starts at (-9.5, 0) heading +x, so the 19 m course ends at
