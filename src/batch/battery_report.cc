@@ -188,6 +188,7 @@ std::string battery_report_json(const Plan& plan, const std::vector<RunRow>& run
   b["seeds"] = static_cast<int>(plan.seeds.size());
   b["jobs"] = t.jobs;
   b["sets"] = plan.sets;
+  b["robot_models"] = parts::robots_json(runs);
   b["worlds"] = static_cast<int>(plan.worlds.size());
   parts::add_run_counts(b, t, times);
   j["battery"] = b;
@@ -254,6 +255,7 @@ std::string battery_report_md(const Plan& plan, const std::vector<RunRow>& runs,
   md += ": " + std::to_string(t.done) + " of " + std::to_string(t.planned) + " runs done";
   md += parts::outcome_md(t, successes);
   md += parts::overrides_md(plan.sets, "No overrides.", "Overrides:", "--set ");
+  md += parts::robots_md(runs);
   md += parts::wall_time_md("Battery", t, times);
   md +=
       ".\n\nformsim: mean (std) of its runs; paper: Fredslund & Matarić, Stage. ft2 is the "

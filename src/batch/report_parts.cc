@@ -1,5 +1,8 @@
 #include "batch/report_parts.h"
 
+#include <map>
+#include <optional>
+
 #include "batch/report_text.h"
 
 namespace formsim::batch::parts {
@@ -24,6 +27,41 @@ std::string overrides_md(const std::vector<std::string>& sets, const char* none,
   }
   md += ".";
   return md;
+}
+
+namespace {
+// The distinct (model, robot-size) pairs of the runs, by name.
+std::map<std::string, std::optional<double>> robots_of(const std::vector<RunRow>& runs) {
+  std::map<std::string, std::optional<double>> robots;
+  for (const auto& r : runs)
+    if (!r.robot_model.empty()) robots.emplace(r.robot_model, r.robot_size_m);
+  return robots;
+}
+}  // namespace
+
+std::string robots_md(const std::vector<RunRow>& runs) {
+  const auto robots = robots_of(runs);
+  if (robots.empty()) return "";
+  std::string md = robots.size() == 1 ? " Robot:" : " Robots:";
+  bool first = true;
+  for (const auto& [name, size] : robots) {
+    md += first ? " `" : ", `";
+    first = false;
+    md += name + "`";
+    if (size) md += " (robot-size " + fixed(*size, 2) + " m)";
+  }
+  return md + ".";
+}
+
+Json robots_json(const std::vector<RunRow>& runs) {
+  Json list = Json::array();
+  for (const auto& [name, size] : robots_of(runs)) {
+    Json r;
+    r["name"] = name;
+    r["size_m"] = size ? Json(*size) : Json(nullptr);
+    list.push_back(r);
+  }
+  return list;
 }
 
 std::string wall_time_md(const char* title, const Totals& t, const Times& times) {

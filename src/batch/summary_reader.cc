@@ -27,6 +27,10 @@ RunRow parse_summary(std::string_view json_text, const std::string& world, int s
   r.seed = seed;
   try {
     r.perception = opt_string(j, "perception");
+    if (const auto m = j.find("robot_model"); m != j.end() && m->is_object()) {
+      r.robot_model = opt_string(*m, "name");
+      r.robot_size_m = opt_number(*m, "size_m");
+    }
     const Json& ft2 = required(j, "ft2_m");
     if (!ft2.is_array()) throw Error("'ft2_m' is not a list");
     for (const auto& f : ft2) {

@@ -18,6 +18,8 @@ struct RunRow {
   int seed = 0;
   std::vector<std::string> levels;  // per factor of the plan, the level's text
   std::string perception;
+  std::string robot_model;                   // summary.json's robot_model.name; empty when absent
+  std::optional<double> robot_size_m;        // ... and its robot-size
   std::vector<std::optional<double>> ft2_m;  // one per formation phase; nullopt: never formed
   std::optional<double> pct_in_formation_after_ft2;
   bool success = false;

@@ -127,6 +127,8 @@ void Trial::Impl::build() {
   record.summary.seed = config.seed;
   record.summary.perception = world.perception == model::Perception::oracle ? "oracle" : "vision";
   record.summary.n_robots = n;
+  record.summary.robot_model = world.robot.name;
+  record.summary.robot_size_m = params.body.robot_size_m;
   record.summary.gl_renderer = gl.info().renderer;
   record.summary.gl_platform = gl.info().platform;
 }

@@ -138,6 +138,7 @@ std::string summary_json(const TrialSummary& s) {
   j["seed"] = s.seed;
   j["perception"] = s.perception;
   j["n_robots"] = s.n_robots;
+  j["robot_model"] = {{"name", s.robot_model}, {"size_m", s.robot_size_m}};
   j["sim_seconds"] = s.sim_seconds;
   j["wall_seconds"] = s.wall_seconds;
   j["real_time_factor"] = s.wall_seconds > 0 ? s.sim_seconds / s.wall_seconds : 0.0;

@@ -102,6 +102,8 @@ struct TrialSummary {
   std::uint64_t seed = 0;
   std::string perception;
   int n_robots = 0;
+  std::string robot_model;  // the robot file's name (pioneer2dx, paper-25cm, ...)
+  double robot_size_m = 0;  // its robot-size, the larger chassis extent
   double sim_seconds = 0;
   double wall_seconds = 0;
   double conductor_travel_m = 0;

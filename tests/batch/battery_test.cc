@@ -93,6 +93,29 @@ TEST(Battery, ParsesSummaryWithNulls) {
   EXPECT_DOUBLE_EQ(*r.wall_s, 0.5);
 }
 
+// Which robot ran: summary.json's robot_model, into report.md and report.json.
+TEST(Battery, ReportsNameTheRobotModel) {
+  const auto r = parse_summary(
+      R"({"robot_model":{"name":"paper-25cm","size_m":0.25},"sim_seconds":1,"wall_seconds":1,
+          "ft2_m":[1.0],"pct_in_formation_after_ft2":90,"success":true})",
+      "t1-line-n4", 1);
+  EXPECT_EQ(r.robot_model, "paper-25cm");
+  EXPECT_DOUBLE_EQ(*r.robot_size_m, 0.25);
+  Totals t;
+  t.planned = t.done = 1;
+  const std::string md = battery_report_md(battery_plan({}, 1, {}), {r}, paper(), t);
+  EXPECT_NE(md.find("No overrides. Robot: `paper-25cm` (robot-size 0.25 m)."), std::string::npos)
+      << md;
+  const std::string json = battery_report_json(battery_plan({}, 1, {}), {r}, paper(), t);
+  EXPECT_NE(json.find(R"("robot_models": [)"), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("name": "paper-25cm")"), std::string::npos) << json;
+  // Summaries of before the robot was recorded name none.
+  RunRow old = r;
+  old.robot_model.clear();
+  EXPECT_EQ(battery_report_md(battery_plan({}, 1, {}), {old}, paper(), t).find("Robot:"),
+            std::string::npos);
+}
+
 TEST(Battery, GarbledSummaryThrows) {
   EXPECT_THROW(parse_summary("{\"ft2_m\": [", "w", 1), Error);
   EXPECT_THROW(parse_summary("[1, 2]", "w", 1), Error);
