@@ -7,7 +7,7 @@ Pioneer's sensors, heights and limits (pioneer2dx.yaml) on that footprint, so th
 geometry differs. Body frame B (metres): origin on the floor below the midpoint of the drive
 axle, x forward, y left, z up. The figures match paper-25cm.yaml:
 
-  chassis   blue bevelled body, the collision box's footprint, x -0.155..0.095, |y| <= 0.125,
+  chassis   red bevelled body, the collision box's footprint, x -0.155..0.095, |y| <= 0.125,
             z 0.05..0.19
   wheels    black 12-sided cylinders, radius 0.05, width 0.03, at y = +-0.095
   caster    rear ball (r 0.025 at [-0.12, 0, 0.025])
@@ -32,7 +32,9 @@ sys.path.insert(0, os.path.join(HERE, "..", "pioneer2dx"))
 import generate_mesh as g  # noqa: E402  (the Pioneer's helpers)
 
 MATERIALS = {
-    "body_blue": ((0.10, 0.20, 0.60), (0.25, 0.25, 0.25), 32.0),
+    # The Pioneer's red: its hue lies outside the markers' (45..315 deg, model/marker_color.cc), so
+    # that no blob detector takes a body for a marker (a blue body read as robot 3's marker).
+    "body_red": ((0.70, 0.05, 0.04), (0.25, 0.25, 0.25), 32.0),
     "tyre_black": ((0.04, 0.04, 0.04), (0.08, 0.08, 0.08), 8.0),
     "caster_grey": ((0.25, 0.25, 0.25), (0.30, 0.30, 0.30), 32.0),
     "laser_grey": ((0.30, 0.32, 0.36), (0.15, 0.15, 0.15), 16.0),
@@ -45,7 +47,7 @@ MATERIALS = {
 
 def build():
     parts = []
-    body = g.Part("chassis", "body_blue")
+    body = g.Part("chassis", "body_red")
     g.add_prism(body, g.bevelled_rect(-0.155, 0.095, -0.125, 0.125, 0.03), 0.05, 0.19)
     body.check_winding((-0.03, 0.0, 0.12))
     parts.append(body)

@@ -214,6 +214,35 @@ TEST(RobotModel, Paper25cmIsThePioneersSensorsOnThePapersFootprint) {
   }
 }
 
+// No part but the marker has a colour the blob detector could take for a marker: the markers'
+// hues lie in [45, 315] deg (model/marker_color.cc), so a saturated body colour must be red. A
+// blue body (an early paper-25cm) was read as robot 3's marker and sent followers chasing it.
+TEST(RobotModel, NoBodyPartHasAMarkerHue) {
+  for (const char* name : {"pioneer2dx", "paper-25cm"}) {
+    const std::string yaml =
+        std::string(FORMSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".yaml";
+    Diagnostics diags;
+    const auto m = load_robot_model(yaml, diags);
+    ASSERT_TRUE(m.has_value()) << diags.format_all();
+    for (const auto& part : m->visual.parts) {
+      if (part.role == model::PartRole::marker) continue;
+      const Vec3& c = part.albedo;
+      const double hi = c.maxCoeff(), lo = c.minCoeff();
+      if (hi <= 0.0 || (hi - lo) / hi < 0.3) continue;  // grey enough: no hue to speak of
+      double hue_deg;
+      if (hi == c.x())
+        hue_deg = 60.0 * (c.y() - c.z()) / (hi - lo);
+      else if (hi == c.y())
+        hue_deg = 60.0 * (2.0 + (c.z() - c.x()) / (hi - lo));
+      else
+        hue_deg = 60.0 * (4.0 + (c.x() - c.y()) / (hi - lo));
+      if (hue_deg < 0.0) hue_deg += 360.0;
+      EXPECT_TRUE(hue_deg < 30.0 || hue_deg > 330.0)
+          << name << " part " << part.name << " has hue " << hue_deg << " deg";
+    }
+  }
+}
+
 // Geometry that no small robot has (a 100 m chassis, a 1 m caster, a 1e-6 m wheel) made the physics
 // blow up; it is a located error of the robot file.
 TEST(RobotModel, AbsurdBodyGeometryIsALocatedError) {
