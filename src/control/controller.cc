@@ -247,6 +247,80 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
   return best;
 }
 
+// The laser's view of a friend estimated at target_B: whether a hit nearer than the estimate
+// (by regain.occlusion_margin_m) hides it, and if so the bearings in B just past the occluder's
+// two edges: walking the beams outward from the target's bearing, the first that reaches as far
+// as the friend (a line of sight at that distance).
+struct Occlusion {
+  bool hidden = false;
+  double range_m = 0.0;                       // the occluder's nearest hit near the bearing
+  std::optional<double> left_rad, right_rad;  // the first free beams on either side
+};
+Occlusion occlusion_of(const ControllerParams& p, const Observation& obs, const Vec2& target_B) {
+  Occlusion o;
+  const std::size_t n = obs.laser_ranges_m.size();
+  if (n < 2) return o;
+  const Vec2 rel = target_B - p.body.laser_mount_B_m;
+  const double bearing = std::atan2(rel.y(), rel.x());
+  if (std::abs(bearing) > obs.laser_fov_rad / 2) return o;  // behind: the laser cannot tell
+  const double near = laser_min_in(obs, bearing, p.regain.window_rad);
+  if (!(near < rel.norm() - p.regain.occlusion_margin_m)) return o;
+  o.hidden = true;
+  o.range_m = near;
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  const double first = -obs.laser_fov_rad / 2;
+  const auto i0 = static_cast<long>(std::lround((bearing - first) / step));
+  const double clear = rel.norm() - p.regain.occlusion_margin_m;
+  for (long i = i0; i < static_cast<long>(n); ++i)
+    if (obs.laser_ranges_m[static_cast<std::size_t>(i)] > clear) {
+      o.left_rad = first + step * static_cast<double>(i);
+      break;
+    }
+  for (long i = i0; i >= 0; --i)
+    if (obs.laser_ranges_m[static_cast<std::size_t>(i)] > clear) {
+      o.right_rad = first + step * static_cast<double>(i);
+      break;
+    }
+  return o;
+}
+
+// Round a hidden friend's occluder: toward the edge nearer the friend's bearing (kept once
+// chosen), aimed a robot's half-width plus margin past it, along what the laser shows free; the
+// camera on the friend's estimate, so that it is seen as soon as the view opens. False when the
+// occluder has no edge in view (then the caller searches).
+bool regain_line_of_sight(const ControllerParams& p, ControllerState& s, const Observation& obs,
+                          const Vec2& target_B, const Occlusion& occ, Command& cmd) {
+  const Vec2 rel = target_B - p.body.laser_mount_B_m;
+  const double bearing = std::atan2(rel.y(), rel.x());
+  if (s.regain_side == 0.0 || (s.regain_side > 0 ? !occ.left_rad : !occ.right_rad)) {
+    if (!occ.left_rad && !occ.right_rad) return false;
+    if (!occ.right_rad)
+      s.regain_side = 1.0;
+    else if (!occ.left_rad)
+      s.regain_side = -1.0;
+    else
+      s.regain_side = *occ.left_rad - bearing <= bearing - *occ.right_rad ? 1.0 : -1.0;
+  }
+  const double edge = s.regain_side > 0 ? *occ.left_rad : *occ.right_rad;
+  const double past = std::atan2(p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m,
+                                 std::max(occ.range_m, 1e-3));
+  const double want = edge + s.regain_side * past;
+  const auto dir =
+      free_direction_toward(p, obs, want, std::min(p.def.chase_clearance_m, occ.range_m + 0.5));
+  // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
+  if (dir && laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {
+    cmd.tspeed_m_s = std::abs(*dir) < p.def.chase_drive_half_angle_rad ? p.regain.speed_m_s : 0.0;
+    cmd.rspeed_rad_s = std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+  } else {
+    cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
+    cmd.rspeed_rad_s = std::copysign(p.def.chase_reverse_turn_rad_s, want);
+  }
+  const Vec2 cam_rel = target_B + p.body.marker_B_m - p.body.camera_mount_B_m;
+  cmd.pan_target_rad =
+      std::clamp(std::atan2(cam_rel.y(), cam_rel.x()), -p.ptz.pan_max_rad, p.ptz.pan_max_rad);
+  return true;
+}
+
 // Follower's get-in-place. Returns the friend's position in B when it is tracked.
 std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
                                           const Observation& obs, Command& cmd) {
@@ -284,10 +358,36 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       // Where it was last seen: the prediction since then may have drifted anywhere.
       s.lost_friend_odom_m = tr.last_seen_odom_m;
       s.lost_at_s = obs.t_s;
+      s.lost_friend_v_odom_m_s = tr.v_odom_m_s;
+      s.lost_seen_s = tr.last_seen_s;
       tr = FriendTrack{};
     } else {
       tr.p_odom_m += tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
       tr.last_update_s = obs.t_s;
+    }
+  }
+
+  if (s.friend_seen) s.regain_side = 0.0;
+  // 1b. A friend unseen for a while whose estimate the laser shows behind an obstacle: move to
+  //     see it again instead of waiting where it vanished. The estimate is the track's while it
+  //     predicts, then the last fix moved on at the velocity it had, for a while.
+  if (p.regain.enabled && !s.friend_seen) {
+    std::optional<Vec2> hidden_odom;
+    if (tr.valid && obs.t_s - tr.last_seen_s > p.regain.after_s) {
+      hidden_odom = tr.p_odom_m;
+    } else if (!tr.valid && s.lost_friend_odom_m &&
+               obs.t_s - s.lost_at_s < p.def.chase_lost_friend_s) {
+      const double dt = std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s);
+      hidden_odom = *s.lost_friend_odom_m + dt * s.lost_friend_v_odom_m_s;
+    }
+    if (hidden_odom) {
+      const Vec2 target_B = odom.to_local(*hidden_odom);
+      const Occlusion occ = occlusion_of(p, obs, target_B);
+      if (occ.hidden && regain_line_of_sight(p, s, obs, target_B, occ, cmd)) {
+        k.in_place = false;
+        s.search_turn_since_s = -1.0;
+        return std::nullopt;
+      }
     }
   }
 
@@ -298,15 +398,20 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   if (!tr.valid) {
     k.in_place = false;
     if (s.lost_friend_odom_m && obs.t_s - s.lost_at_s < p.def.chase_lost_friend_s) {
-      const Vec2 target_B = odom.to_local(*s.lost_friend_odom_m);
+      Vec2 target_odom = *s.lost_friend_odom_m;
+      if (p.regain.enabled)
+        target_odom +=
+            std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s) * s.lost_friend_v_odom_m_s;
+      const Vec2 target_B = odom.to_local(target_odom);
       if (target_B.norm() > p.def.chase_arrival_frac * p.d_desired_m) {
         const double want = std::atan2(target_B.y(), target_B.x());
         const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m);
         // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
         if (dir &&
             laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {
-          cmd.tspeed_m_s =
-              std::abs(*dir) < p.def.chase_drive_half_angle_rad ? p.def.chase_speed_m_s : 0.0;
+          // A lost friend's estimate moves on: chase it faster than it moves.
+          const double speed = p.regain.enabled ? p.regain.speed_m_s : p.def.chase_speed_m_s;
+          cmd.tspeed_m_s = std::abs(*dir) < p.def.chase_drive_half_angle_rad ? speed : 0.0;
           cmd.rspeed_rad_s =
               std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
         } else {
@@ -322,10 +427,48 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
     // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
     // the sweeping camera has covered the blind sector behind.
     cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.def.search_turn_rad_s : 0.0;
+    // Never turn in place for long: after turn_max_s, move on along the heading the search began
+    // with (a friend out of the camera's reach from here may be in reach from further along),
+    // turning back to it on an arc, for translate_s of driving; then turn in place again.
+    if (p.regain.enabled && s.search_sweeps >= 1) {
+      if (s.search_turn_since_s < 0.0) {
+        s.search_turn_since_s = obs.t_s;
+        s.search_heading_rad = odom.yaw_rad;  // the search's first turn: where it headed
+      }
+      if (!s.search_translating && obs.t_s - s.search_turn_since_s >= p.regain.turn_max_s) {
+        s.search_translating = true;
+        s.search_drive_since_s = -1.0;
+      }
+      if (s.search_translating) {
+        const double want = wrap_angle_rad(s.search_heading_rad - odom.yaw_rad);
+        const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m);
+        if (dir && std::abs(*dir) < p.def.chase_drive_half_angle_rad) {
+          cmd.tspeed_m_s = p.def.chase_speed_m_s;
+          cmd.rspeed_rad_s =
+              std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+          if (s.search_drive_since_s < 0.0) s.search_drive_since_s = obs.t_s;
+        } else if (dir && laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) >
+                              p.def.chase_backoff_m) {
+          cmd.tspeed_m_s = p.def.chase_reverse_frac * p.def.chase_speed_m_s;  // an arc
+          cmd.rspeed_rad_s = std::copysign(p.rspeed_max_rad_s, *dir);
+        } else {
+          cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
+          cmd.rspeed_rad_s = std::copysign(p.def.chase_reverse_turn_rad_s, want);
+        }
+        if (s.search_drive_since_s >= 0.0 &&
+            obs.t_s - s.search_drive_since_s >= p.regain.translate_s) {
+          s.search_translating = false;
+          s.search_turn_since_s = obs.t_s;
+        }
+      }
+    }
     return std::nullopt;
   }
   s.search_sweeps = 0;
   s.search_pan_target_rad = 0.0;
+  s.search_turn_since_s = -1.0;
+  s.search_translating = false;
+  s.search_drive_since_s = -1.0;
 
   // 3. Steer to the spot: the friend seen at camangle and d_desired, with the friend's heading
   //    taken from its estimated velocity (or our own while it stands still). The corrections are
@@ -371,7 +514,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
 
   // 4. Keep the friend's marker in view: point the camera at the tracked position.
   const Vec2 rel = friend_B + p.body.marker_B_m - p.body.camera_mount_B_m;
-  cmd.pan_target_rad = std::clamp(std::atan2(rel.y(), rel.x()), -p.ptz.pan_max_rad, p.ptz.pan_max_rad);
+  cmd.pan_target_rad =
+      std::clamp(std::atan2(rel.y(), rel.x()), -p.ptz.pan_max_rad, p.ptz.pan_max_rad);
   return friend_B;
 }
 

@@ -20,11 +20,32 @@
 
 namespace formsim::control {
 
+// Regaining the line of sight to a friend hidden behind an obstacle, rather than waiting for it
+// where it vanished, and searching without turning in place for long. Controller tunables, not
+// yet world keys. Off: with it on, the 10-seed paper battery lost (Pioneer: 143 of 180 runs
+// successful against 173, ft2 later in Tables 1-2, Table 5's obstacle field 2/10 against 4/10;
+// docs/results.md). Not yet known why; a suspect is that the laser cannot tell a robot from an
+// obstacle, so that followers also sidestep robots that hide their friends while forming.
+struct RegainDef {
+  bool enabled = false;
+  double after_s = 0.5;  // a friend unseen this long, whose estimate the laser shows hidden
+  // A laser hit this much short of the friend's estimated position hides it ...
+  double occlusion_margin_m = 0.35;
+  double window_rad = deg_to_rad(4.0);  // ... among the beams this close to its bearing
+  double speed_m_s = 0.4;  // driving round the occluder's edge, or after a lost friend's estimate
+  double prediction_max_s = 10.0;  // a lost friend's estimate moves on at most this long
+  // Searching in place: turn at most this long, then drive this long along free space.
+  double turn_max_s = 4.0;
+  double translate_s = 2.0;
+};
+
 // Everything one controller runs on: its own settings as the world gives them (`def`), and what
 // the robot knows of the rest of the world. eval::controller_params_for derives it from the world
 // in one place; the members below `def` are copies of other sections or values derived from them.
+// `regain` is the controller's own (not yet world keys).
 struct ControllerParams {
-  ControllerDef def;                                          // the world's `controller` section
+  ControllerDef def;  // the world's `controller` section
+  RegainDef regain;
   double d_desired_m = formation::kDefaultDesiredDistance_m;  // formation.d_desired_m
   // The controller's speed limits capped by the robot's (derived).
   double speed_max_m_s = ControllerDef{}.follower_speed_max_m_s;
@@ -59,6 +80,13 @@ struct ControllerState {
   double search_turn_sign = 1.0;           // +1 left, -1 right: the search turn's direction
   std::optional<Vec2> lost_friend_odom_m;  // where a followed friend was last seen, once lost
   double lost_at_s = -1e9;
+  Vec2 lost_friend_v_odom_m_s = Vec2::Zero();  // its velocity estimate then
+  double lost_seen_s = -1e9;                   // when it was last seen
+  double regain_side = 0.0;                    // +1: round the occluder's left edge, -1 right
+  double search_turn_since_s = -1.0;           // the search's turn in place began (< 0: none)
+  bool search_translating = false;             // ... then it moves on along search_heading
+  double search_drive_since_s = -1.0;          // it drives since (< 0: still turning back)
+  double search_heading_rad = 0.0;             // odometry heading when the search first turned
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)

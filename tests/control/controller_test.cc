@@ -105,5 +105,61 @@ TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   EXPECT_NEAR(c2.pan_target_rad, -p.ptz.pan_max_rad, 1e-12);  // then sweeps back
 }
 
+// A friend tracked 2 m ahead, unseen for 1 s, with a 0.35 m-wide occluder 1 m ahead on the line
+// of sight: the follower heads past the occluder's edge (sideways, driving) with the camera on the
+// friend's estimate, rather than pressing on toward its spot behind the occluder.
+TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
+  ControllerParams p = pioneer_params();
+  p.regain.enabled = true;
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, 0.0};
+  s.know.n = 2;
+  s.track.valid = true;
+  s.track.p_odom_m = Vec2(2.0, 0.0);
+  s.track.last_seen_odom_m = Vec2(2.0, 0.0);
+  s.track.last_seen_s = s.track.last_update_s = 0.0;
+  Observation o = friend_ahead(1, 1.0, 80.0);
+  o.blobs.clear();  // hidden
+  o.t_s = 1.0;
+  const Command c = control_step(p, s, o);
+  EXPECT_GT(c.tspeed_m_s, 0.0);
+  EXPECT_GT(c.rspeed_rad_s, 0.0);  // toward the left edge (the nearer, both being as near)
+  EXPECT_NEAR(c.pan_target_rad, 0.0, deg_to_rad(5.0));  // the camera stays on the estimate
+  EXPECT_EQ(s.regain_side, 1.0);
+
+  // The same without the regain: the follower goes on for its spot behind the occluder.
+  p.regain.enabled = false;
+  ControllerState s2 = s;
+  s2.regain_side = 0.0;
+  control_step(p, s2, o);
+  EXPECT_EQ(s2.regain_side, 0.0);
+}
+
+// A friend never seen: the search turns in place at most turn_max_s, then drives on along the
+// heading it began with (no turning in place for long).
+TEST(Controller, SearchTurnsInPlaceOnlyForAWhile) {
+  ControllerParams p = pioneer_params();
+  p.regain.enabled = true;
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, 0.0};
+  s.know.n = 2;
+  Observation o;
+  o.camera_fresh = true;
+  o.camera = {177.0, 80.0, 160};
+  o.laser_fov_rad = kPi;
+  o.laser_range_max_m = 8.0;
+  o.laser_ranges_m.assign(181, 8.0);
+  s.search_sweeps = 1;  // a fruitless sweep done
+  o.t_s = 10.0;
+  Command c = control_step(p, s, o);
+  EXPECT_EQ(c.tspeed_m_s, 0.0);
+  EXPECT_NE(c.rspeed_rad_s, 0.0);  // turning in place, for now
+  o.t_s = 10.0 + p.regain.turn_max_s + 0.1;
+  o.odometry.yaw_rad = 0.1;  // nearly back on the heading the search began with
+  c = control_step(p, s, o);
+  EXPECT_GT(c.tspeed_m_s, 0.0);  // driving on
+  EXPECT_TRUE(s.search_translating);
+}
+
 }  // namespace
 }  // namespace formsim::control
