@@ -105,9 +105,10 @@ TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   EXPECT_NEAR(c2.pan_target_rad, -p.ptz.pan_max_rad, 1e-12);  // then sweeps back
 }
 
-// A friend tracked 2 m ahead, unseen for 1 s, with a 0.35 m-wide occluder 1 m ahead on the line
-// of sight: the follower heads past the occluder's edge (sideways, driving) with the camera on the
-// friend's estimate, rather than pressing on toward its spot behind the occluder.
+// A friend tracked 2 m ahead, unseen for 1 s, with an occluder 1 m ahead on the line of sight
+// (from 5 deg right to 10 deg left): the follower heads past the occluder's nearer edge, the
+// right one (sideways, driving), with the camera on the friend's estimate, rather than pressing
+// on toward its spot behind the occluder.
 TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   ControllerParams p = pioneer_params();
   p.regain.enabled = true;
@@ -120,12 +121,13 @@ TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   s.track.last_seen_s = s.track.last_update_s = 0.0;
   Observation o = friend_ahead(1, 1.0, 80.0);
   o.blobs.clear();  // hidden
+  for (int i = 85; i <= 100; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 1.0;
   o.t_s = 1.0;
   const Command c = control_step(p, s, o);
   EXPECT_GT(c.tspeed_m_s, 0.0);
-  EXPECT_GT(c.rspeed_rad_s, 0.0);  // toward the left edge (the nearer, both being as near)
+  EXPECT_LT(c.rspeed_rad_s, 0.0);                       // toward the right edge
   EXPECT_NEAR(c.pan_target_rad, 0.0, deg_to_rad(5.0));  // the camera stays on the estimate
-  EXPECT_EQ(s.regain_side, 1.0);
+  EXPECT_EQ(s.regain_side, -1.0);
 
   // The same without the regain: the follower goes on for its spot behind the occluder.
   p.regain.enabled = false;

@@ -228,7 +228,8 @@ TEST(RobotModel, NoBodyPartHasAMarkerHue) {
       if (part.role == model::PartRole::marker) continue;
       const Vec3& c = part.albedo;
       const double hi = c.maxCoeff(), lo = c.minCoeff();
-      if (hi <= 0.0 || (hi - lo) / hi < 0.3) continue;  // grey enough: no hue to speak of
+      // Grey or dark enough (the detector wants saturation >= 140/255, value >= 50/255): no hue.
+      if (hi < 0.1 || (hi - lo) / hi < 0.3) continue;
       double hue_deg;
       if (hi == c.x())
         hue_deg = 60.0 * (c.y() - c.z()) / (hi - lo);
