@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_world.h"
+#include "eval/camera_pipeline.h"
 #include "model/marker_color.h"
 #include "render/renderer.h"
 #include "sim/physics_world.h"
@@ -137,6 +138,78 @@ void BM_CameraModel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CameraModel)->Unit(benchmark::kMicrosecond);
+
+// Each new camera effect alone on the same synthetic 160 x 120 frame (cost per frame): 0 auto
+// exposure, 1 Bayer RGGB + bilinear demosaic, 2 Bayer + VNG, 3 Bayer + edge-aware, 4 chromatic
+// aberration, 5 Bayer + read noise 8 DN per photosite.
+void BM_CameraEffect(benchmark::State& state) {
+  constexpr int w = 160, h = 120;
+  CameraEffects e;
+  switch (state.range(0)) {
+    case 0:
+      e.auto_exposure.enabled = true;
+      break;
+    case 1:
+      e.bayer = BayerPattern::rggb;
+      break;
+    case 2:
+      e.bayer = BayerPattern::rggb;
+      e.demosaic = Demosaic::vng;
+      break;
+    case 3:
+      e.bayer = BayerPattern::rggb;
+      e.demosaic = Demosaic::edge_aware;
+      break;
+    case 4:
+      e.chromatic_scale = {1.004, 1.0, 0.996};
+      break;
+    default:
+      e.bayer = BayerPattern::rggb;
+      e.read_noise_dn = 8.0;
+      break;
+  }
+  const vision::CameraModel model(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
+  ImageRgba scene;
+  scene.resize(w, h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      std::uint8_t* px = scene.row(v) + 4 * u;
+      const bool marker = (u - 90) * (u - 90) + (v - 50) * (v - 50) < 100;
+      px[0] = static_cast<std::uint8_t>(marker ? 230 : 60 + v);
+      px[1] = static_cast<std::uint8_t>(marker ? 40 : 60 + v);
+      px[2] = static_cast<std::uint8_t>(marker ? 40 : 70 + u / 2);
+      px[3] = 255;
+    }
+  ImageRgba im;
+  vision::CameraState camera;
+  std::uint64_t tick = 0;
+  for (auto _ : state) {
+    im = scene;
+    RngStream rng(hash_combine(0x5eed, tick++));
+    model.apply(im, 0.0, rng, camera, 0.1);
+    benchmark::DoNotOptimize(im.pixels.data());
+  }
+}
+BENCHMARK(BM_CameraEffect)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+
+// The rolling shutter's cost: the demo world's four cameras rendered as `bands` bands (one
+// render each) and composited, against 1 band (a global shutter's single render).
+void BM_RollingShutter(benchmark::State& state) {
+  Scene& s = Scene::get();
+  model::World world = s.world;
+  world.camera.effects.rolling_shutter.readout_s = 0.03;
+  world.camera.effects.rolling_shutter.bands = static_cast<int>(state.range(0));
+  std::vector<int> view_robot;
+  for (int i = 0; i < s.physics->robot_count(); ++i) view_robot.push_back(i);
+  std::vector<render::CameraView> views;
+  std::vector<ImageRgba> scratch, out;
+  for (auto _ : state) {
+    eval::render_rolling_shutter(s.renderer, world, *s.physics, s.scene, view_robot, views, scratch,
+                                 out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_RollingShutter)->Arg(1)->Arg(8)->Arg(24)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace formsim

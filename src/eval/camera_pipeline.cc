@@ -20,6 +20,63 @@ render::SceneState scene_state(const sim::PhysicsWorld& physics,
   return s;
 }
 
+namespace {
+
+// Pose `ago_s` before X at linear velocity v (world xy) and angular velocity w (world).
+Isometry3 moved_back(const Isometry3& X, const Vec2& v_W, const Vec3& w_W, double ago_s) {
+  Isometry3 out = X;
+  out.translation().x() -= ago_s * v_W.x();
+  out.translation().y() -= ago_s * v_W.y();
+  const double angle = w_W.norm() * ago_s;
+  if (angle > 0.0) out.linear() = Eigen::AngleAxisd(-angle, w_W.normalized()) * X.linear();
+  return out;
+}
+
+}  // namespace
+
+render::SceneState scene_state_ago(const render::SceneState& now, const sim::PhysicsWorld& physics,
+                                   double ago_s) {
+  render::SceneState s = now;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const int k = static_cast<int>(i);
+    auto& r = s.robots[i];
+    r.X_W_B = moved_back(r.X_W_B, physics.robot_velocity_W_m_s(k),
+                         physics.robot_angular_velocity_W_rad_s(k), ago_s);
+    r.pan_rad -= ago_s * physics.pan_rate_rad_s(k);
+  }
+  return s;
+}
+
+void render_rolling_shutter(render::Renderer& renderer, const model::World& world,
+                            const sim::PhysicsWorld& physics, const render::SceneState& now,
+                            const std::vector<int>& view_robot,
+                            std::vector<render::CameraView>& band_views,
+                            std::vector<ImageRgba>& band_images, std::vector<ImageRgba>& out) {
+  const RollingShutter& rs = world.camera.effects.rolling_shutter;
+  const int w = world.camera.width_px, h = world.camera.height_px;
+  const int bands = std::clamp(rs.bands, 1, h);
+  out.resize(view_robot.size());
+  for (ImageRgba& im : out)
+    if (im.width != w || im.height != h) im.resize(w, h);
+  const std::size_t row_bytes = 4 * static_cast<std::size_t>(w);
+  for (int b = 0; b < bands; ++b) {
+    const int r0 = b * h / bands, r1 = (b + 1) * h / bands;
+    const double mid_row = 0.5 * (r0 + r1 - 1);
+    const double rows_to_last = rs.bottom_to_top ? mid_row : (h - 1) - mid_row;
+    const double ago_s = h > 1 ? rs.readout_s * rows_to_last / (h - 1) : 0.0;
+    const render::SceneState scene = scene_state_ago(now, physics, ago_s);
+    band_views.clear();
+    for (const int i : view_robot) {
+      const auto& r = scene.robots[static_cast<std::size_t>(i)];
+      band_views.push_back(
+          render::camera_view(world.camera, model::X_W_C(world.robot, r.X_W_B, r.pan_rad)));
+    }
+    renderer.render_cameras(scene, band_views, band_images);
+    for (std::size_t v = 0; v < view_robot.size(); ++v)
+      for (int y = r0; y < r1; ++y) std::copy_n(band_images[v].row(y), row_bytes, out[v].row(y));
+  }
+}
+
 CameraPipeline::CameraPipeline(const model::World& world, std::uint64_t seed, double step_hz,
                                render::Renderer& renderer)
     : Sensor(world.camera.rate_hz, step_hz),
@@ -38,6 +95,7 @@ void CameraPipeline::add_robot(const sim::PhysicsWorld& physics, int index) {
   per_robot_.push_back({vision::FrameDelayLine(fx.latency_frames, fx.frame_drop_prob),
                         {},
                         physics.robot_pose_W(index).yaw_rad,
+                        {},
                         {}});
 }
 
@@ -50,7 +108,12 @@ void CameraPipeline::update(const SensorContext& c) {
     views_.push_back(render::camera_view(world_.camera, c.physics.X_W_C(static_cast<int>(i))));
     view_robot_.push_back(static_cast<int>(i));
   }
-  renderer_.render_cameras(scene_state(c.physics, c.robots), views_, images_);
+  const render::SceneState scene = scene_state(c.physics, c.robots);
+  if (world_.camera.effects.rolling_shutter.on())
+    render_rolling_shutter(renderer_, world_, c.physics, scene, view_robot_, band_views_,
+                           band_images_, images_);
+  else
+    renderer_.render_cameras(scene, views_, images_);
   c.record.summary.stage_times.render_s += seconds_since(t0);
 
   t0 = StageClock::now();
@@ -107,7 +170,8 @@ void CameraPipeline::apply_camera_model(const SensorContext& c) {
       // The camera's angular velocity: the body's mean yaw rate over the last frame period plus
       // the head's.
       const double body_rate = wrap_angle_rad(yaw_rad - pr.last_yaw_rad) / dt_frame_s;
-      camera_model_->apply(images_[v], body_rate + c.physics.pan_rate_rad_s(i), rng);
+      camera_model_->apply(images_[v], body_rate + c.physics.pan_rate_rad_s(i), rng,
+                           pr.camera_state, dt_frame_s);
     }
     pr.last_yaw_rad = yaw_rad;
     auto& line = pr.delay_line;

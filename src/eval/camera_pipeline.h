@@ -25,6 +25,22 @@ namespace formsim::eval {
 // What the renderer draws of the robots now (robot index order).
 render::SceneState scene_state(const sim::PhysicsWorld& physics,
                                const std::vector<RobotRuntime>& robots);
+// `now` (scene_state's, robot index order) `ago_s` earlier: each body and pan head moved back at
+// its current velocities, the motion within the last moments, for the rolling shutter's rows.
+render::SceneState scene_state_ago(const render::SceneState& now, const sim::PhysicsWorld& physics,
+                                   double ago_s);
+
+// The cameras of the robots `view_robot` (physics indices) through the world's rolling shutter
+// (camera.effects.rolling_shutter, on): row r of H is exposed readout x (H - 1 - r) / (H - 1)
+// before now (bottom_to_top: readout x r / (H - 1)), so the last row read is now's. Each of the K
+// bands is rendered whole at its middle row's time, from the scene moved back to then
+// (scene_state_ago), and keeps its own rows. K renders per frame; `band_views` and
+// `band_images` are scratch.
+void render_rolling_shutter(render::Renderer& renderer, const model::World& world,
+                            const sim::PhysicsWorld& physics, const render::SceneState& now,
+                            const std::vector<int>& view_robot,
+                            std::vector<render::CameraView>& band_views,
+                            std::vector<ImageRgba>& band_images, std::vector<ImageRgba>& out);
 
 class CameraPipeline final : public Sensor {
  public:
@@ -54,11 +70,14 @@ class CameraPipeline final : public Sensor {
     std::deque<std::optional<vision::MarkerTruth>> capture_truths;
     double last_yaw_rad = 0.0;  // body yaw at the previous frame (for the camera's motion)
     std::vector<Blob> last_oracle_blobs;  // what a frozen camera's oracle keeps reporting
+    vision::CameraState camera_state;     // auto exposure
   };
   std::vector<PerRobot> per_robot_;  // per robot index
   std::vector<render::CameraView> views_;
   std::vector<int> view_robot_;
   std::vector<ImageRgba> images_;  // per view: rendered, corrupted; then swapped with the robot's
+  std::vector<render::CameraView> band_views_;  // rolling shutter scratch
+  std::vector<ImageRgba> band_images_;
   std::vector<bool> frame_delivered_;  // per view, this frame
   const Faults* faults_ = nullptr;
 };

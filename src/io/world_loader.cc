@@ -88,6 +88,41 @@ void WorldReader::camera_optics(const MapView& cam, model::CameraSpec& c) {
   read_fields(fx_map, schema::effects_fields(), c.effects);
   read_fields(fx_map.map("distortion", keys_at("camera.effects.distortion")),
               schema::distortion_fields(), c.effects.distortion);
+
+  const MapView ae = fx_map.map("auto_exposure", keys_at("camera.effects.auto_exposure"));
+  const auto ae_read = read_fields(ae, schema::auto_exposure_fields(), c.effects.auto_exposure);
+  if (ae.has("min_ev") && ae.has("max_ev") && ae_read.ok("min_ev") && ae_read.ok("max_ev") &&
+      c.effects.auto_exposure.min_ev > c.effects.auto_exposure.max_ev)
+    d.error(ae.loc_of("min_ev"), "'camera.effects.auto_exposure.min_ev' must be <= max_ev");
+  const auto one_of = [&](const MapView& m, std::string_view key,
+                          const std::vector<std::string_view>& names, auto set) {
+    std::string word;
+    if (!m.string(key, word)) return;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (word == names[i]) return set(i);
+    std::string list;
+    for (const auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+    std::string msg = "unknown ";
+    msg += key;
+    msg += " " + yaml::quote(word) + " in " + yaml::quote(m.path());
+    msg += " (expected one of: " + list + ")";
+    d.error(m.loc_of(key), msg);
+  };
+  const MapView bayer = fx_map.map("bayer", keys_at("camera.effects.bayer"));
+  one_of(bayer, "pattern", {"none", "rggb", "bggr", "grbg", "gbrg"},
+         [&](std::size_t i) { c.effects.bayer = static_cast<BayerPattern>(i); });
+  one_of(bayer, "demosaic", {"bilinear", "vng", "edge_aware"},
+         [&](std::size_t i) { c.effects.demosaic = static_cast<Demosaic>(i); });
+  const MapView rs = fx_map.map("rolling_shutter", keys_at("camera.effects.rolling_shutter"));
+  const auto rs_read = read_fields(rs, schema::rolling_shutter_fields(), c.effects.rolling_shutter);
+  one_of(rs, "direction", {"top_to_bottom", "bottom_to_top"},
+         [&](std::size_t i) { c.effects.rolling_shutter.bottom_to_top = i == 1; });
+  if (rs.has("bands") && rs_read.ok("bands") && c.effects.rolling_shutter.bands > c.height_px) {
+    std::string msg = "'camera.effects.rolling_shutter.bands' must be <= camera.height (";
+    msg += std::to_string(c.height_px);
+    msg += ")";
+    d.error(rs.loc_of("bands"), msg);
+  }
 }
 
 void WorldReader::obstacles(const MapView& top, std::vector<model::Obstacle>& out) {
@@ -355,6 +390,16 @@ void WorldReader::read(const Node& root, model::World& w) {
   const MapView det = top.map("detector", keys_at("detector"));
   const auto det_read = read_fields(det, schema::detector_fields(), w.detector);
   plugins(det, false, w.detector_plugins);
+  std::string mask;
+  if (det.string("mask", mask)) {
+    if (mask == "threshold")
+      w.detector.mask = BlobMask::threshold;
+    else if (mask == "hysteresis")
+      w.detector.mask = BlobMask::hysteresis;
+    else
+      d.error(det.loc_of("mask"), "unknown detector mask " + yaml::quote(mask) +
+                                      " (expected one of: threshold, hysteresis)");
+  }
   if (det.has("median_px") && det_read.ok("median_px") && w.detector.median_px != 0 &&
       (w.detector.median_px < 3 || w.detector.median_px % 2 == 0)) {
     std::string m = "'detector.median_px' must be 0 (off) or odd and >= 3, got ";

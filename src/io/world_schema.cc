@@ -130,6 +130,34 @@ const std::vector<Field<CameraEffects>>& effects_fields() {
       integer("jpeg_quality", &S::jpeg_quality, Range::closed(0, 100)),
       number("frame_drop_prob", &S::frame_drop_prob, Range::closed(0, 1)),
       integer("latency_frames", &S::latency_frames, Range::closed(0, 100)),
+      vec3("chromatic_aberration", &S::chromatic_scale, Range::closed(0.5, 2)),
+      by_hand<S>("auto_exposure"),
+      by_hand<S>("bayer"),
+      by_hand<S>("rolling_shutter"),
+  };
+  return f;
+}
+
+const std::vector<Field<AutoExposure>>& auto_exposure_fields() {
+  using S = AutoExposure;
+  static const std::vector<Field<S>> f = {
+      boolean("enabled", &S::enabled),
+      number("target_mean_dn", &S::target_mean_dn, Range::open_closed(0, 255)),
+      number("metering_fraction", &S::metering_fraction, Range::open_closed(0, 1)),
+      number("up_ev_s", &S::up_ev_s, Range::ge(0)),
+      number("down_ev_s", &S::down_ev_s, Range::ge(0)),
+      number("min_ev", &S::min_ev, Range::closed(-16, 16)),  // <= max_ev
+      number("max_ev", &S::max_ev, Range::closed(-16, 16)),
+  };
+  return f;
+}
+
+const std::vector<Field<RollingShutter>>& rolling_shutter_fields() {
+  using S = RollingShutter;
+  static const std::vector<Field<S>> f = {
+      number("readout_s", &S::readout_s, Range::closed(0, 1)),
+      by_hand<S>("direction"),                              // top_to_bottom or bottom_to_top
+      integer("bands", &S::bands, Range::closed(1, 4096)),  // <= camera.height
   };
   return f;
 }
@@ -275,6 +303,10 @@ const std::vector<Field<BlobDetectorParams>>& detector_fields() {
       number("area_min_px", &S::area_min_px, Range::ge(0)),
       integer("median_px", &S::median_px, Range::closed(0, 15)),  // 0 or odd >= 3
       integer("open_px", &S::open_px, Range::closed(0, 15)),
+      by_hand<S>("mask"),
+      integer("weak_value_min", &S::weak_value_min, Range::closed(0, 255)),
+      integer("weak_saturation_min", &S::weak_saturation_min, Range::closed(0, 255)),
+      number("weak_hue_tolerance_deg", &S::weak_hue_tolerance_deg, Range::open_closed(0, 90)),
   };
   return f;
 }
@@ -325,6 +357,9 @@ const std::vector<Section>& sections() {
       {"camera.ptz", keys_of(ptz_fields())},
       {"camera.effects", keys_of(effects_fields())},
       {"camera.effects.distortion", keys_of(distortion_fields())},
+      {"camera.effects.auto_exposure", keys_of(auto_exposure_fields())},
+      {"camera.effects.bayer", {"pattern", "demosaic"}},
+      {"camera.effects.rolling_shutter", keys_of(rolling_shutter_fields())},
       {"laser", keys_of(laser_fields())},
       {"sonar", keys_of(sonar_fields())},
       {"odometry", keys_of(odometry_fields())},

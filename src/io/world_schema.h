@@ -122,6 +122,8 @@ const std::vector<Field<PtzDef>>& pan_limit_fields();
 const std::vector<Field<PtzDef>>& ptz_fields();
 const std::vector<Field<CameraEffects>>& effects_fields();
 const std::vector<Field<LensDistortion>>& distortion_fields();
+const std::vector<Field<AutoExposure>>& auto_exposure_fields();
+const std::vector<Field<RollingShutter>>& rolling_shutter_fields();
 const std::vector<Field<model::LaserSpec>>& laser_fields();
 const std::vector<Field<model::SonarSpec>>& sonar_fields();
 const std::vector<Field<model::OdometrySpec>>& odometry_fields();

@@ -3,7 +3,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace formsim::vision {
 
@@ -11,9 +13,64 @@ void use_single_threaded_opencv() { cv::setNumThreads(1); }
 
 struct BlobDetector::Impl {
   BlobDetectorParams params;
-  cv::Mat rgb, hsv, mask, mask_part, open_kernel;
+  cv::Mat rgb, hsv, mask, mask_part, seeds, open_kernel, labels;
+  std::vector<std::uint8_t> keep;
+
+  // The pixels within hue_tol_deg of `t` at the given floors, into `dst`; a range crossing 0 is
+  // split in two.
+  void hue_mask(const ColorTarget& t, double hue_tol_deg, int s_min, int v_min, cv::Mat& dst);
+  // Morphological opening by open_kernel, in place. Erode, then dilate with the reflected
+  // anchor: cv::morphologyEx(MORPH_OPEN) uses one anchor for both, which moves the mask by a
+  // pixel right and down for an even kernel.
+  void open(cv::Mat& bits);
+  // Hysteresis: keeps the 8-connected regions of the weak `mask` that hold a pixel of `seeds`.
+  void keep_seeded_regions();
   std::vector<std::vector<cv::Point>> contours;
 };
+
+void BlobDetector::Impl::hue_mask(const ColorTarget& t, double hue_tol_deg, int s_min, int v_min,
+                                  cv::Mat& dst) {
+  // OpenCV hue is degrees / 2.
+  const double lo = (t.hue_deg - hue_tol_deg) / 2.0;
+  const double hi = (t.hue_deg + hue_tol_deg) / 2.0;
+  auto in_range = [&](double a, double b, cv::Mat& out) {
+    cv::inRange(hsv, cv::Scalar(a, double(s_min), double(v_min)), cv::Scalar(b, 255, 255), out);
+  };
+  if (lo < 0) {
+    in_range(0, hi, dst);
+    in_range(180 + lo, 180, mask_part);
+    dst |= mask_part;
+  } else if (hi >= 180) {
+    in_range(lo, 180, dst);
+    in_range(0, hi - 180, mask_part);
+    dst |= mask_part;
+  } else {
+    in_range(lo, hi, dst);
+  }
+}
+
+void BlobDetector::Impl::open(cv::Mat& bits) {
+  const int k = params.open_px, a = k / 2;
+  cv::erode(bits, mask_part, open_kernel, cv::Point(a, a));
+  cv::dilate(mask_part, bits, open_kernel, cv::Point(k - 1 - a, k - 1 - a));
+}
+
+void BlobDetector::Impl::keep_seeded_regions() {
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  keep.assign(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* seed = seeds.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (l[x] > 0 && seed[x]) keep[static_cast<std::size_t>(l[x])] = 1;
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    std::uint8_t* o = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (!keep[static_cast<std::size_t>(l[x])]) o[x] = 0;
+  }
+}
 
 BlobDetector::BlobDetector(BlobDetectorParams params) : impl_(std::make_unique<Impl>()) {
   impl_->params = params;
@@ -34,27 +91,22 @@ void BlobDetector::detect(const ImageView& image, const std::vector<ColorTarget>
   if (m.params.median_px >= 3) cv::medianBlur(m.rgb, m.rgb, m.params.median_px | 1);
   cv::cvtColor(m.rgb, m.hsv, cv::COLOR_RGB2HSV);  // H in [0, 180)
 
+  const bool hysteresis = m.params.mask == BlobMask::hysteresis;
   for (const ColorTarget& t : targets) {
-    // OpenCV hue is degrees / 2; a range crossing 0 is split in two.
-    const double lo = (t.hue_deg - m.params.hue_tolerance_deg) / 2.0;
-    const double hi = (t.hue_deg + m.params.hue_tolerance_deg) / 2.0;
-    const cv::Scalar smin(0, m.params.saturation_min, m.params.value_min);
-    auto in_range = [&](double a, double b, cv::Mat& dst) {
-      cv::inRange(m.hsv, cv::Scalar(a, smin[1], smin[2]), cv::Scalar(b, 255, 255), dst);
-    };
-    if (lo < 0) {
-      in_range(0, hi, m.mask);
-      in_range(180 + lo, 180, m.mask_part);
-      m.mask |= m.mask_part;
-    } else if (hi >= 180) {
-      in_range(lo, 180, m.mask);
-      in_range(0, hi - 180, m.mask_part);
-      m.mask |= m.mask_part;
+    const BlobDetectorParams& p = m.params;
+    if (hysteresis) {
+      m.hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, m.seeds);
+      m.hue_mask(t, std::max(p.weak_hue_tolerance_deg, p.hue_tolerance_deg),
+                 std::min(p.weak_saturation_min, p.saturation_min),
+                 std::min(p.weak_value_min, p.value_min), m.mask);
     } else {
-      in_range(lo, hi, m.mask);
+      m.hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, m.mask);
     }
-
-    if (!m.open_kernel.empty()) cv::morphologyEx(m.mask, m.mask, cv::MORPH_OPEN, m.open_kernel);
+    if (!m.open_kernel.empty()) {
+      m.open(m.mask);
+      if (hysteresis) m.open(m.seeds);  // a lone noise pixel seeds nothing
+    }
+    if (hysteresis) m.keep_seeded_regions();
 
     // findContours edits its input; the mask is still needed for pixel moments, so copy.
     m.mask.copyTo(m.mask_part);

@@ -149,6 +149,7 @@ struct PointArgs {
   const float* noise;  // standard normals per value, or null: no noise
   float* sigma;        // scratch per value for shot noise
   float read_sigma, read_var, shot_k;
+  float scale;  // auto exposure's 2^ev on top of the gain (1 without it)
 };
 
 template <bool kGain, bool kNoise, bool kShot>
@@ -162,7 +163,7 @@ void point_stage(const PointArgs& a) {
     // Noise sigma^2 = read^2 + k * signal; sqrt through OpenCV's SIMD (exactly rounded) kernel,
     // as std::sqrt's errno path keeps the compiler from vectorising it.
     for (std::size_t j = 0; j < n; ++j) {
-      const float v = kGain ? s[j] * g[j] : s[j];
+      const float v = kGain ? s[j] * g[j] * a.scale : s[j];
       s[j] = v;
       sd[j] = a.read_var + a.shot_k * std::max(v, 0.f);
     }
@@ -171,7 +172,7 @@ void point_stage(const PointArgs& a) {
   } else {
     for (std::size_t j = 0; j < n; ++j) {
       float v = s[j];
-      if constexpr (kGain) v *= g[j];
+      if constexpr (kGain) v = v * g[j] * a.scale;
       if constexpr (kNoise) v += a.read_sigma * z[j];
       s[j] = std::min(std::max(v, 0.f), 255.f);
     }
@@ -199,7 +200,14 @@ struct CameraModel::Impl {
 
   bool remap_on = false;
   cv::Mat map1, map2;  // fixed-point remap tables (CV_16SC2 + CV_16UC1)
+  bool chroma_on = false;
+  std::array<cv::Mat, 3> chroma_map1, chroma_map2;  // per channel; empty: scale 1
   bool defocus_on = false;
+  bool bayer_on = false;
+  int demosaic_code = 0;              // cv::COLOR_Bayer..2RGB[_VNG|_EA]
+  std::array<std::uint8_t, 4> cfa{};  // channel of the photosite (u % 2) + 2 (v % 2)
+  bool ae_on = false;
+  int meter_u0 = 0, meter_u1 = 0, meter_v0 = 0, meter_v1 = 0;  // window [u0, u1) x [v0, v1)
   bool gain_on = false;         // vignetting, exposure, gain or white balance
   std::vector<float> gain_map;  // per value (w x h x 3): vignetting x 2^ev x gain x wb[c]
   bool noise_on = false, shot_on = false;
@@ -212,10 +220,72 @@ struct CameraModel::Impl {
   int jpeg_quality = 0;
 
   // Scratch (see the thread-safety note in the header).
-  mutable cv::Mat rgb8, fa, fb, motion_kx, bgr, decoded;
+  mutable cv::Mat rgb8, fa, fb, motion_kx, bgr, decoded, mosaic8;
+  mutable std::array<cv::Mat, 3> planes;
+  mutable std::vector<float> mosaic;
   mutable std::vector<float> noise, sigma;
   mutable std::vector<std::uint8_t> jpeg_bytes;
+
+  // Auto exposure: this frame's gain 2^ev from `st`, which then holds the next frame's offset.
+  float auto_exposure(CameraState& st, double frame_period_s) const;
+  // The sensor stage on a Bayer mosaic of `fa`, demosaiced back into `fa` (8-bit values).
+  void sensor_bayer(RngStream& rng, float scale) const;
 };
+
+float CameraModel::Impl::auto_exposure(CameraState& st, double frame_period_s) const {
+  const AutoExposure& ae = fx.auto_exposure;
+  // The metered mean at offset 0: the noise-free signal after the optics and the fixed gains.
+  const float* f = fa.ptr<float>();
+  double sum = 0.0;
+  for (int v = meter_v0; v < meter_v1; ++v)
+    for (int u = meter_u0; u < meter_u1; ++u) {
+      const std::size_t j = 3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
+                                 static_cast<std::size_t>(u));
+      for (std::size_t c = 0; c < 3; ++c) sum += double(f[j + c]) * double(gain_map[j + c]);
+    }
+  const double mean0 = sum / (3.0 * double(meter_u1 - meter_u0) * double(meter_v1 - meter_v0));
+  const auto settled = [&](double mean_at_0) {
+    return mean_at_0 > 0.0
+               ? std::clamp(std::log2(ae.target_mean_dn / mean_at_0), ae.min_ev, ae.max_ev)
+               : ae.max_ev;
+  };
+  if (!st.metered) {
+    st.metered = true;
+    st.auto_exposure_ev = settled(mean0);
+  }
+  const double ev = st.auto_exposure_ev;
+  // The next frame's offset: towards the settled one at the limited speeds.
+  const double step =
+      std::clamp(settled(mean0) - ev, -ae.down_ev_s * frame_period_s, ae.up_ev_s * frame_period_s);
+  st.auto_exposure_ev = std::clamp(ev + step, ae.min_ev, ae.max_ev);
+  return static_cast<float>(std::exp2(ev));
+}
+
+void CameraModel::Impl::sensor_bayer(RngStream& rng, float scale) const {
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  mosaic.resize(n);
+  const float* f = fa.ptr<float>();
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i =
+          static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
+      const std::size_t j = 3 * i + cfa[static_cast<std::size_t>((u & 1) + 2 * (v & 1))];
+      mosaic[i] = gain_on ? f[j] * gain_map[j] * scale : f[j];
+    }
+  if (noise_on) {
+    noise.resize(n);
+    fill_normals(rng, noise.data(), n);
+  }
+  mosaic8.create(h, w, CV_8UC1);
+  std::uint8_t* out = mosaic8.ptr<std::uint8_t>();
+  for (std::size_t i = 0; i < n; ++i) {
+    float s = mosaic[i];
+    if (noise_on) s += std::sqrt(read_var + shot_k * std::max(s, 0.f)) * noise[i];
+    out[i] = cv::saturate_cast<std::uint8_t>(std::min(std::max(s, 0.f), 255.f));
+  }
+  cv::demosaicing(mosaic8, rgb8, demosaic_code);
+  rgb8.convertTo(fa, CV_32F);
+}
 
 CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int width_px,
                          int height_px)
@@ -265,13 +335,76 @@ CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int 
     cv::convertMaps(map_x, map_y, m.map1, m.map2, CV_16SC2, false);
   }
 
+  for (int c = 0; c < 3; ++c) {
+    const double scale = effects.chromatic_scale[c];
+    if (scale == 1.0) continue;
+    if (!(scale > 0.0))
+      throw std::invalid_argument("vision: chromatic aberration scales must be positive");
+    m.chroma_on = true;
+    // Channel c's picture is the scene scaled by `scale` about the principal point: the output
+    // pixel centre p samples the input at pp + (p - pp) / scale (OpenCV remap coordinates).
+    cv::Mat map_x(m.h, m.w, CV_32FC1), map_y(m.h, m.w, CV_32FC1);
+    for (int v = 0; v < m.h; ++v)
+      for (int u = 0; u < m.w; ++u) {
+        map_x.at<float>(v, u) = static_cast<float>(k.cx_px + (u + 0.5 - k.cx_px) / scale - 0.5);
+        map_y.at<float>(v, u) = static_cast<float>(k.cy_px + (v + 0.5 - k.cy_px) / scale - 0.5);
+      }
+    const auto cu = static_cast<std::size_t>(c);
+    cv::convertMaps(map_x, map_y, m.chroma_map1[cu], m.chroma_map2[cu], CV_16SC2, false);
+  }
+
   m.defocus_on = effects.defocus_sigma_px > 0.0;
+
+  if (effects.bayer != BayerPattern::none) {
+    m.bayer_on = true;
+    // OpenCV names a pattern by the second row's second and third photosites: an RGGB sensor is
+    // its BayerBG.
+    // Codes per demosaic method (bilinear, VNG, edge-aware).
+    std::array<int, 3> codes{};
+    switch (effects.bayer) {
+      case BayerPattern::rggb:
+        m.cfa = {0, 1, 1, 2};
+        codes = {cv::COLOR_BayerBG2RGB, cv::COLOR_BayerBG2RGB_VNG, cv::COLOR_BayerBG2RGB_EA};
+        break;
+      case BayerPattern::bggr:
+        m.cfa = {2, 1, 1, 0};
+        codes = {cv::COLOR_BayerRG2RGB, cv::COLOR_BayerRG2RGB_VNG, cv::COLOR_BayerRG2RGB_EA};
+        break;
+      case BayerPattern::grbg:
+        m.cfa = {1, 0, 2, 1};
+        codes = {cv::COLOR_BayerGB2RGB, cv::COLOR_BayerGB2RGB_VNG, cv::COLOR_BayerGB2RGB_EA};
+        break;
+      case BayerPattern::gbrg:
+        m.cfa = {1, 2, 0, 1};
+        codes = {cv::COLOR_BayerGR2RGB, cv::COLOR_BayerGR2RGB_VNG, cv::COLOR_BayerGR2RGB_EA};
+        break;
+      case BayerPattern::none:
+        break;
+    }
+    m.demosaic_code = codes[static_cast<std::size_t>(effects.demosaic)];
+  }
+
+  if (effects.auto_exposure.enabled) {
+    const AutoExposure& ae = effects.auto_exposure;
+    if (!(ae.metering_fraction > 0.0 && ae.metering_fraction <= 1.0) ||
+        !(ae.target_mean_dn > 0.0) || !(ae.up_ev_s >= 0.0) || !(ae.down_ev_s >= 0.0) ||
+        !(ae.min_ev <= ae.max_ev))
+      throw std::invalid_argument("vision: bad auto exposure settings");
+    m.ae_on = true;
+    const auto window = [](int size, double frac, int& lo, int& hi) {
+      const int span = std::clamp(static_cast<int>(std::lround(size * frac)), 1, size);
+      lo = (size - span) / 2;
+      hi = lo + span;
+    };
+    window(m.w, ae.metering_fraction, m.meter_u0, m.meter_u1);
+    window(m.h, ae.metering_fraction, m.meter_v0, m.meter_v1);
+  }
 
   std::array<double, 3> gain{};
   for (int c = 0; c < 3; ++c)
     gain[static_cast<std::size_t>(c)] =
         std::exp2(effects.exposure_ev) * effects.gain * effects.white_balance[c];
-  m.gain_on = effects.vignetting != 0.0 ||
+  m.gain_on = effects.auto_exposure.enabled || effects.vignetting != 0.0 ||
               std::any_of(gain.begin(), gain.end(), [](double g) { return g != 1.0; });
   if (m.gain_on) {
     m.gain_map.resize(3 * n);
@@ -324,6 +457,12 @@ int CameraModel::width_px() const { return impl_->w; }
 int CameraModel::height_px() const { return impl_->h; }
 
 void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng) const {
+  CameraState state;
+  apply(image, yaw_rate_rad_s, rng, state, 0.0);
+}
+
+void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng, CameraState& state,
+                        double frame_period_s) const {
   const Impl& m = *impl_;
   if (m.identity) return;
   if (image.width != m.w || image.height != m.h ||
@@ -340,14 +479,24 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng)
   const double blur_px = std::fabs(yaw_rate_rad_s) * m.fx.exposure_time_s * m.k.fx_px;
   const bool motion_on = m.fx.exposure_time_s > 0.0 && std::isfinite(blur_px) && blur_px > 1.0;
 
-  const bool optics = m.remap_on || m.defocus_on || motion_on;
+  const bool optics = m.remap_on || m.chroma_on || m.defocus_on || motion_on;
   cv::Mat rgba(m.h, m.w, CV_8UC4, bytes);
-  if (optics || m.gain_on || m.noise_on || m.gamma_on) {
+  if (optics || m.gain_on || m.noise_on || m.gamma_on || m.bayer_on) {
     cv::cvtColor(rgba, m.rgb8, cv::COLOR_RGBA2RGB);
     m.rgb8.convertTo(m.fa, CV_32F);
     if (m.remap_on) {
       cv::remap(m.fa, m.fb, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
       std::swap(m.fa, m.fb);
+    }
+    if (m.chroma_on) {
+      cv::split(m.fa, m.planes.data());
+      for (std::size_t c = 0; c < 3; ++c) {
+        if (m.chroma_map1[c].empty()) continue;
+        cv::remap(m.planes[c], m.fb, m.chroma_map1[c], m.chroma_map2[c], cv::INTER_LINEAR,
+                  cv::BORDER_REPLICATE);
+        std::swap(m.planes[c], m.fb);
+      }
+      cv::merge(m.planes.data(), 3, m.fa);
     }
     if (m.defocus_on) {
       cv::GaussianBlur(m.fa, m.fb, cv::Size(), m.fx.defocus_sigma_px, m.fx.defocus_sigma_px,
@@ -370,24 +519,32 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng)
       std::swap(m.fa, m.fb);
     }
 
-    const std::size_t count = 3 * n;
-    if (m.noise_on) {
-      m.noise.resize(count);
-      fill_normals(rng, m.noise.data(), count);
-      if (m.shot_on) m.sigma.resize(count);
+    float ae_scale = 1.f;
+    if (m.ae_on) ae_scale = m.auto_exposure(state, frame_period_s);
+    if (m.bayer_on) {
+      m.sensor_bayer(rng, ae_scale);
+    } else {
+      const std::size_t count = 3 * n;
+      if (m.noise_on) {
+        m.noise.resize(count);
+        fill_normals(rng, m.noise.data(), count);
+        if (m.shot_on) m.sigma.resize(count);
+      }
+      const PointArgs args{m.fa.ptr<float>(),
+                           count,
+                           m.gain_on ? m.gain_map.data() : nullptr,
+                           m.noise_on ? m.noise.data() : nullptr,
+                           m.sigma.data(),
+                           m.read_sigma,
+                           m.read_var,
+                           m.shot_k,
+                           ae_scale};
+      kPointStages[static_cast<std::size_t>(int(m.gain_on) | int(m.noise_on) << 1 |
+                                            int(m.noise_on && m.shot_on) << 2)](args);
     }
-    const PointArgs args{m.fa.ptr<float>(),
-                         count,
-                         m.gain_on ? m.gain_map.data() : nullptr,
-                         m.noise_on ? m.noise.data() : nullptr,
-                         m.sigma.data(),
-                         m.read_sigma,
-                         m.read_var,
-                         m.shot_k};
-    kPointStages[static_cast<std::size_t>(int(m.gain_on) | int(m.noise_on) << 1 |
-                                          int(m.noise_on && m.shot_on) << 2)](args);
 
-    // Round once (to nearest) into the RGBA bytes; alpha becomes 255.
+    // Round once (to nearest) into the RGBA bytes; alpha becomes 255. (A demosaiced picture is
+    // 8-bit already; its values index the gamma table exactly.)
     if (m.gamma_on) {
       const float* f = m.fa.ptr<float>();
       for (std::size_t i = 0; i < n; ++i) {

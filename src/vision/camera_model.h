@@ -19,6 +19,12 @@
 
 namespace formsim::vision {
 
+// What one camera carries from frame to frame: the auto-exposure offset. One per robot camera.
+struct CameraState {
+  bool metered = false;           // the first frame was metered
+  double auto_exposure_ev = 0.0;  // offset on top of exposure_ev, in stops
+};
+
 // One camera's pixel operators for one image size. Immutable after construction: the
 // constructor precomputes the distortion remap tables, the vignetting x exposure x gain x white
 // balance gain map and the gamma table.
@@ -30,16 +36,24 @@ namespace formsim::vision {
 //
 // Operators run in the order core/camera_effects.h gives, each skipped when off: distortion
 // (bilinear cv::remap through tables that invert distort_normalised; where the lens sees beyond
-// the rendered pinhole frame, e.g. barrel corners, the pixel is black), defocus (Gaussian), motion
-// blur, then per value: vignetting x 2^exposure_ev x gain x white balance, shot + read noise,
-// clip to [0, 255], gamma, one rounding to 8 bits; then salt-and-pepper and JPEG.
+// the rendered pinhole frame, e.g. barrel corners, the pixel is black), chromatic aberration (a
+// bilinear radial rescale of the red and blue planes about the principal point, edge pixels
+// replicated), defocus (Gaussian), motion blur, then per value: vignetting x 2^exposure_ev x
+// 2^auto_exposure x gain x white balance, shot + read noise, clip to [0, 255], gamma, one
+// rounding to 8 bits; then salt-and-pepper and JPEG. With a Bayer pattern the per-value stage
+// runs per photosite on the mosaic (one colour per pixel), which is rounded to 8 bits and
+// demosaiced by cv::demosaicing before the gamma.
+//
+// Auto exposure meters the noise-free signal after the optics and the fixed gains, times this
+// frame's 2^auto_exposure, over the centred metering window (mean of r, g, b), unclipped.
 //
 // Determinism: all randomness comes from the RngStream passed in (never cv::randn), drawn in a
-// fixed order: the noise of every value in row-major order (r, g, b per pixel; ziggurat normals,
-// two per 64-bit word), then one salt-and-pepper word per pixel (two when the pixel is hit).
-// Arithmetic is float, rounded to 8 bits once. OpenCV's float remap/blur kernels pick SIMD paths
-// by CPU, which could change the last float bit and so, at an exact rounding tie, one DN; the
-// same machine type gives identical bytes, whatever cv::setNumThreads says.
+// fixed order: the noise of every value in row-major order (r, g, b per pixel, or one per
+// photosite with a Bayer pattern; ziggurat normals, two per 64-bit word), then one salt-and-pepper
+// word per pixel (two when the pixel is hit). Arithmetic is float, rounded to 8 bits once. OpenCV's
+// float remap/blur kernels pick SIMD paths by CPU, which could change the last float bit and so, at
+// an exact rounding tie, one DN; the same machine type gives identical bytes, whatever
+// cv::setNumThreads says.
 class CameraModel {
  public:
   // Throws std::invalid_argument for a non-positive size or focal length.
@@ -61,6 +75,11 @@ class CameraModel {
   // pixels (the picture is the mid-exposure view), so its sign does not matter. `rng`: seeded per
   // (robot, tick) by the caller.
   void apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng) const;
+  // The same for a camera with state (auto exposure): `state` is read for this frame's exposure
+  // and updated from its metering for the next frame, `frame_period_s` apart. Without auto
+  // exposure the state is untouched and this is the overload above.
+  void apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng, CameraState& state,
+             double frame_period_s) const;
 
   int width_px() const;
   int height_px() const;

@@ -7,3 +7,4 @@ formsim_add_test(eval_perception_test SOURCES perception_test.cc LIBS formsim_ev
 formsim_add_test(eval_sensor_rates_test SOURCES sensor_rates_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_video_layout_test SOURCES video_layout_test.cc LIBS formsim_eval)
 formsim_add_test(eval_faults_test SOURCES faults_test.cc LIBS formsim_eval LABELS gl)
+formsim_add_test(eval_rolling_shutter_test SOURCES rolling_shutter_test.cc LIBS formsim_eval LABELS gl)

@@ -622,6 +622,67 @@ TEST(WorldLoader, CameraDefaultsAreTheIdealCamera) {
   EXPECT_EQ(w->detector.median_px, 0);
 }
 
+// The camera effects of issue 16 and the hysteresis detector, through --set as a sweep gives them.
+TEST(WorldLoader, CameraSensorEffectsAndHysteresisDetector) {
+  Diagnostics diags;
+  const auto w = load_world(
+      data("worlds/minimal.yaml"),
+      {"camera.effects.chromatic_aberration=[1.01, 1, 0.99]",
+       "camera.effects.auto_exposure={enabled: true, target_mean_dn: 90, metering_fraction: 0.5, "
+       "up_ev_s: 3, down_ev_s: 1, min_ev: -2, max_ev: 3}",
+       "camera.effects.bayer={pattern: gbrg, demosaic: vng}",
+       "camera.effects.rolling_shutter={readout_s: 0.02, direction: bottom_to_top, bands: 12}",
+       "detector.mask=hysteresis", "detector.weak_value_min=8", "detector.weak_saturation_min=90",
+       "detector.weak_hue_tolerance_deg=20"},
+      diags);
+  ASSERT_TRUE(w.has_value()) << diags.format_all();
+  const CameraEffects& e = w->camera.effects;
+  EXPECT_EQ(e.chromatic_scale, Vec3(1.01, 1, 0.99));
+  EXPECT_TRUE(e.auto_exposure.enabled);
+  EXPECT_EQ(e.auto_exposure.target_mean_dn, 90.0);
+  EXPECT_EQ(e.auto_exposure.metering_fraction, 0.5);
+  EXPECT_EQ(e.auto_exposure.up_ev_s, 3.0);
+  EXPECT_EQ(e.auto_exposure.down_ev_s, 1.0);
+  EXPECT_EQ(e.auto_exposure.min_ev, -2.0);
+  EXPECT_EQ(e.auto_exposure.max_ev, 3.0);
+  EXPECT_EQ(e.bayer, BayerPattern::gbrg);
+  EXPECT_EQ(e.demosaic, Demosaic::vng);
+  EXPECT_EQ(e.rolling_shutter.readout_s, 0.02);
+  EXPECT_TRUE(e.rolling_shutter.bottom_to_top);
+  EXPECT_EQ(e.rolling_shutter.bands, 12);
+  EXPECT_TRUE(e.any_pixel_operator());
+  EXPECT_EQ(w->detector.mask, BlobMask::hysteresis);
+  EXPECT_EQ(w->detector.weak_value_min, 8);
+  EXPECT_EQ(w->detector.weak_saturation_min, 90);
+  EXPECT_EQ(w->detector.weak_hue_tolerance_deg, 20.0);
+  // The rolling shutter alone is no pixel operator (it acts in the renderer).
+  CameraEffects rs_only;
+  rs_only.rolling_shutter.readout_s = 0.01;
+  EXPECT_FALSE(rs_only.any_pixel_operator());
+}
+
+TEST(WorldLoaderErrors, CameraSensorEffectsAndHysteresisDetector) {
+  const std::string e = errors_of(
+      "worlds/minimal.yaml",
+      {"camera.effects.bayer.pattern=rgb", "camera.effects.bayer.demosaic=cubic",
+       "camera.effects.rolling_shutter.direction=sideways",
+       "camera.effects.rolling_shutter.bands=500", "camera.effects.auto_exposure.min_ev=2",
+       "camera.effects.auto_exposure.max_ev=1", "camera.effects.chromatic_aberration=[3, 1, 1]",
+       "detector.mask=adaptive"});
+  for (const char* want :
+       {"unknown pattern 'rgb' in 'camera.effects.bayer' (expected one of: none, rggb, bggr, "
+        "grbg, gbrg)",
+        "unknown demosaic 'cubic' in 'camera.effects.bayer' (expected one of: bilinear, vng, "
+        "edge_aware)",
+        "unknown direction 'sideways' in 'camera.effects.rolling_shutter' (expected one of: "
+        "top_to_bottom, bottom_to_top)",
+        "'camera.effects.rolling_shutter.bands' must be <= camera.height (120)",
+        "'camera.effects.auto_exposure.min_ev' must be <= max_ev",
+        "'camera.effects.chromatic_aberration.0' must be <= 2, got 3",
+        "unknown detector mask 'adaptive'"})
+    EXPECT_NE(e.find(want), std::string::npos) << want << "\n" << e;
+}
+
 TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
   const std::string f = data("worlds/bad/camera.yaml");
   EXPECT_EQ(errors_of("worlds/bad/camera.yaml"),
@@ -639,7 +700,8 @@ TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
                 ":13:5: error: unknown key 'blur' in 'camera.effects' (expected one of: "
                 "distortion, exposure_ev, gain, white_balance, vignetting, gamma, "
                 "read_noise_dn, shot_noise_dn_per_dn, salt_pepper_prob, defocus_sigma_px, "
-                "exposure_time_s, jpeg_quality, frame_drop_prob, latency_frames)\n" +
+                "exposure_time_s, jpeg_quality, frame_drop_prob, latency_frames, "
+                "chromatic_aberration, auto_exposure, bayer, rolling_shutter)\n" +
                 f + ":15:11: error: missing required key 'position' in 'lights.point.0'\n" + f +
                 ":17:24: error: 'appearance.marker.saturation' must be <= 1, got 2\n" + f +
                 ":18:29: error: 'oracle.occlusion_samples' must be >= 1, got 0\n" + f +

@@ -5,4 +5,5 @@ formsim_add_test(oracle_test SOURCES oracle_test.cc LIBS formsim_vision)
 formsim_add_test(oracle_vs_render_test SOURCES oracle_vs_render_test.cc
   LIBS formsim_vision formsim_render formsim_io formsim_sim formsim_model LABELS gl)
 formsim_add_test(camera_model_test SOURCES camera_model_test.cc LIBS formsim_vision opencv_core opencv_calib3d)
+formsim_add_test(camera_sensor_test SOURCES camera_sensor_test.cc LIBS formsim_vision opencv_core opencv_imgproc)
 formsim_add_test(overlay_test SOURCES overlay_test.cc LIBS formsim_vision)

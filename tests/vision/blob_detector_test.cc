@@ -134,5 +134,72 @@ TEST(BlobDetector, MedianRemovesSaltOfTheMarkerColour) {
   EXPECT_NEAR(median[0].cy_px, 82.5, 0.05);
 }
 
+// An even opening kernel leaves a rectangle where it was (cv::morphologyEx's MORPH_OPEN would move
+// it by a pixel right and down), for either mask.
+TEST(BlobDetector, EvenOpeningDoesNotMoveTheBlob) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 60, 40, 10, 20, model::marker_albedo(2), 0.9);
+  for (const BlobMask mask : {BlobMask::threshold, BlobMask::hysteresis})
+    for (const int k : {2, 3, 4}) {
+      BlobDetectorParams p;
+      p.open_px = k;
+      p.mask = mask;
+      std::vector<Blob> blobs;
+      BlobDetector{p}.detect(im, {{2, model::marker_hue_deg(2)}}, blobs);
+      ASSERT_EQ(blobs.size(), 1u);
+      EXPECT_DOUBLE_EQ(blobs[0].cx_px, 65.0) << "open " << k;
+      EXPECT_DOUBLE_EQ(blobs[0].cy_px, 50.0) << "open " << k;
+      EXPECT_DOUBLE_EQ(blobs[0].area_px, 200.0) << "open " << k;
+    }
+}
+
+// A marker lit from one side: its lit half is bright, its unlit half under value_min. The
+// threshold mask keeps only the lit half (the centroid moves into it); hysteresis grows the lit
+// seeds into the dark half and finds the whole marker, while a dark region of the same hue that
+// touches no seed stays out.
+TEST(BlobDetector, HysteresisKeepsTheUnlitSideOfAMarker) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.3, 0.3, 0.3});
+  const Vec3 c = model::marker_albedo(2);
+  rect(im, 60, 40, 10, 20, c, 0.9);    // lit half: columns 60..69
+  rect(im, 70, 40, 10, 20, c, 0.15);   // unlit half (V ~ 34 < 50): columns 70..79
+  rect(im, 120, 40, 30, 30, c, 0.15);  // a larger dark patch of the same hue, not seeded
+  const std::vector<ColorTarget> want{{2, model::marker_hue_deg(2)}};
+  std::vector<Blob> plain, hyst;
+  BlobDetector{}.detect(im, want, plain);
+  BlobDetectorParams p;
+  p.mask = BlobMask::hysteresis;
+  BlobDetector{p}.detect(im, want, hyst);
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_DOUBLE_EQ(plain[0].cx_px, 65.0);
+  ASSERT_EQ(hyst.size(), 1u);
+  EXPECT_DOUBLE_EQ(hyst[0].cx_px, 70.0);
+  EXPECT_DOUBLE_EQ(hyst[0].cy_px, 50.0);
+  EXPECT_DOUBLE_EQ(hyst[0].area_px, 400.0);
+  EXPECT_EQ(hyst[0].right_px, 80);
+  // Below the weak floor the dark half is lost again.
+  p.weak_value_min = 40;
+  std::vector<Blob> high;
+  BlobDetector{p}.detect(im, want, high);
+  ASSERT_EQ(high.size(), 1u);
+  EXPECT_DOUBLE_EQ(high[0].cx_px, 65.0);
+}
+
+// With no seed in the picture, hysteresis finds nothing (the dark patch alone is not a marker).
+TEST(BlobDetector, HysteresisNeedsASeed) {
+  ImageRgba im;
+  im.resize(160, 120);
+  fill(im, {0.3, 0.3, 0.3});
+  rect(im, 120, 40, 30, 30, model::marker_albedo(2), 0.15);
+  BlobDetectorParams p;
+  p.mask = BlobMask::hysteresis;
+  std::vector<Blob> blobs;
+  BlobDetector{p}.detect(im, {{2, model::marker_hue_deg(2)}}, blobs);
+  EXPECT_TRUE(blobs.empty());
+}
+
 }  // namespace
 }  // namespace formsim::vision
