@@ -662,13 +662,13 @@ TEST(WorldLoader, CameraSensorEffectsAndHysteresisDetector) {
 }
 
 TEST(WorldLoaderErrors, CameraSensorEffectsAndHysteresisDetector) {
-  const std::string e = errors_of(
-      "worlds/minimal.yaml",
-      {"camera.effects.bayer.pattern=rgb", "camera.effects.bayer.demosaic=cubic",
-       "camera.effects.rolling_shutter.direction=sideways",
-       "camera.effects.rolling_shutter.bands=500", "camera.effects.auto_exposure.min_ev=2",
-       "camera.effects.auto_exposure.max_ev=1", "camera.effects.chromatic_aberration=[3, 1, 1]",
-       "detector.mask=adaptive"});
+  const std::string e =
+      errors_of("worlds/minimal.yaml",
+                {"camera.effects.bayer.pattern=rgb", "camera.effects.bayer.demosaic=cubic",
+                 "camera.effects.rolling_shutter.direction=sideways",
+                 "camera.effects.rolling_shutter.bands=500",
+                 "camera.effects.auto_exposure.min_ev=2", "camera.effects.auto_exposure.max_ev=1",
+                 "camera.effects.chromatic_aberration=[3, 1, 1]", "detector.mask=adaptive"});
   for (const char* want :
        {"unknown pattern 'rgb' in 'camera.effects.bayer' (expected one of: none, rggb, bggr, "
         "grbg, gbrg)",
