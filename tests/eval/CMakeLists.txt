@@ -11,3 +11,4 @@ formsim_add_test(eval_faults_test SOURCES faults_test.cc LIBS formsim_eval LABEL
 # closed-loop trials, run by CI with the rest (scripts/test).
 formsim_add_test(eval_table5_battery_test SOURCES table5_battery_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_regain_test SOURCES regain_test.cc LIBS formsim_eval LABELS gl)
+formsim_add_test(eval_rolling_shutter_test SOURCES rolling_shutter_test.cc LIBS formsim_eval LABELS gl)
