@@ -195,6 +195,22 @@ void BM_RangeScansCircle6Bullet(benchmark::State& state) {
 }
 BENCHMARK(BM_RangeScansCircle6Bullet)->Unit(benchmark::kMicrosecond);
 
+// A synthetic camera frame: a lit gradient with one red marker disc (no GL needed).
+ImageRgba synthetic_frame(int w, int h) {
+  ImageRgba scene;
+  scene.resize(w, h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      std::uint8_t* px = scene.row(v) + 4 * u;
+      const bool marker = (u - 90) * (u - 90) + (v - 50) * (v - 50) < 100;
+      px[0] = static_cast<std::uint8_t>(marker ? 230 : 60 + v);
+      px[1] = static_cast<std::uint8_t>(marker ? 40 : 60 + v);
+      px[2] = static_cast<std::uint8_t>(marker ? 40 : 70 + u / 2);
+      px[3] = 255;
+    }
+  return scene;
+}
+
 // The CPU camera corruption model with a typical noisy camera on one 160 x 120 frame (the
 // Pioneer camera of the demo world). The frame is synthetic (floor-like gradient, a coloured
 // marker) so the case needs no GL.
@@ -208,17 +224,7 @@ void BM_CameraModel(benchmark::State& state) {
   e.jpeg_quality = 80;
   e.distortion.k1 = -0.1;
   const vision::CameraModel model(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
-  ImageRgba scene;
-  scene.resize(w, h);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      std::uint8_t* px = scene.row(v) + 4 * u;
-      const bool marker = (u - 90) * (u - 90) + (v - 50) * (v - 50) < 100;
-      px[0] = static_cast<std::uint8_t>(marker ? 230 : 60 + v);
-      px[1] = static_cast<std::uint8_t>(marker ? 40 : 60 + v);
-      px[2] = static_cast<std::uint8_t>(marker ? 40 : 70 + u / 2);
-      px[3] = 255;
-    }
+  const ImageRgba scene = synthetic_frame(w, h);
   ImageRgba im;
   std::uint64_t tick = 0;
   for (auto _ : state) {
@@ -267,17 +273,7 @@ void BM_CameraEffect(benchmark::State& state) {
       break;
   }
   const vision::CameraModel model(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
-  ImageRgba scene;
-  scene.resize(w, h);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      std::uint8_t* px = scene.row(v) + 4 * u;
-      const bool marker = (u - 90) * (u - 90) + (v - 50) * (v - 50) < 100;
-      px[0] = static_cast<std::uint8_t>(marker ? 230 : 60 + v);
-      px[1] = static_cast<std::uint8_t>(marker ? 40 : 60 + v);
-      px[2] = static_cast<std::uint8_t>(marker ? 40 : 70 + u / 2);
-      px[3] = 255;
-    }
+  const ImageRgba scene = synthetic_frame(w, h);
   ImageRgba im;
   vision::CameraState camera;
   std::uint64_t tick = 0;
