@@ -33,5 +33,6 @@ target_compile_definitions(app_video_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:
 add_dependencies(app_video_test formsim)
 # --record and `formsim replay` through the binary.
 formsim_add_test(app_record_replay_test SOURCES record_replay_test.cc LIBS formsim_core LABELS gl)
-target_compile_definitions(app_record_replay_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>")
-add_dependencies(app_record_replay_test formsim)
+target_compile_definitions(app_record_replay_test PRIVATE FORMSIM_BINARY="$<TARGET_FILE:formsim>"
+  TEST_PLUGIN="$<TARGET_FILE:formsim_test_plugin>")
+add_dependencies(app_record_replay_test formsim formsim_test_plugin)

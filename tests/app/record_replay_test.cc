@@ -62,8 +62,9 @@ TEST(RecordReplay, OtherParametersOrControllersDiffer) {
   EXPECT_EQ(p.status, 1) << p.output;
   EXPECT_NE(p.output.find("robot 2: command."), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("DIFFERENT"), std::string::npos) << p.output;
-  const ShellResult c = sh(kBin + " replay " + rec + " --controller 2=python:" + kSource +
-                           "/examples/python/centre_follower.py");
+  // A C-ABI plugin (Python controllers go through the same flag; the plugin keeps this test free
+  // of the Python runtime, which the sanitizer build cannot host).
+  const ShellResult c = sh(kBin + " replay " + rec + " --controller 2=plugin:" + TEST_PLUGIN);
   EXPECT_EQ(c.status, 1) << c.output;
   EXPECT_NE(c.output.find("robot 2: command."), std::string::npos) << c.output;
 }
