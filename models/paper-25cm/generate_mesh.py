@@ -94,36 +94,6 @@ def build():
     return parts
 
 
-def write(parts, obj_path, mtl_path):
-    fmt = g.fmt
-    mtl_name = os.path.basename(mtl_path)
-    with open(mtl_path, "w", newline="\n") as f:
-        f.write("# paper-25cm materials, written by generate_mesh.py (linear RGB)\n")
-        for name, (kd, ks, ns) in MATERIALS.items():
-            f.write(f"\nnewmtl {name}\n")
-            f.write("Ka 0 0 0\n")
-            f.write("Kd " + " ".join(fmt(c) for c in kd) + "\n")
-            f.write("Ks " + " ".join(fmt(c) for c in ks) + "\n")
-            f.write(f"Ns {fmt(ns)}\n")
-            f.write("d 1\nillum 2\n")
-
-    with open(obj_path, "w", newline="\n") as f:
-        f.write("# paper-25cm low-poly visual mesh, written by generate_mesh.py; do not edit.\n")
-        f.write("# Body frame: x forward, y left, z up, metres, origin on the floor under the\n")
-        f.write("# drive-axle midpoint. Parts ptz* pan with the camera; marker* get the id colour.\n")
-        f.write(f"mtllib {mtl_name}\n")
-        base = 1
-        for p in parts:
-            f.write(f"\no {p.name}\ng {p.name}\nusemtl {p.material}\n")
-            for pos, _ in p.verts:
-                f.write("v " + " ".join(fmt(c) for c in pos) + "\n")
-            for _, n in p.verts:
-                f.write("vn " + " ".join(fmt(c) for c in n) + "\n")
-            for tri in p.tris:
-                f.write("f " + " ".join(f"{base + i}//{base + i}" for i in tri) + "\n")
-            base += len(p.verts)
-
-
 def main():
     parts = build()
     total = sum(len(p.tris) for p in parts)
@@ -132,7 +102,8 @@ def main():
     print(f"{'total':14s} {total:4d} triangles")
     if total > 600:
         sys.exit(f"error: {total} triangles exceed the budget of 600")
-    write(parts, os.path.join(HERE, "paper-25cm.obj"), os.path.join(HERE, "paper-25cm.mtl"))
+    g.write(parts, os.path.join(HERE, "paper-25cm.obj"), os.path.join(HERE, "paper-25cm.mtl"),
+            label="paper-25cm", materials=MATERIALS)
 
 
 if __name__ == "__main__":

@@ -256,11 +256,13 @@ def fmt(x):
     return "0" if s in ("-0", "") else s
 
 
-def write(parts, obj_path, mtl_path):
+def write(parts, obj_path, mtl_path, label="Pioneer 2-DX", materials=None):
+    """The OBJ and its MTL; `label` names the model in their headers (other models' generators
+    call this with their own label and materials)."""
     mtl_name = os.path.basename(mtl_path)
     with open(mtl_path, "w", newline="\n") as f:
-        f.write("# Pioneer 2-DX materials, written by generate_mesh.py (linear RGB)\n")
-        for name, (kd, ks, ns) in MATERIALS.items():
+        f.write(f"# {label} materials, written by generate_mesh.py (linear RGB)\n")
+        for name, (kd, ks, ns) in (materials or MATERIALS).items():
             f.write(f"\nnewmtl {name}\n")
             f.write("Ka 0 0 0\n")
             f.write("Kd " + " ".join(fmt(c) for c in kd) + "\n")
@@ -269,7 +271,7 @@ def write(parts, obj_path, mtl_path):
             f.write("d 1\nillum 2\n")
 
     with open(obj_path, "w", newline="\n") as f:
-        f.write("# Pioneer 2-DX low-poly visual mesh, written by generate_mesh.py; do not edit.\n")
+        f.write(f"# {label} low-poly visual mesh, written by generate_mesh.py; do not edit.\n")
         f.write("# Body frame: x forward, y left, z up, metres, origin on the floor under the\n")
         f.write("# drive-axle midpoint. Parts ptz* pan with the camera; marker* get the id colour.\n")
         f.write(f"mtllib {mtl_name}\n")
