@@ -1,6 +1,7 @@
 // The camera corruption model against independent references: measured noise statistics, OpenCV's
 // own projectPoints for the lens, closed forms for blur widths, vignetting and the tone curve.
 #include "vision/camera_model.h"
+#include "vision/flat_image.h"
 
 #include <gtest/gtest.h>
 
@@ -21,15 +22,7 @@ constexpr int kW = 320, kH = 240;
 Intrinsics intrinsics() { return Intrinsics::from_hfov(kW, kH, deg_to_rad(60.0)); }
 
 ImageRgba flat(int r, int g, int b, int w = kW, int h = kH) {
-  ImageRgba im;
-  im.resize(w, h);
-  for (std::size_t i = 0; i < im.pixels.size(); i += 4) {
-    im.pixels[i] = static_cast<std::uint8_t>(r);
-    im.pixels[i + 1] = static_cast<std::uint8_t>(g);
-    im.pixels[i + 2] = static_cast<std::uint8_t>(b);
-    im.pixels[i + 3] = 255;
-  }
-  return im;
+  return testing::flat_rgba(r, g, b, w, h);
 }
 
 std::uint8_t& at(ImageRgba& im, int u, int v, int c) {

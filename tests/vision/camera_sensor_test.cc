@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vision/camera_model.h"
+#include "vision/flat_image.h"
 
 namespace formsim::vision {
 namespace {
@@ -24,15 +25,7 @@ Intrinsics intrinsics(int w = kW, int h = kH) {
 }
 
 ImageRgba flat(int r, int g, int b, int w = kW, int h = kH) {
-  ImageRgba im;
-  im.resize(w, h);
-  for (std::size_t i = 0; i < im.pixels.size(); i += 4) {
-    im.pixels[i] = static_cast<std::uint8_t>(r);
-    im.pixels[i + 1] = static_cast<std::uint8_t>(g);
-    im.pixels[i + 2] = static_cast<std::uint8_t>(b);
-    im.pixels[i + 3] = 255;
-  }
-  return im;
+  return testing::flat_rgba(r, g, b, w, h);
 }
 
 int at(const ImageRgba& im, int u, int v, int c) {
