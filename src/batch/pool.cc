@@ -78,9 +78,10 @@ pid_t launch(const PoolOptions& o, const Job& job, const std::vector<std::string
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);
     pthread_sigmask(SIG_SETMASK, &child_mask, nullptr);
-    const int in = ::open("/dev/null", O_RDONLY);
+    // O_CLOEXEC: the worker gets 0, 1 and 2 (dup2 clears the flag there), not these two as well.
+    const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     if (in >= 0) ::dup2(in, 0);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
       ::dup2(fd, 2);

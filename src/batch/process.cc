@@ -34,7 +34,7 @@ ProcessResult run_process(const std::vector<std::string>& argv) {
     sigset_t none;
     sigemptyset(&none);
     pthread_sigmask(SIG_SETMASK, &none, nullptr);
-    const int in = ::open("/dev/null", O_RDONLY);
+    const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);  // 0 only
     if (in >= 0) ::dup2(in, 0);
     ::dup2(out_pipe[1], 1);
     ::dup2(err_pipe[1], 2);

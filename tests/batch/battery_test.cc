@@ -320,6 +320,7 @@ case "$world" in
   nosummary) exit 0 ;;
   garbled) printf '{"ft2_m": [' > "$out/summary.json"; exit 0 ;;
   slow) sleep 1 ;;
+  fds) for f in /proc/$$/fd/*; do readlink "$f"; done > "$out/fds" ;;
 esac
 printf '{"world":"%s","seed":%s,"perception":"vision","sim_seconds":10,"wall_seconds":2,"ft2_m":[1.5],"pct_in_formation_after_ft2":90,"success":true,"failure_reason":""}\n' "$world" "$seed" > "$out/summary.json"
 )";
@@ -387,6 +388,17 @@ TEST(BatteryProcesses, FailuresAreRowsWithReasonsAndTheBatteryGoesOn) {
   EXPECT_NE(slurp(b.options.out / "report.json").find("\"runs_skipped_existing\": 2"),
             std::string::npos);
   EXPECT_EQ(lines(slurp(b.options.out / "runs.csv")).size(), 11u);
+}
+
+// The worker holds its log as stdout and stderr only: the descriptors the pool opened to set
+// them up are not handed on.
+TEST(BatteryProcesses, TheWorkerGetsItsLogAsStdoutAndStderrOnly) {
+  FakeBattery b("fds", {"fds"});
+  ASSERT_EQ(b.run(), 0);
+  const auto targets = lines(slurp(b.run_dir("fds", 1) / "fds"));
+  int log = 0;
+  for (const auto& t : targets) log += t.size() >= 10 && t.ends_with("/worker.log");
+  EXPECT_EQ(log, 2) << slurp(b.run_dir("fds", 1) / "fds");
 }
 
 TEST(BatteryProcesses, OneJobLeavesLpNumThreadsAlone) {
