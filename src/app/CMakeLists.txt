@@ -8,11 +8,12 @@ add_library(formsim_app_report STATIC report_command.cc)
 target_include_directories(formsim_app_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_app_report PRIVATE formsim_warnings)
 
-# --controller / --detector and the crash handler of runs with plugins, apart for their tests.
-add_library(formsim_app_plugin STATIC plugin_crash.cc plugin_flags.cc)
+# --controller / --detector, the crash handler of runs with plugins, and the world loaded with
+# its plugins (run, replay), apart for their tests.
+add_library(formsim_app_plugin STATIC load_world.cc plugin_crash.cc plugin_flags.cc)
 target_include_directories(formsim_app_plugin PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_app_plugin
-  PUBLIC formsim_batch formsim_plugin CLI11::CLI11
+  PUBLIC formsim_batch formsim_plugin formsim_io CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json formsim_warnings)
 
 # --record and `formsim replay`.

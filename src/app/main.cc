@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/batch_flags.h"
+#include "app/load_world.h"
 #include "app/plugin_crash.h"
 #include "app/plugin_flags.h"
 #include "app/record_replay.h"
@@ -22,9 +23,9 @@
 #include "core/diagnostics.h"
 #include "eval/trial.h"
 #include "io/atomic_file.h"
+#include "io/input_limits.h"
 #include "io/trial_record.h"
 #include "io/world_json.h"
-#include "io/world_loader.h"
 #include "io/yaml_schema.h"
 #include "plugin/plugin_set.h"
 #include "render/renderer.h"
@@ -78,7 +79,6 @@ void check_file_target(const std::filesystem::path& path, const std::string& wha
 }
 
 int run_command(const RunArgs& a) {
-  Diagnostics diags;
   std::vector<std::string> sets;
   try {
     // First, so that a --set of the user's may add to a robot's plugin (its params).
@@ -89,18 +89,12 @@ int run_command(const RunArgs& a) {
   }
   sets.insert(sets.end(), a.sets.begin(), a.sets.end());
   if (!a.perception.empty()) sets.push_back(std::string("perception=").append(a.perception));
-  auto world = io::load_world(a.world, sets, diags,
-                              a.no_limits ? io::InputLimits::none() : io::InputLimits{});
-  if (!world) {
-    std::cerr << diags.format_all();
-    return kExitBadInput;
-  }
   // Every plugin loaded and checked now: one that cannot be used is bad input, not a failed run.
-  const plugin::PluginSet plugins = plugin::PluginSet::load(*world, diags);
-  if (!diags.ok()) {
-    std::cerr << diags.format_all();
-    return kExitBadInput;
-  }
+  const auto loaded = app::load_world_and_plugins(
+      a.world, sets, a.no_limits ? io::InputLimits::none() : io::InputLimits{});
+  if (!loaded) return kExitBadInput;
+  const model::World* const world = &loaded->world;
+  const plugin::PluginSet& plugins = loaded->plugins;
   // Where the outputs go is checked before the trial, so that a bad --out or --video costs no
   // simulation and exits as bad input.
   try {

@@ -6,11 +6,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/load_world.h"
 #include "control/fredslund_mataric.h"
-#include "core/diagnostics.h"
 #include "core/sha256.h"
 #include "eval/trial_params.h"
-#include "io/world_loader.h"
 #include "io/yaml_schema.h"
 #include "plugin/plugin_set.h"
 #include "record/replay.h"
@@ -76,6 +75,8 @@ CLI::App* add_replay_command(CLI::App& app, ReplayArgs& args) {
                   "(repeatable), e.g. to replay other controller parameters")
       ->allow_extra_args(false);
   add_controller_flag(cmd, args.plugins);
+  cmd->add_flag("--no-limits", args.no_limits,
+                "Lift the input limits, as formsim run --no-limits (for a recording of such a run)");
   cmd->add_flag("--quiet,-q", args.quiet, "Print nothing but errors and differences");
   return cmd;
 }
@@ -114,17 +115,11 @@ int replay_command(const ReplayArgs& a) {
     return kExitBadInput;
   }
   sets.insert(sets.end(), a.sets.begin(), a.sets.end());
-  Diagnostics diags;
-  const auto world = io::load_world(world_file, sets, diags);
-  if (!world) {
-    std::cerr << diags.format_all();
-    return kExitBadInput;
-  }
-  const plugin::PluginSet plugins = plugin::PluginSet::load(*world, diags);
-  if (!diags.ok()) {
-    std::cerr << diags.format_all();
-    return kExitBadInput;
-  }
+  const auto loaded = load_world_and_plugins(
+      world_file, sets, a.no_limits ? io::InputLimits::none() : io::InputLimits{});
+  if (!loaded) return kExitBadInput;
+  const model::World* const world = &loaded->world;
+  const plugin::PluginSet& plugins = loaded->plugins;
   const control::ControllerParams params = eval::controller_params_for(*world);
   const record::ControllerFactory make = [&](int id, double t_s) {
     std::unique_ptr<Controller> c = plugins.make_controller(id);

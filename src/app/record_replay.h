@@ -26,6 +26,7 @@ struct ReplayArgs {
   std::string world;  // empty: the recorded world file, which must be unchanged
   std::vector<std::string> sets;
   PluginFlags plugins;  // --controller only
+  bool no_limits = false;
   bool quiet = false;
 };
 

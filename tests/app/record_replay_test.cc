@@ -98,4 +98,22 @@ TEST(RecordReplay, BadInputExitsWithTwo) {
   EXPECT_NE(r.output.find("cannot write the recording to"), std::string::npos) << r.output;
 }
 
+// A run past an input limit (a world file over 16 MiB, here a long comment) with --no-limits
+// replays with --no-limits too; without it the replay is refused as the run would be.
+TEST(RecordReplay, NoLimitsReplaysARunThatLiftedThem) {
+  const fs::path d = scratch("rr_limits");
+  const fs::path world = world_copy(d);
+  std::ofstream(world, std::ios::app) << "# " << std::string(17u << 20, 'x') << "\n";
+  ASSERT_EQ(sh(kBin + " run " + world.string() + " -q --no-limits --set duration.max_sim_s=2 " +
+               "--out " + (d / "out").string() + " --record " + (d / "rec.fsrec").string())
+                .status,
+            0);
+  const std::string rec = (d / "rec.fsrec").string();
+  ShellResult r = sh(kBin + " replay " + rec);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--no-limits"), std::string::npos) << r.output;
+  r = sh(kBin + " replay " + rec + " --no-limits");
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 }  // namespace
