@@ -5,10 +5,15 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/MemoryIOWrapper.h>
 #include <algorithm>
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -126,6 +131,71 @@ bool ply_header_never_ends(const std::filesystem::path& path) {
   return true;
 }
 
+// Every file assimp opens for one mesh (the mesh itself and, for OBJ, its material libraries)
+// goes through this, so that each is held to what the mesh file is: a regular file (a FIFO or
+// device named by `mtllib` would block or never end) within the size limit, read whole into
+// memory. A text file (OBJ, MTL: every file of an OBJ mesh, whatever its library's name) holding
+// a NUL byte is refused: assimp 5.2's OBJ material parser runs past its buffer on one and writes
+// through a wild pointer (found by fuzz/robot_mesh_fuzz). A refused file is named in refused(),
+// for the error.
+class GuardedIOSystem : public Assimp::IOSystem {
+ public:
+  GuardedIOSystem(const std::filesystem::path& mesh, std::uintmax_t max_bytes)
+      : max_bytes_(max_bytes), obj_mesh_(is_text_format(mesh)) {}
+
+  bool Exists(const char* file) const override {
+    std::error_code ec;
+    return std::filesystem::exists(file, ec);
+  }
+  char getOsSeparator() const override { return '/'; }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (std::strchr(mode, 'w') || std::strchr(mode, 'a')) return nullptr;  // never written
+    const std::filesystem::path path(file);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      if (std::filesystem::exists(path, ec)) refuse(path, "not a regular file");
+      return nullptr;  // a missing file: assimp's own handling (a material library is optional)
+    }
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (ec || bytes > max_bytes_) {
+      refuse(path, ec ? "its size cannot be read"
+                      : std::to_string(bytes) + " bytes, more than the limit of " +
+                            std::to_string(max_bytes_) + kLiftLimits);
+      return nullptr;
+    }
+    auto data = std::make_unique<std::uint8_t[]>(bytes);
+    std::ifstream in(path, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(data.get()), static_cast<std::streamsize>(bytes))) {
+      refuse(path, "cannot be read");
+      return nullptr;
+    }
+    if ((obj_mesh_ || is_text_format(path)) && std::memchr(data.get(), '\0', bytes) != nullptr) {
+      refuse(path, "a text file (OBJ, MTL) with a NUL byte");
+      return nullptr;
+    }
+    return new Assimp::MemoryIOStream(data.release(), bytes, /*own=*/true);
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+  const std::string& refused() const { return refused_; }
+
+ private:
+  static bool is_text_format(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".obj" || ext == ".mtl";
+  }
+  void refuse(const std::filesystem::path& path, const std::string& why) {
+    if (!refused_.empty()) refused_ += "; ";
+    refused_.append("'").append(path.string()).append("': ").append(why);
+  }
+
+  std::uintmax_t max_bytes_;
+  bool obj_mesh_;  // the mesh is OBJ: the other files it opens are its material libraries
+  std::string refused_;
+};
+
 }  // namespace
 
 std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnostics& diags,
@@ -149,12 +219,18 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
     return std::nullopt;
   }
   Assimp::Importer importer;
+  auto* files = new GuardedIOSystem(path, limits.mesh_file_bytes);
+  importer.SetIOHandler(files);  // the importer owns it
   // ValidateDataStructure runs before the other steps: it rejects a face that indexes past the
   // vertices, which JoinIdenticalVertices would otherwise follow out of bounds. The other steps
   // run only on a scene without empty faces: on one (a PLY whose vertex count is short of its
   // vertex lines reads them as faces of 0 indices), Triangulate's assertion aborts the process
   // (found by fuzz/robot_mesh_fuzz).
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (!files->refused().empty()) {  // also when assimp went on without a material library
+    diags.error(where, "cannot load mesh: refused to read " + files->refused());
+    return std::nullopt;
+  }
   auto failed = [](const aiScene* sc) {
     return !sc || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !sc->mRootNode;
   };

@@ -1,6 +1,7 @@
 #include "io/mesh_loader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,48 @@ TEST(MeshLoader, SizeVertexAndTriangleLimits) {
       << f.format_all();
   Diagnostics ok;
   EXPECT_TRUE(load_mesh(data("meshes/crate.obj"), ok));
+}
+
+// Regression (fuzz/robot_mesh_fuzz): an OBJ's material library is held to what the mesh is. A
+// NUL byte in it made assimp's material parser write through a wild pointer (SIGSEGV); a FIFO
+// would block the load forever; one over the size limit is read no more than such a mesh.
+TEST(MeshLoader, MaterialLibrariesAreHeldToTheMeshsRules) {
+  const std::string obj = "mtllib lib.mtl\no body\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::string mesh = temp_mesh("with_lib.obj", obj);
+  const std::filesystem::path lib = std::filesystem::path(mesh).parent_path() / "lib.mtl";
+  std::filesystem::remove(lib);
+  Diagnostics none;  // no library at all: assimp's default material, as before
+  EXPECT_TRUE(load_mesh(mesh, none).has_value()) << none.format_all();
+
+  std::ofstream(lib, std::ios::binary) << std::string("l\0a\0 45}", 8);
+  Diagnostics nul;
+  EXPECT_FALSE(load_mesh(mesh, nul).has_value());
+  EXPECT_NE(nul.format_all().find("lib.mtl': a text file (OBJ, MTL) with a NUL byte"),
+            std::string::npos)
+      << nul.format_all();
+  // The same bytes in the OBJ itself.
+  Diagnostics nul_obj;
+  EXPECT_FALSE(load_mesh(temp_mesh("nul.obj", obj + std::string("\0", 1)), nul_obj));
+  EXPECT_NE(nul_obj.format_all().find("with a NUL byte"), std::string::npos);
+
+  const std::string library = "newmtl m\nKd 1 0 0\n# " + std::string(60, 'x') + "\n";
+  std::ofstream(lib, std::ios::trunc) << library;
+  InputLimits tiny;
+  tiny.mesh_file_bytes = obj.size();  // the OBJ fits, its library does not
+  Diagnostics big;
+  EXPECT_FALSE(load_mesh(mesh, big, tiny).has_value());
+  EXPECT_NE(big.format_all().find("lib.mtl': " + std::to_string(library.size()) +
+                                  " bytes, more than the limit of " + std::to_string(obj.size())),
+            std::string::npos)
+      << big.format_all();
+
+  std::filesystem::remove(lib);
+  ASSERT_EQ(::mkfifo(lib.c_str(), 0600), 0);
+  Diagnostics fifo;
+  EXPECT_FALSE(load_mesh(mesh, fifo).has_value());
+  EXPECT_NE(fifo.format_all().find("lib.mtl': not a regular file"), std::string::npos)
+      << fifo.format_all();
+  std::filesystem::remove(lib);
 }
 
 }  // namespace
