@@ -1,7 +1,7 @@
 // vision::BlobDetector on a small RGBA image of fuzz-chosen size (up to 64 x 64) with detector
-// parameters in the ranges the world schema accepts and up to 8 target hues; the rest of the
-// input is the pixels (zero when it runs out). Checks what callers rely on: at most one blob per
-// target, in target order, inside the image.
+// parameters in the ranges the world schema accepts (either mask) and up to 8 target hues; the rest
+// of the input is the pixels (zero when it runs out). Checks what callers rely on: at most one blob
+// per target, in target order, inside the image.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstddef>
@@ -24,6 +24,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int median = in.ConsumeIntegralInRange(0, 7);  // 0 or odd 3..15
   p.median_px = median == 0 ? 0 : 2 * median + 1;
   p.open_px = in.ConsumeIntegralInRange(0, 15);
+  if (in.ConsumeBool()) {  // the whole schema range: the detector caps each weak floor itself
+    p.mask = BlobMask::hysteresis;
+    p.weak_value_min = in.ConsumeIntegralInRange(0, 255);
+    p.weak_saturation_min = in.ConsumeIntegralInRange(0, 255);
+    p.weak_hue_tolerance_deg = in.ConsumeFloatingPointInRange(0.001, 90.0);
+  }
 
   std::vector<vision::ColorTarget> targets(in.ConsumeIntegralInRange(0, 8));
   for (std::size_t i = 0; i < targets.size(); ++i) {
