@@ -119,15 +119,23 @@ std::string_view trimmed(std::string_view s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
-// A PLY file (first line "ply") whose header never ends: assimp 5.2's PLY reader keeps reading
+// The line's first word (as assimp's TokenMatch sees a keyword: followed by a space or the end).
+std::string_view first_word(std::string_view line) {
+  const std::string_view t = trimmed(line);
+  return t.substr(0, t.find_first_of(" \t"));
+}
+
+// A PLY file (first word "ply") whose header never ends: assimp 5.2's PLY reader keeps reading
 // at the end of such a file forever (found by fuzz/robot_mesh_fuzz), so it is rejected before
-// assimp sees it. Only the header's lines are read; binary data starts after end_header.
+// assimp sees it. A line ends the header as it does for assimp: its first word is end_header
+// ("end_headerx" does not, and ran forever too). Only the header's lines are read; binary data
+// starts after end_header.
 bool ply_header_never_ends(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || trimmed(line) != "ply") return false;
+  if (!std::getline(in, line) || first_word(line) != "ply") return false;
   while (std::getline(in, line))
-    if (starts_with(trimmed(line), "end_header")) return false;
+    if (first_word(line) == "end_header") return false;
   return true;
 }
 

@@ -120,7 +120,9 @@ TEST(MeshLoader, VerticesThatAreNotFiniteAreAnError) {
 
 // Regression (fuzz/robot_mesh_fuzz): assimp loops forever on a PLY header without end_header.
 TEST(MeshLoader, PlyHeaderWithoutEndIsAnErrorNotAHang) {
-  for (const char* tail : {"", "0 0 0\n1 0 0\n", "property float y\nname: not a mesh\n"}) {
+  // "end_headerx": not the keyword for assimp either (found by a 30-minute fuzz run).
+  for (const char* tail : {"", "0 0 0\n1 0 0\n", "property float y\nname: not a mesh\n",
+                           "property float x\nend_headerx\n0 0 0\n"}) {
     const std::string path = temp_mesh(
         "no_end_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + tail);
     Diagnostics diags;
