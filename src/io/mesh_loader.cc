@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace formsim::io {
 namespace {
@@ -113,30 +114,69 @@ void count(const aiScene* scene, const aiNode* n, std::size_t& vertices, std::si
   for (unsigned i = 0; i < n->mNumChildren; ++i) count(scene, n->mChildren[i], vertices, faces);
 }
 
-std::string_view trimmed(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+// The blank-separated words of a line.
+std::vector<std::string_view> words(std::string_view line) {
+  std::vector<std::string_view> out;
+  for (std::size_t at = 0;;) {
+    at = line.find_first_not_of(" \t\r", at);
+    if (at == std::string_view::npos) return out;
+    const std::size_t end = std::min(line.find_first_of(" \t\r", at), line.size());
+    out.push_back(line.substr(at, end - at));
+    at = end;
+  }
 }
 
-// The line's first word (as assimp's TokenMatch sees a keyword: followed by a space or the end).
-std::string_view first_word(std::string_view line) {
-  const std::string_view t = trimmed(line);
-  return t.substr(0, t.find_first_of(" \t"));
+bool is_ply_scalar_type(std::string_view t) {
+  static constexpr std::string_view kTypes[] = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes);
 }
 
-// A PLY file (first word "ply") whose header never ends: assimp 5.2's PLY reader keeps reading
-// at the end of such a file forever (found by fuzz/robot_mesh_fuzz), so it is rejected before
-// assimp sees it. A line ends the header as it does for assimp: its first word is end_header
-// ("end_headerx" does not, and ran forever too). Only the header's lines are read; binary data
-// starts after end_header.
-bool ply_header_never_ends(const std::filesystem::path& path) {
+// What is wrong with a PLY file's header, or nullopt. assimp 5.2 reads a file as PLY when its
+// first three bytes are "ply" in any case, and its header reader keeps reading at the end of a
+// file forever on a header it does not see end (found by fuzz/robot_mesh_fuzz three times: no
+// end_header, "end_headerx", a first line "ply\xff"). So the header is checked here first, line
+// by line against PLY's grammar (ply; format ascii|binary_little_endian|binary_big_endian 1.0;
+// comment and obj_info lines; element NAME COUNT; property TYPE NAME; property list TYPE TYPE
+// NAME; end_header), stricter than assimp's reader, never looser. Only the header is read.
+std::optional<std::string> ply_header_problem(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || first_word(line) != "ply") return false;
-  while (std::getline(in, line))
-    if (first_word(line) == "end_header") return false;
-  return true;
+  if (!std::getline(in, line) || line.size() < 3 ||
+      std::tolower(static_cast<unsigned char>(line[0])) != 'p' ||
+      std::tolower(static_cast<unsigned char>(line[1])) != 'l' ||
+      std::tolower(static_cast<unsigned char>(line[2])) != 'y')
+    return std::nullopt;  // not PLY to assimp
+  const auto bad = [](int n, const std::string& why) {
+    return "line " + std::to_string(n) + " of the PLY header " + why;
+  };
+  if (words(line) != std::vector<std::string_view>{"ply"}) return bad(1, "is not 'ply'");
+  bool format = false;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.find('\0') != std::string::npos) return bad(n, "holds a NUL byte");
+    const std::vector<std::string_view> w = words(line);
+    const std::string_view key = w.empty() ? std::string_view() : w[0];
+    if (key == "end_header" && w.size() == 1 && starts_with(line, key))
+      return format ? std::nullopt
+                    : std::optional<std::string>("the PLY header has no format line");
+    if (key == "comment" || key == "obj_info") continue;
+    bool ok = false;
+    if (key == "format") {
+      ok = !format && w.size() == 3 && w[2] == "1.0" &&
+           (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+      format = true;
+    } else if (key == "element") {
+      ok = w.size() == 3 && w[2].size() <= 10 &&
+           w[2].find_first_not_of("0123456789") == std::string_view::npos;
+    } else if (key == "property") {
+      ok =
+          (w.size() == 3 && is_ply_scalar_type(w[1])) ||
+          (w.size() == 5 && w[1] == "list" && is_ply_scalar_type(w[2]) && is_ply_scalar_type(w[3]));
+    }
+    if (!ok) return bad(n, "is not PLY: '" + std::string(line.substr(0, 60)) + "'");
+  }
+  return "the PLY header has no end_header line";
 }
 
 // Every file assimp opens for one mesh (the mesh itself and, for OBJ, its material libraries)
@@ -222,8 +262,8 @@ std::optional<model::Mesh> load_mesh(const std::filesystem::path& path, Diagnost
                            std::to_string(limits.mesh_file_bytes) + kLiftLimits);
     return std::nullopt;
   }
-  if (ply_header_never_ends(path)) {
-    diags.error(where, "cannot load mesh: the PLY header has no end_header line");
+  if (const auto problem = ply_header_problem(path)) {
+    diags.error(where, "cannot load mesh: " + *problem);
     return std::nullopt;
   }
   Assimp::Importer importer;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "support/scratch_dir.h"
 
@@ -118,17 +119,31 @@ TEST(MeshLoader, VerticesThatAreNotFiniteAreAnError) {
   }
 }
 
-// Regression (fuzz/robot_mesh_fuzz): assimp loops forever on a PLY header without end_header.
-TEST(MeshLoader, PlyHeaderWithoutEndIsAnErrorNotAHang) {
-  // "end_headerx": not the keyword for assimp either (found by a 30-minute fuzz run).
-  for (const char* tail : {"", "0 0 0\n1 0 0\n", "property float y\nname: not a mesh\n",
-                           "property float x\nend_headerx\n0 0 0\n"}) {
-    const std::string path = temp_mesh(
-        "no_end_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + tail);
+// Regression (fuzz/robot_mesh_fuzz): assimp loops forever on a PLY header it does not see end,
+// so a header is held to PLY's grammar first. "end_headerx" is not the keyword for assimp either,
+// and assimp reads "ply\xff" and "PLY" as PLY too (both found by 30-minute fuzz runs).
+TEST(MeshLoader, PlyHeaderOutsideTheGrammarIsAnErrorNotAHang) {
+  const std::string body = "format ascii 1.0\nelement vertex 3\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"ply\n" + body, "the PLY header has no end_header line"},
+      {"ply\n" + body + "0 0 0\n1 0 0\n", "line 4 of the PLY header is not PLY: '0 0 0'"},
+      {"ply\n" + body + "property float y\nname: not a mesh\n",
+       "line 5 of the PLY header is not PLY: 'name: not a mesh'"},
+      {"ply\n" + body + "property float x\nend_headerx\n0 0 0\n",
+       "line 5 of the PLY header is not PLY: 'end_headerx'"},
+      {"ply\xff\n" + body, "line 1 of the PLY header is not 'ply'"},
+      {"PLY\n" + body, "line 1 of the PLY header is not 'ply'"},
+      {"ply\n" + body + " end_header\n", "line 4 of the PLY header is not PLY: ' end_header'"},
+      {"ply\nelement vertex 3\nend_header\n", "the PLY header has no format line"},
+      {"ply\n" + body + "property list uchar int\nend_header\n", "line 4 of the PLY header"},
+      {"ply\n" + body + std::string("\0\n", 2) + "end_header\n",
+       "line 4 of the PLY header holds a NUL byte"}};
+  for (const auto& [text, message] : cases) {
     Diagnostics diags;
-    EXPECT_FALSE(load_mesh(path, diags).has_value()) << tail;
-    ASSERT_EQ(diags.items().size(), 1u) << tail;
-    EXPECT_EQ(diags.items()[0].message, "cannot load mesh: the PLY header has no end_header line");
+    EXPECT_FALSE(load_mesh(temp_mesh("bad_header.ply", text), diags).has_value()) << text;
+    ASSERT_EQ(diags.items().size(), 1u) << text;
+    EXPECT_EQ(diags.items()[0].message.rfind("cannot load mesh: " + message, 0), 0u)
+        << diags.format_all();
   }
 }
 
@@ -153,6 +168,11 @@ TEST(MeshLoader, AValidPlyStillLoads) {
   const auto mesh = load_mesh(path, diags);
   ASSERT_TRUE(mesh.has_value()) << diags.format_all();
   EXPECT_EQ(mesh->triangle_count(), 1u);
+  // CRLF line ends and blanks after end_header end the header too.
+  std::string crlf = std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  crlf.replace(crlf.find("end_header\n"), 11, "end_header \t\r\n");
+  Diagnostics d2;
+  EXPECT_TRUE(load_mesh(temp_mesh("good_crlf.ply", crlf), d2).has_value()) << d2.format_all();
 }
 
 TEST(MeshLoader, SizeVertexAndTriangleLimits) {
