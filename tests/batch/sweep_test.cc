@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -198,15 +199,30 @@ TEST(SweepSpec, DirectoryNamesAreSafeAndDistinct) {
   EXPECT_EQ(combination_dir_name(spec, {2}).find_first_of("/[] "), std::string::npos);
 }
 
+// Every spec in sweeps/, each with its run count and world (a new one must be added here).
 TEST(SweepSpec, ShippedSpecsAreValid) {
-  for (const auto& [file, runs] : std::vector<std::pair<std::string, std::size_t>>{
-           {"noise.yaml", 50}, {"lighting.yaml", 180}, {"noise-filter.yaml", 90}}) {
+  const std::map<std::string, std::pair<std::size_t, std::string>> shipped = {
+      {"noise.yaml", {50, "demo-diamond-n4.yaml"}},
+      {"lighting.yaml", {180, "demo-diamond-n4.yaml"}},
+      {"noise-filter.yaml", {90, "demo-diamond-n4.yaml"}},
+      {"detector-mask.yaml", {120, "demo-diamond-n4.yaml"}},
+      {"exposure.yaml", {64, "demo-diamond-n4.yaml"}},
+      {"rolling-shutter.yaml", {24, "demo-diamond-n4.yaml"}},
+      {"faults.yaml", {45, "t1-diamond-n4.yaml"}}};
+  std::size_t seen = 0;
+  for (const auto& entry : fs::directory_iterator(kSrc / "sweeps")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string file = entry.path().filename().string();
+    ++seen;
+    const auto it = shipped.find(file);
+    ASSERT_NE(it, shipped.end()) << file << " is not listed here";
     Diagnostics d;
-    const auto spec = load_sweep_spec(kSrc / "sweeps" / file, d, /*check_overrides=*/true);
+    const auto spec = load_sweep_spec(entry.path(), d, /*check_overrides=*/true);
     ASSERT_TRUE(spec) << file << "\n" << d.format_all();
-    EXPECT_EQ(expand_plan(*spec).size(), runs) << file;
-    EXPECT_EQ(spec->worlds[0].filename(), "demo-diamond-n4.yaml");
+    EXPECT_EQ(expand_plan(*spec).size(), it->second.first) << file;
+    EXPECT_EQ(spec->worlds[0].filename(), it->second.second) << file;
   }
+  EXPECT_EQ(seen, shipped.size());
 }
 
 TEST(SweepSpec, EveryErrorInOnePassWithItsPlace) {
