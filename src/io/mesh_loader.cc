@@ -19,6 +19,8 @@
 #include <system_error>
 #include <vector>
 
+#include "io/yaml_schema.h"
+
 namespace formsim::io {
 namespace {
 
@@ -182,10 +184,10 @@ std::optional<std::string> ply_header_problem(const std::filesystem::path& path)
 // Every file assimp opens for one mesh (the mesh itself and, for OBJ, its material libraries)
 // goes through this, so that each is held to what the mesh file is: a regular file (a FIFO or
 // device named by `mtllib` would block or never end) within the size limit, read whole into
-// memory. A text file (OBJ, MTL: every file of an OBJ mesh, whatever its library's name) holding
-// a NUL byte is refused: assimp 5.2's OBJ material parser runs past its buffer on one and writes
-// through a wild pointer (found by fuzz/robot_mesh_fuzz). A refused file is named in refused(),
-// for the error.
+// memory by yaml::read_text_file. A text file (OBJ, MTL: every file of an OBJ mesh, whatever its
+// library's name) holding a NUL byte is refused: assimp 5.2's OBJ material parser runs past its
+// buffer on one and writes through a wild pointer (found by fuzz/robot_mesh_fuzz). A refused file
+// is named in refused(), for the error.
 class GuardedIOSystem : public Assimp::IOSystem {
  public:
   GuardedIOSystem(const std::filesystem::path& mesh, std::uintmax_t max_bytes)
@@ -201,28 +203,21 @@ class GuardedIOSystem : public Assimp::IOSystem {
     if (std::strchr(mode, 'w') || std::strchr(mode, 'a')) return nullptr;  // never written
     const std::filesystem::path path(file);
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      if (std::filesystem::exists(path, ec)) refuse(path, "not a regular file");
-      return nullptr;  // a missing file: assimp's own handling (a material library is optional)
-    }
-    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-    if (ec || bytes > max_bytes_) {
-      refuse(path, ec ? "its size cannot be read"
-                      : std::to_string(bytes) + " bytes, more than the limit of " +
-                            std::to_string(max_bytes_) + kLiftLimits);
+    // A missing file: assimp's own handling (a material library is optional).
+    if (!std::filesystem::exists(path, ec)) return nullptr;
+    Diagnostics why;
+    std::optional<std::string> text = yaml::read_text_file(path, max_bytes_, why);
+    if (!text) {
+      refuse(path, why.items().front().message);
       return nullptr;
     }
-    auto data = std::make_unique<std::uint8_t[]>(bytes);
-    std::ifstream in(path, std::ios::binary);
-    if (!in.read(reinterpret_cast<char*>(data.get()), static_cast<std::streamsize>(bytes))) {
-      refuse(path, "cannot be read");
-      return nullptr;
-    }
-    if ((obj_mesh_ || is_text_format(path)) && std::memchr(data.get(), '\0', bytes) != nullptr) {
+    if ((obj_mesh_ || is_text_format(path)) && text->find('\0') != std::string::npos) {
       refuse(path, "a text file (OBJ, MTL) with a NUL byte");
       return nullptr;
     }
-    return new Assimp::MemoryIOStream(data.release(), bytes, /*own=*/true);
+    auto data = std::make_unique<std::uint8_t[]>(text->size());
+    std::memcpy(data.get(), text->data(), text->size());
+    return new Assimp::MemoryIOStream(data.release(), text->size(), /*own=*/true);
   }
   void Close(Assimp::IOStream* stream) override { delete stream; }
 

@@ -222,7 +222,7 @@ TEST(MeshLoader, MaterialLibrariesAreHeldToTheMeshsRules) {
   tiny.mesh_file_bytes = obj.size();  // the OBJ fits, its library does not
   Diagnostics big;
   EXPECT_FALSE(load_mesh(mesh, big, tiny).has_value());
-  EXPECT_NE(big.format_all().find("lib.mtl': " + std::to_string(library.size()) +
+  EXPECT_NE(big.format_all().find("lib.mtl': the file has " + std::to_string(library.size()) +
                                   " bytes, more than the limit of " + std::to_string(obj.size())),
             std::string::npos)
       << big.format_all();
