@@ -1,4 +1,4 @@
-# `cmake --install BUILD --prefix P`: the formsim binary (P/bin), the public headers
+# `cmake --install BUILD --prefix P`: the formsim binary (P/bin) and its video module, the public headers
 # (P/include/formsim/), libformsim.so (the C++ API, target formsim_api from src/api) and a CMake
 # package, so that `find_package(formsim)` gives
 #   formsim::formsim  the C++ API (formsim/trial.h ...), needs Eigen3
@@ -9,6 +9,8 @@ include(CMakePackageConfigHelpers)
 set(FORMSIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/formsim)
 
 install(TARGETS formsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The video module, where core/helper_module.h looks for it (P/lib/formsim, not the libdir).
+install(TARGETS formsim_videoio LIBRARY DESTINATION lib/formsim)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/formsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
 

@@ -1,5 +1,6 @@
 add_library(formsim_core
   diagnostics.cc
+  helper_module.cc
   rng.cc
   sha256.cc
 )

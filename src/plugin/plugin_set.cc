@@ -1,14 +1,11 @@
 #include "plugin/plugin_set.h"
 
-#include <dlfcn.h>
-
-#include <unistd.h>
-
 #include <cstdlib>
 #include <stdexcept>
 #include <system_error>
 #include <tuple>
 
+#include "core/helper_module.h"
 #include "plugin/plugin_controller.h"
 #include "plugin/plugin_detector.h"
 
@@ -16,37 +13,14 @@ namespace formsim::plugin {
 namespace fs = std::filesystem;
 
 std::optional<fs::path> python_bridge_path(std::vector<fs::path>* searched) {
-  std::vector<fs::path> candidates;
   if (const char* env = std::getenv("FORMSIM_PYTHON_BRIDGE"); env && *env) {
-    candidates.emplace_back(env);  // set: the only place looked at
-  } else {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-      const fs::path dir = exe.parent_path();
-      candidates.push_back(
-          (dir / "../../python/formsim/libformsim_python_bridge.so").lexically_normal());
-      candidates.push_back((dir / "../lib/formsim/libformsim_python_bridge.so").lexically_normal());
-    }
-    // Next to the library this code is in, when that is libformsim.so in a program of its own
-    // (Python, a user's program): build/src/api -> build/python/formsim, P/lib -> P/lib/formsim.
-    Dl_info info{};
-    if (dladdr(reinterpret_cast<void*>(&python_bridge_path), &info) && info.dli_fname) {
-      const fs::path lib = fs::weakly_canonical(fs::path(info.dli_fname), ec);
-      if (!ec && lib != exe) {
-        const fs::path dir = lib.parent_path();
-        candidates.push_back(
-            (dir / "../../python/formsim/libformsim_python_bridge.so").lexically_normal());
-        candidates.push_back((dir / "formsim/libformsim_python_bridge.so").lexically_normal());
-      }
-    }
-  }
-  if (searched) *searched = candidates;
-  for (const auto& c : candidates) {
+    const fs::path c(env);  // set: the only place looked at
+    if (searched) *searched = {c};
     std::error_code ec;
     if (fs::is_regular_file(c, ec)) return c;
+    return std::nullopt;
   }
-  return std::nullopt;
+  return find_helper_module("libformsim_python_bridge.so", "python/formsim", searched);
 }
 
 namespace {

@@ -1,14 +1,15 @@
 #include "video/video_writer.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <mutex>
 #include <string>
 #include <system_error>
 
-#include <unistd.h>
-
 #include "core/diagnostics.h"
+#include "core/helper_module.h"
+#include "video/videoio_module.h"
 
 namespace formsim::video {
 
@@ -19,8 +20,8 @@ struct VideoWriter::Impl {
   int height_px = 0;
   int frames = 0;
   bool closed = false;
-  cv::VideoWriter writer;
-  cv::Mat bgr;
+  const FormsimVideoio* io = nullptr;
+  void* writer = nullptr;  // io->open's
 };
 
 namespace {
@@ -33,12 +34,44 @@ std::filesystem::path partial_path_for(const std::filesystem::path& path) {
   return p;
 }
 
+constexpr const char* kModuleFile = "libformsim_videoio.so";
+
+// The video module, opened once per process (and never closed: FFmpeg keeps threads and
+// registrations). Throws formsim::Error naming where it looked when it is missing or stale.
+const FormsimVideoio& videoio() {
+  static std::once_flag once;
+  static const FormsimVideoio* api = nullptr;
+  static std::string problem;
+  std::call_once(once, [] {
+    std::vector<std::filesystem::path> searched;
+    const auto path = find_helper_module(kModuleFile, "lib/formsim", &searched);
+    if (!path) {
+      problem = std::string("the video module ") + kModuleFile + " is not installed (searched";
+      for (const auto& s : searched) problem.append(" ").append(s.string());
+      problem += ")";
+      return;
+    }
+    void* lib = ::dlopen(path->c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+      problem = "cannot load the video module " + path->string() + ": " + ::dlerror();
+      return;
+    }
+    const auto entry = reinterpret_cast<FormsimVideoioEntry>(::dlsym(lib, "formsim_videoio"));
+    const FormsimVideoio* got = entry ? entry() : nullptr;
+    if (!got || got->abi != kFormsimVideoioAbi) {
+      problem = "the video module " + path->string() + " is from another formsim version";
+      return;
+    }
+    api = got;
+  });
+  if (!api) throw Error(problem);
+  return *api;
+}
+
 // OpenCV's writer does not report a failed write (a full disk, a file size limit): the file is
 // read back and must hold every frame written, else it is incomplete.
-bool complete(const std::filesystem::path& path, int frames) {
-  cv::VideoCapture cap;
-  if (!cap.open(path.string(), cv::CAP_FFMPEG) || !cap.isOpened()) return false;
-  return static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)) == frames;
+bool complete(const FormsimVideoio& io, const std::filesystem::path& path, int frames) {
+  return io.count_frames(path.c_str()) == frames;
 }
 
 }  // namespace
@@ -52,10 +85,9 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width_px, int he
   impl_->partial_path = partial_path_for(path);
   impl_->width_px = width_px;
   impl_->height_px = height_px;
-  const bool opened = impl_->writer.open(impl_->partial_path.string(), cv::CAP_FFMPEG,
-                                         cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps,
-                                         cv::Size(width_px, height_px), true);
-  if (!opened || !impl_->writer.isOpened()) {
+  impl_->io = &videoio();
+  impl_->writer = impl_->io->open(impl_->partial_path.c_str(), width_px, height_px, fps);
+  if (!impl_->writer) {
     std::error_code ec;
     std::filesystem::remove(impl_->partial_path, ec);
     throw Error("cannot open an H.264 (avc1) video writer for '" + path.string() + "'");
@@ -77,19 +109,18 @@ void VideoWriter::write(const ImageRgba& frame) {
     throw Error("video '" + impl_->final_path.string() + "': frame is " +
                 std::to_string(frame.width) + "x" + std::to_string(frame.height) + ", expected " +
                 std::to_string(impl_->width_px) + "x" + std::to_string(impl_->height_px));
-  const cv::Mat rgba(frame.height, frame.width, CV_8UC4,
-                     const_cast<std::uint8_t*>(frame.pixels.data()));
-  cv::cvtColor(rgba, impl_->bgr, cv::COLOR_RGBA2BGR);
-  impl_->writer.write(impl_->bgr);
+  if (impl_->io->write_rgba(impl_->writer, frame.pixels.data()) != 0)
+    throw Error("cannot write a frame to video '" + impl_->final_path.string() + "'");
   ++impl_->frames;
 }
 
 void VideoWriter::close() {
   if (impl_->closed) return;
   impl_->closed = true;
-  impl_->writer.release();
+  impl_->io->release(impl_->writer);
+  impl_->writer = nullptr;
   std::error_code ec;
-  if (impl_->frames > 0 && !complete(impl_->partial_path, impl_->frames)) {
+  if (impl_->frames > 0 && !complete(*impl_->io, impl_->partial_path, impl_->frames)) {
     std::filesystem::remove(impl_->partial_path, ec);
     throw Error("cannot write video '" + impl_->final_path.string() +
                 "': the file is incomplete (disk full or a file size limit?)");

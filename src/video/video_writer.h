@@ -1,7 +1,7 @@
 #pragma once
 // H.264 MP4 at simulation time (one frame per control tick at the control rate), written through
-// OpenCV's FFmpeg back end to a temporary file that is renamed into place by close(). Its own
-// target (formsim_video) so that OpenCV's videoio reaches only what writes videos.
+// OpenCV's FFmpeg back end to a temporary file that is renamed into place by close(). The encoder
+// is in the module libformsim_videoio.so (videoio_module.h), opened with the first writer.
 #include <filesystem>
 #include <memory>
 

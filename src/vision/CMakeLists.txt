@@ -4,6 +4,7 @@ add_library(formsim_vision
 )
 target_include_directories(formsim_vision PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_vision PUBLIC formsim_core PRIVATE opencv_core opencv_imgproc formsim_warnings)
-target_sources(formsim_vision PRIVATE camera_model.cc png_codec.cc)
-target_link_libraries(formsim_vision PRIVATE opencv_imgcodecs)
+# PNG and JPEG through libpng and libjpeg-turbo, not OpenCV's imgcodecs (and its codec libraries).
+target_sources(formsim_vision PRIVATE camera_model.cc jpeg_codec.cc png_codec.cc)
+target_link_libraries(formsim_vision PRIVATE PNG::PNG JPEG::JPEG)
 target_sources(formsim_vision PRIVATE oracle.cc)

@@ -1,8 +1,9 @@
 #include "vision/camera_model.h"
 
+#include "vision/jpeg_codec.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/hal.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -220,11 +221,11 @@ struct CameraModel::Impl {
   int jpeg_quality = 0;
 
   // Scratch (see the thread-safety note in the header).
-  mutable cv::Mat rgb8, fa, fb, motion_kx, bgr, decoded, mosaic8;
+  mutable cv::Mat rgb8, fa, fb, motion_kx, mosaic8;
   mutable std::array<cv::Mat, 3> planes;
   mutable std::vector<float> mosaic;
   mutable std::vector<float> noise, sigma;
-  mutable std::vector<std::uint8_t> jpeg_bytes;
+  mutable JpegRoundTrip jpeg;
 
   // Auto exposure: this frame's gain 2^ev from `st`, which then holds the next frame's offset.
   float auto_exposure(CameraState& st, double frame_period_s) const;
@@ -570,16 +571,7 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
     }
   }
 
-  if (m.jpeg_quality > 0) {
-    cv::cvtColor(rgba, m.bgr, cv::COLOR_RGBA2BGR);
-    const std::vector<int> params{cv::IMWRITE_JPEG_QUALITY, m.jpeg_quality};
-    if (!cv::imencode(".jpg", m.bgr, m.jpeg_bytes, params))
-      throw std::runtime_error("vision: JPEG encoding failed");
-    cv::imdecode(m.jpeg_bytes, cv::IMREAD_COLOR, &m.decoded);
-    if (m.decoded.rows != m.h || m.decoded.cols != m.w || m.decoded.type() != CV_8UC3)
-      throw std::runtime_error("vision: JPEG decoding failed");
-    cv::cvtColor(m.decoded, rgba, cv::COLOR_BGR2RGBA);  // writes into image.pixels, alpha 255
-  }
+  if (m.jpeg_quality > 0) m.jpeg.apply(bytes, m.w, m.h, m.jpeg_quality);  // alpha 255
 }
 
 FrameDelayLine::FrameDelayLine(int latency_frames, double drop_prob)

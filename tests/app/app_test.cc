@@ -115,6 +115,34 @@ TEST(App, RunWritesContractOutputsAndVideo) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// A run without --video never maps OpenCV's videoio or imgcodecs (FFmpeg and the image codecs,
+// most of a process's start-up); with --video it opens the video module. ld.so's own log of
+// every object it loads (LD_DEBUG=files) is the witness, dlopen included.
+TEST(App, TheVideoModuleAndTheImageCodecsLoadOnlyForAVideo) {
+  const fs::path d = scratch("lazy_video");
+  const auto loaded = [&](const std::string& tag, const std::string& flags) {
+    const fs::path log = d / tag;
+    const ShellResult r =
+        sh("LD_DEBUG=files LD_DEBUG_OUTPUT=" + log.string() + " " + kBin + " run " + kSrc +
+           "/worlds/follow-n2.yaml --out " + (d / (tag + "_out")).string() +
+           " -q --set duration.max_sim_s=1 " + flags);
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::string all;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename().string().rfind(tag + ".", 0) == 0) all += slurp(e.path());
+    EXPECT_FALSE(all.empty()) << "no LD_DEBUG log for " << tag;
+    return all;
+  };
+  const std::string plain = loaded("plain", "");
+  EXPECT_NE(plain.find("libBulletDynamics"), std::string::npos);  // the log is a real one
+  for (const char* lib :
+       {"libopencv_videoio", "libopencv_imgcodecs", "libavcodec", "libformsim_videoio"})
+    EXPECT_EQ(plain.find(lib), std::string::npos) << lib << " loaded without --video";
+  const std::string with_video = loaded("video", "--video " + (d / "v.mp4").string());
+  for (const char* lib : {"libformsim_videoio", "libopencv_videoio", "libavcodec"})
+    EXPECT_NE(with_video.find(lib), std::string::npos) << lib << " not loaded for --video";
+}
+
 TEST(App, PerceptionFlagPicksTheOracle) {
   const fs::path d = scratch("oracle");
   const ShellResult r =

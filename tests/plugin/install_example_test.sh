@@ -22,3 +22,11 @@ done
   --controller "2=plugin:$tmp/example/libcentre_follower.so"
 cat "$tmp/out/summary.json" | grep -E '"(success|failure_reason|ft2_m|pct_in_formation_after_ft2)"' -A0
 grep -q '"success": true' "$tmp/out/summary.json" || { echo "the follower did not succeed"; exit 1; }
+
+# The installed binary finds its video module (P/lib/formsim) and writes a whole MP4.
+"$tmp/prefix/bin/formsim" run "$src/worlds/follow-n2.yaml" --out "$tmp/video" -q \
+  --set duration.max_sim_s=2 --video "$tmp/video/trial.mp4"
+[ -s "$tmp/video/trial.mp4" ] || { echo "the installed formsim wrote no video"; exit 1; }
+frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
+  -of csv=p=0 "$tmp/video/trial.mp4")
+[ "$frames" -gt 0 ] || { echo "the installed formsim's video has no frames"; exit 1; }

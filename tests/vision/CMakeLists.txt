@@ -7,4 +7,8 @@ formsim_add_test(oracle_vs_render_test SOURCES oracle_vs_render_test.cc
 formsim_add_test(camera_model_test SOURCES camera_model_test.cc LIBS formsim_vision opencv_core opencv_calib3d)
 formsim_add_test(camera_sensor_test SOURCES camera_sensor_test.cc LIBS formsim_vision opencv_core opencv_imgproc)
 formsim_add_test(overlay_test SOURCES overlay_test.cc LIBS formsim_vision)
-formsim_add_test(png_codec_test SOURCES png_codec_test.cc LIBS formsim_vision)
+formsim_add_test(png_codec_test SOURCES png_codec_test.cc
+  LIBS formsim_vision opencv_core opencv_imgcodecs)  # imgcodecs: the other PNG codec
+# opencv_imgcodecs: the reference the JPEG stage must match byte for byte.
+formsim_add_test(jpeg_codec_test SOURCES jpeg_codec_test.cc
+  LIBS formsim_vision opencv_core opencv_imgproc opencv_imgcodecs)

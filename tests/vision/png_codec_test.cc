@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 namespace formsim::vision {
@@ -34,6 +36,40 @@ TEST(PngCodec, OtherSizesAndJunkAreRefused) {
   std::string big = png;
   big[16] = 0x7f;
   EXPECT_FALSE(decode_png_rgba(big.data(), big.size(), 8, 8).has_value());
+}
+
+// Recordings written before the codec moved from OpenCV to libpng still replay, and other PNG
+// readers read ours. OpenCV keeps RGBA as BGRA in memory: channels 0 and 2 swap.
+TEST(PngCodec, OpenCvReadsOursAndWeReadOpenCvs) {
+  const auto px = noise(21, 13);
+  const std::string png = encode_png_rgba(px.data(), 21, 13);
+  const cv::Mat ours =
+      cv::imdecode(cv::Mat(1, static_cast<int>(png.size()), CV_8UC1, const_cast<char*>(png.data())),
+                   cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(ours.type(), CV_8UC4);
+  cv::Mat bgra(13, 21, CV_8UC4);
+  for (int i = 0; i < 21 * 13; ++i) {
+    const std::uint8_t* p = px.data() + 4 * i;
+    std::uint8_t* q = bgra.data + 4 * i;
+    q[0] = p[2], q[1] = p[1], q[2] = p[0], q[3] = p[3];
+  }
+  EXPECT_EQ(cv::norm(ours, bgra, cv::NORM_INF), 0.0);
+
+  std::vector<std::uint8_t> theirs;
+  ASSERT_TRUE(cv::imencode(".png", bgra, theirs, {cv::IMWRITE_PNG_COMPRESSION, 3}));
+  const auto back =
+      decode_png_rgba(reinterpret_cast<const char*>(theirs.data()), theirs.size(), 21, 13);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_TRUE(*back == px);
+}
+
+// Only 8-bit RGBA of the stated size: a grey PNG of the right size is refused, not converted.
+TEST(PngCodec, OtherPixelFormatsAreRefused) {
+  const cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(7));
+  std::vector<std::uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", grey, png));
+  EXPECT_FALSE(
+      decode_png_rgba(reinterpret_cast<const char*>(png.data()), png.size(), 8, 8).has_value());
 }
 
 }  // namespace
