@@ -67,19 +67,22 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   const Vec2 h = p.body.chassis_half_size_m;
   const double window = half_width_rad + p.def.friend_laser_window_margin_rad;
   const auto n = obs.laser_ranges_m.size();
-  std::vector<std::pair<double, double>> beams;  // (angle, range) of hits near the ray
+  struct Beam {
+    Vec2 dir;  // unit(angle), once per beam rather than once per beam and scanned distance
+    double range_m;
+  };
+  std::vector<Beam> beams;  // the hits near the ray
   if (n >= 2) {
     const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
     for (std::size_t i = 0; i < n; ++i) {
       const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
       if (std::abs(wrap_angle_rad(a - bearing)) <= window &&
           obs.laser_ranges_m[i] < obs.laser_range_max_m * 0.999)
-        beams.emplace_back(a, obs.laser_ranges_m[i]);
+        beams.push_back({unit(a), obs.laser_ranges_m[i]});
     }
   }
-  // Distance at which a beam from the laser along `a` enters the box centred at c (slab test).
-  auto box_range = [&](const Vec2& c, double a) {
-    const Vec2 d = unit(a);
+  // Distance at which a beam from the laser along d enters the box centred at c (slab test).
+  auto box_range = [&](const Vec2& c, const Vec2& d) {
     double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
     for (int k = 0; k < 2; ++k) {
       const double lo = c[k] - h[k] - las[k], hi = c[k] + h[k] - las[k];
@@ -98,8 +101,8 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
     const Vec2 c = cam + t * u + box_offset;
     double sum = 0.0;
     int used = 0;
-    for (const auto& [a, r] : beams) {
-      const double pred = box_range(c, a);
+    for (const auto& [d, r] : beams) {
+      const double pred = box_range(c, d);
       if (!std::isfinite(pred)) continue;  // this beam misses the box: it saw something else
       const double e = std::min(std::abs(r - pred), p.def.friend_laser_residual_cap_m);
       sum += e * e;

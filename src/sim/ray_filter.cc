@@ -39,6 +39,95 @@ bool crosses_box(const Vec3& p, const Vec3& u, const Vec3& lo, const Vec3& hi, d
   return true;
 }
 
+// The closest approach to the origin of the 2-D segment a + s b, s in [s0, s1], squared.
+double closest_sq_2d(double ax, double ay, double bx, double by, double s0, double s1) {
+  const double bb = bx * bx + by * by;
+  const double s = bb > 0.0 ? std::clamp(-(ax * bx + ay * by) / bb, s0, s1) : s0;
+  const double x = ax + s * bx, y = ay + s * by;
+  return x * x + y * y;
+}
+
+// Whether the segment P + s D, s in [0, 1], comes within kClear_m of the solid (a conservative
+// "maybe": true whenever the exact distance is below kClear_m).
+bool maybe_hits(const RayTarget& g, const Vec3& P_W, const Vec3& D_W) {
+  const Vec3 p = g.R_W_O.transpose() * (P_W - g.p_W_O);
+  const Vec3 d = g.R_W_O.transpose() * D_W;
+  switch (g.solid) {
+    case RayTarget::Solid::box: {
+      const double len = d.norm();
+      return len > 0.0 && crosses_box(p, d / len, -g.half_m, g.half_m, len, kClear_m);
+    }
+    case RayTarget::Solid::sphere: {
+      const double dd = d.squaredNorm();
+      const double s = dd > 0.0 ? std::clamp(-p.dot(d) / dd, 0.0, 1.0) : 0.0;
+      const double r = g.half_m.x() + kClear_m;
+      return (p + s * d).squaredNorm() <= r * r;
+    }
+    case RayTarget::Solid::cylinder: {
+      // Clip to the slab along the axis, then the closest approach to the axis in the other two.
+      const int a = g.axis, i = (a + 1) % 3, j = (a + 2) % 3;
+      const double h = g.half_m.y() + kClear_m;
+      double s0 = 0.0, s1 = 1.0;
+      if (d[a] == 0.0) {
+        if (std::abs(p[a]) > h) return false;
+      } else {
+        double t0 = (-h - p[a]) / d[a], t1 = (h - p[a]) / d[a];
+        if (t0 > t1) std::swap(t0, t1);
+        s0 = std::max(s0, t0);
+        s1 = std::min(s1, t1);
+        if (s0 > s1) return false;
+      }
+      const double r = g.half_m.x() + kClear_m;
+      return closest_sq_2d(p[i], p[j], d[i], d[j], s0, s1) <= r * r;
+    }
+    case RayTarget::Solid::none:
+      break;
+  }
+  return true;
+}
+
+// The solid a shape is at most (its full extents, margin included), for the exact miss test.
+void read_solid(const btCollisionShape* shape, const btTransform& T, RayTarget& g) {
+  const btVector3 one(1, 1, 1);
+  if (!(shape->getLocalScaling() == one)) return;
+  switch (shape->getShapeType()) {
+    case BOX_SHAPE_PROXYTYPE: {
+      // btBoxShape's support point is the corner at (implicit + margin): a sharp box.
+      const auto* b = static_cast<const btBoxShape*>(shape);
+      g.solid = RayTarget::Solid::box;
+      g.half_m = widen(b->getHalfExtentsWithoutMargin()).cwiseAbs() +
+                 Vec3::Constant(static_cast<double>(b->getMargin()));
+      break;
+    }
+    case SPHERE_SHAPE_PROXYTYPE: {
+      const auto* sp = static_cast<const btSphereShape*>(shape);
+      g.solid = RayTarget::Solid::sphere;
+      g.half_m.x() = std::max(std::abs(static_cast<double>(sp->getRadius())),
+                              static_cast<double>(sp->getMargin()));
+      break;
+    }
+    case CYLINDER_SHAPE_PROXYTYPE: {
+      // Bullet's cylinder is its implicit one grown by the margin (rounded edges): inside the
+      // sharp cylinder of radius and half height |implicit| + margin.
+      const auto* c = static_cast<const btCylinderShape*>(shape);
+      const int a = c->getUpAxis();
+      const Vec3 implicit = widen(c->getHalfExtentsWithoutMargin()).cwiseAbs();
+      const double m = static_cast<double>(c->getMargin());
+      g.solid = RayTarget::Solid::cylinder;
+      g.axis = a;
+      g.half_m.x() = std::max(implicit[(a + 1) % 3], implicit[(a + 2) % 3]) + m;
+      g.half_m.y() = implicit[a] + m;
+      break;
+    }
+    default:
+      return;
+  }
+  const btMatrix3x3& B = T.getBasis();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.R_W_O(r, c) = static_cast<double>(B[r][c]);
+  g.p_W_O = widen(T.getOrigin());
+}
+
 }  // namespace
 
 void RayFilter::collect(const btCollisionWorld& world,
@@ -66,6 +155,7 @@ void RayFilter::collect(const btCollisionWorld& world,
       g.box_max_W = widen(proxy->leaf->volume.Maxs());
       g.centre_W = 0.5 * (g.box_min_W + g.box_max_W);
       g.radius_m = 0.5 * (g.box_max_W - g.box_min_W).norm() + kBoxSlack_m;
+      read_solid(shape, o->getWorldTransform(), g);
     }
     targets_.push_back(g);
   }
@@ -98,6 +188,10 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
       const double along = std::clamp(c.dot(U), 0.0, length);
       if ((c - along * U).squaredNorm() > g.radius_m * g.radius_m) continue;
       if (!crosses_box(P, U, g.box_min_W, g.box_max_W, length, kBoxSlack_m)) continue;
+      if (!maybe_hits(g, P, D)) {
+        ++tests_spared_;
+        continue;
+      }
     }
     if (!cb) {
       cb.emplace(from, to);

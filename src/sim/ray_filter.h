@@ -8,16 +8,21 @@
 // infinite, so every ray pays for it). Its answer is the smallest hit fraction over those objects,
 // and each object's fraction depends neither on the others nor on their order.
 //
-// RayFilter keeps that answer bit for bit and changes only how the objects to ask are found: it
-// reads each object's broadphase leaf box once per scan, keeps for a laser fan only the beams
-// that can reach each box (an angular window in the scan plane), tests the ray against the box
-// as the broadphase walk does (grown by a hair, so it never asks fewer objects), skips the floor
-// plane for a ray that stays clear on one side of it (its triangle test returns at once then),
-// and runs Bullet's own rayTestSingle on the rest. It cannot skip an object whose box the ray
-// crosses, even one the ray passes well clear of: the subsimplex cast gives up after 32
-// iterations and then reports the point it reached as a hit (tests/sim/ray_filter_test.cc found
-// such a phantom hit 0.3 m from a box), and the old ranges include those. The geometry stays
-// Bullet's: the targets are read from the collision world each scan.
+// RayFilter keeps that answer for every ray that comes within kClear_m of a shape, and changes
+// how the objects to ask are found: it reads each object's broadphase leaf box once per scan,
+// keeps for a laser fan only the beams that can reach each box (an angular window in the scan
+// plane), tests the ray against the box as the broadphase walk does (grown by a hair, so it never
+// asks fewer objects), skips the floor plane for a ray that stays clear on one side of it (its
+// triangle test returns at once then), and runs Bullet's own rayTestSingle on the rest, except a
+// box, sphere or cylinder that the ray passes more than kClear_m clear of (an exact test on the
+// shape's full extents, margin included). That spares most convex casts, which were most of a
+// scan (a beam crosses the boxes of robots' wheels and casters far more often than the shapes).
+//
+// What it changes: Bullet's convex cast stops once the ray is within 1 cm of the shape
+// (btSubsimplexConvexCast's tolerance, a squared distance of 1e-4 m^2), so grazing rays report
+// hits up to 1 cm outside a shape; kClear_m keeps all of those. Beyond it, the cast also gives
+// up after 32 iterations and reports the point it reached as a hit (one 0.3 m from a box in
+// tests/sim/ray_filter_test.cc): those far hits, 53 of 79 026 hits in that test, are removed.
 #include <btBulletDynamicsCommon.h>
 
 #include <array>
@@ -27,9 +32,20 @@
 
 namespace formsim::sim {
 
+// A ray that passes farther than this from a box, sphere or cylinder misses it (see above): the
+// subsimplex cast's 1 cm tolerance plus float rounding, so that every hit Bullet computes in
+// earnest is still computed by Bullet.
+inline constexpr double kClear_m = 0.011;
+
 struct RayTarget {
   const btCollisionObject* object = nullptr;
   bool plane = false;  // a btStaticPlaneShape: n . x = offset
+  // The exact miss test: the shape in its own frame O (unscaled boxes, spheres, cylinders).
+  enum class Solid { none, box, sphere, cylinder } solid = Solid::none;
+  Mat3 R_W_O = Mat3::Identity();
+  Vec3 p_W_O = Vec3::Zero();
+  Vec3 half_m = Vec3::Zero();  // box: half extents; sphere: x radius; cylinder: x radius, y half
+  int axis = 2;                // cylinder: its axis in O
   Vec3 plane_normal_W = Vec3::UnitZ();
   double plane_offset_m = 0.0;
   Vec3 box_min_W, box_max_W;  // the broadphase leaf's box (contains the proxy's AABB)
@@ -57,8 +73,10 @@ class RayFilter {
   // The targets whose fan window holds beam i (after fan_windows).
   const std::vector<int>& beam_targets(int i);
 
-  // rayTestSingle calls made by cast() since construction (for the roofline report).
+  // rayTestSingle calls made by cast() since construction (for the roofline report), and the
+  // objects whose box a ray crossed but whose shape it passed clear of, left unasked.
   long long tests_asked() const { return tests_asked_; }
+  long long tests_spared() const { return tests_spared_; }
 
  private:
   std::vector<RayTarget> targets_;
@@ -69,6 +87,7 @@ class RayFilter {
   std::vector<Window> windows_;
   std::vector<int> beam_;  // scratch for beam_targets
   mutable long long tests_asked_ = 0;
+  mutable long long tests_spared_ = 0;
 };
 
 }  // namespace formsim::sim

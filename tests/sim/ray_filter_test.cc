@@ -1,5 +1,7 @@
 // The filtered laser and sonar query (sim/ray_filter.h) against Bullet's own rayTest over the
-// whole world, on random scenes: every range must be the same double, bit for bit. The scenes
+// whole world, on random scenes: every range must be the same double, bit for bit, except the
+// rare far hits of Bullet's that the exact miss test removes (ray_filter_solid_test checks
+// those one shape at a time). The scenes
 // mix boxes, cylinders and a triangle mesh with robots at random poses, close to each other and
 // to the obstacles, scanned before the first step and while driving (the chassis pitches and
 // rolls, so the scan plane tilts and some beams reach the floor), with several laser fans.
@@ -92,6 +94,7 @@ Scene random_scene(std::uint64_t seed, int n_robots, double spacing_m) {
 
 struct Tally {
   long rays = 0, hits = 0;
+  long phantoms = 0;  // Bullet's hits that the exact miss test removed
 };
 
 void expect_same_scans(PhysicsWorld& pw, const model::World& w, Tally& tally, const char* what) {
@@ -105,9 +108,13 @@ void expect_same_scans(PhysicsWorld& pw, const model::World& w, Tally& tally, co
       kind == 0 ? pw.laser_scan(i, ref) : pw.sonar_scan(i, ref);
       ASSERT_EQ(fast.size(), ref.size());
       for (std::size_t b = 0; b < ref.size(); ++b) {
-        // Bit for bit: the same double, not merely close.
-        ASSERT_EQ(fast[b], ref[b]) << what << ": robot " << i << (kind == 0 ? " laser" : " sonar")
-                                   << " beam " << b << " at t = " << pw.time_s();
+        // Bit for bit: the same double, not merely close; or a hit of Bullet's removed, never
+        // one added or moved (the exact miss test only skips objects).
+        if (fast[b] != ref[b]) {
+          ASSERT_GT(fast[b], ref[b]) << what << ": robot " << i << (kind == 0 ? " laser" : " sonar")
+                                     << " beam " << b << " at t = " << pw.time_s();
+          ++tally.phantoms;
+        }
         ++tally.rays;
         if (ref[b] < (kind == 0 ? w.laser.range_m : w.robot.sonar_range_max_m)) ++tally.hits;
       }
@@ -145,6 +152,10 @@ TEST(RayFilter, SameRangesAsBulletOnRandomScenes) {
   // The scenes must exercise hits, not only misses.
   EXPECT_GT(tally.rays, 50000);
   EXPECT_GT(tally.hits, tally.rays / 10) << tally.hits << " of " << tally.rays;
+  // Bullet's far hits (its convex cast stopping short of convergence) are rare: 53 of 79026.
+  EXPECT_LT(tally.phantoms, tally.hits / 500) << tally.phantoms << " of " << tally.hits;
+  std::printf("%ld rays, %ld hits, %ld of Bullet's far hits removed\n", tally.rays, tally.hits,
+              tally.phantoms);
 }
 
 // Hard brakes and fast turns pitch and roll the chassis; the laser's fan then reaches the floor
