@@ -146,6 +146,12 @@ PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& o) {
   std::vector<std::string> env;
   for (char** e = environ; e && *e; ++e) env.emplace_back(*e);
   if (o.jobs > 1 && std::getenv("LP_NUM_THREADS") == nullptr) env.emplace_back("LP_NUM_THREADS=1");
+  // Each worker is a new process whose set-up (Mesa's LLVM, assimp's 16 MB OBJ read buffer)
+  // touches tens of MB of fresh memory. Transparent huge pages for malloc's blocks take a run's
+  // page faults from about 13 000 to 5 000 (0.28 -> 0.18 s of set-up on a VM where a fault costs
+  // 12 us). What a run writes does not depend on it; a user's own GLIBC_TUNABLES wins.
+  if (std::getenv("GLIBC_TUNABLES") == nullptr)
+    env.emplace_back("GLIBC_TUNABLES=glibc.malloc.hugetlb=1");
 
   Progress progress(o.quiet, static_cast<int>(jobs.size()), o.jobs, o.tool);
   progress.start(out.done, out.failed);

@@ -37,13 +37,14 @@ struct PoolOutcome {
 
 // Runs the jobs whose dir/summary.json is missing or garbled, `jobs` at once, each in its own
 // process group with stdout and stderr in dir/worker.log (kept when not empty), LP_NUM_THREADS=1
-// when jobs > 1 unless set. A worker that crashes, exits non-zero or writes no readable
-// summary.json gives a failed row with the reason, recorded in its directory (record_failure;
-// a job that runs again loses its old record first). Progress goes to stderr: "[done/total] F
-// failed, ETA ..." (one line per finished run, or redrawn on a terminal). The first SIGINT or
-// SIGTERM stops launching and waits for the running workers; the second terminates them (their
-// runs are not done, nor are those of workers killed by a signal after the first). Throws ArgError
-// for jobs < 1, formsim::Error on I/O errors or without a command.
+// when jobs > 1 unless set, GLIBC_TUNABLES=glibc.malloc.hugetlb=1 unless set. A worker that
+// crashes, exits non-zero or writes no readable summary.json gives a failed row with the reason,
+// recorded in its directory (record_failure; a job that runs again loses its old record first).
+// Progress goes to stderr: "[done/total] F failed, ETA ..." (one line per finished run, or redrawn
+// on a terminal). The first SIGINT or SIGTERM stops launching and waits for the running workers;
+// the second terminates them (their runs are not done, nor are those of workers killed by a signal
+// after the first). Throws ArgError for jobs < 1, formsim::Error on I/O errors or without a
+// command.
 PoolOutcome run_pool(const std::vector<Job>& jobs, const PoolOptions& options);
 
 }  // namespace formsim::batch

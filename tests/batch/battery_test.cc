@@ -314,6 +314,7 @@ const char* kFakeWorker = R"(#!/bin/sh
 ulimit -c 0
 world=$(basename "$2" .yaml); out=$4; seed=$6
 printf '%s\n' "${LP_NUM_THREADS:-unset}" > "$out/lp"
+printf '%s\n' "${GLIBC_TUNABLES:-unset}" > "$out/tunables"
 case "$world" in
   crash) kill -SEGV $$ ;;
   exit1) echo "first line" >&2; echo "boom: it broke" >&2; exit 1 ;;
@@ -408,6 +409,21 @@ TEST(BatteryProcesses, OneJobLeavesLpNumThreadsAlone) {
   ::unsetenv("LP_NUM_THREADS");
   ASSERT_EQ(b.run(), 0);
   EXPECT_EQ(slurp(b.run_dir("good", 1) / "lp"), "unset\n");
+}
+
+TEST(BatteryProcesses, WorkersGetHugePagesForMallocUnlessTunablesAreSet) {
+  ::unsetenv("GLIBC_TUNABLES");
+  FakeBattery a("tunables", {"good"});
+  a.seeds = 1;
+  ASSERT_EQ(a.run(), 0);
+  EXPECT_EQ(slurp(a.run_dir("good", 1) / "tunables"), "glibc.malloc.hugetlb=1\n");
+
+  ::setenv("GLIBC_TUNABLES", "glibc.malloc.arena_max=2", 1);
+  FakeBattery b("tunables_kept", {"good"});
+  b.seeds = 1;
+  ASSERT_EQ(b.run(), 0);
+  ::unsetenv("GLIBC_TUNABLES");
+  EXPECT_EQ(slurp(b.run_dir("good", 1) / "tunables"), "glibc.malloc.arena_max=2\n");
 }
 
 // Runs the battery in a child process, sends it `interrupts` SIGINTs once the first worker has
