@@ -46,7 +46,7 @@ TEST_P(Table5Row, Succeeds) {
 // Known gaps, not asserted (each fails on seed 1 or 2; the 10-seed paper battery's successes in
 // docs/results.md): the obstacle field with the Pioneer (4/10; seeds 1 and 2 fail: a robot loses
 // its friend behind a box and the chain breaks), the obstacle field with the 25 cm robot (6/10;
-// seed 1 fails) and the line at wall1 with the 25 cm robot (3/10; seeds 1 and 2 fail). They are
+// seed 1 fails) and the line at wall1 with the 25 cm robot (6/10; seed 1 fails). They are
 // issue 13's item 6; a (row, robot) comes back here once both seeds pass, never with one seed.
 // Also: line at wall2 passes, but wall2 does not split the line yet (no second phase), so it
 // asserts only that the line forms and holds past the wall.
