@@ -44,18 +44,6 @@ RngStream RngStream::for_purpose(std::uint64_t master_seed, std::uint64_t trial,
   return RngStream(h);
 }
 
-std::uint64_t RngStream::next_u64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
 double RngStream::uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
 double RngStream::gaussian() {

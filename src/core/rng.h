@@ -19,7 +19,18 @@ class RngStream {
   static RngStream for_purpose(std::uint64_t master_seed, std::uint64_t trial, int robot_id,
                                std::string_view purpose);
 
-  std::uint64_t next_u64();
+  // Inline: the camera model draws one word per two noise values, 28 800 for a 160 x 120 frame.
+  std::uint64_t next_u64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   // Uniform in [0, 1) with 53 random bits.
   double uniform01();
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
@@ -28,6 +39,7 @@ class RngStream {
   bool bernoulli(double p) { return uniform01() < p; }
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
 };
 

@@ -4,6 +4,7 @@ formsim_add_test(io_test
     mesh_loader_test.cc
     overrides_test.cc
     paper_worlds_test.cc
+    shipped_worlds_test.cc
     robot_model_test.cc
     trial_record_test.cc
     world_keys_test.cc
