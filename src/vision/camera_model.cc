@@ -483,8 +483,11 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
   const bool optics = m.remap_on || m.chroma_on || m.defocus_on || motion_on;
   cv::Mat rgba(m.h, m.w, CV_8UC4, bytes);
   if (optics || m.gain_on || m.noise_on || m.gamma_on || m.bayer_on) {
-    cv::cvtColor(rgba, m.rgb8, cv::COLOR_RGBA2RGB);
-    m.rgb8.convertTo(m.fa, CV_32F);
+    // RGBA bytes to RGB floats in one pass (what cvtColor then convertTo gave, exactly).
+    m.fa.create(m.h, m.w, CV_32FC3);
+    float* rgb = m.fa.ptr<float>();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(bytes[4 * i + c]);
     if (m.remap_on) {
       cv::remap(m.fa, m.fb, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
       std::swap(m.fa, m.fb);
