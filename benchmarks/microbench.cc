@@ -71,6 +71,10 @@ struct PhysicsScene {
     static PhysicsScene s("worlds/paper/t2-circle-n6.yaml");
     return s;
   }
+  static PhysicsScene& column32_frozen() {
+    static PhysicsScene s("worlds/scale/column-n32.yaml");
+    return s;
+  }
   static PhysicsScene& demo_frozen() {
     static PhysicsScene s("worlds/demo-diamond-n4.yaml");
     return s;
@@ -194,6 +198,15 @@ void BM_RangeScansCircle6Bullet(benchmark::State& state) {
   range_scans(state, PhysicsScene::circle6_frozen(), sim::PhysicsWorld::RayQuery::bullet);
 }
 BENCHMARK(BM_RangeScansCircle6Bullet)->Unit(benchmark::kMicrosecond);
+// The dense case: 32 robots 0.9 m apart, each scan crossing many robots' boxes.
+void BM_RangeScansColumn32(benchmark::State& state) {
+  range_scans(state, PhysicsScene::column32_frozen(), sim::PhysicsWorld::RayQuery::filtered);
+}
+BENCHMARK(BM_RangeScansColumn32)->Unit(benchmark::kMicrosecond);
+void BM_RangeScansColumn32Bullet(benchmark::State& state) {
+  range_scans(state, PhysicsScene::column32_frozen(), sim::PhysicsWorld::RayQuery::bullet);
+}
+BENCHMARK(BM_RangeScansColumn32Bullet)->Unit(benchmark::kMicrosecond);
 
 // A synthetic camera frame: a lit gradient with one red marker disc (no GL needed).
 ImageRgba synthetic_frame(int w, int h) {

@@ -6,7 +6,8 @@ set(_fuzzers
   world_loader_fuzz:formsim_io
   robot_mesh_fuzz:formsim_io
   sweep_spec_fuzz:formsim_batch
-  blob_detector_fuzz:formsim_vision)
+  blob_detector_fuzz:formsim_vision
+  png_codec_fuzz:formsim_vision)
 
 add_custom_target(formsim_fuzz_seeds
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seeds

@@ -4,7 +4,7 @@
 set(sep "\n#---8<---\n")
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT}/world_loader_fuzz ${OUT}/robot_mesh_fuzz ${OUT}/sweep_spec_fuzz
-     ${OUT}/blob_detector_fuzz)
+     ${OUT}/blob_detector_fuzz ${OUT}/png_codec_fuzz)
 
 # Worlds, as they are and with a few --set overrides of the kinds sweeps use.
 file(GLOB worlds ${SRC}/worlds/*.yaml ${SRC}/worlds/paper/*.yaml ${SRC}/tests/io/data/worlds/*.yaml
@@ -76,3 +76,13 @@ file(WRITE ${OUT}/sweep_spec_fuzz/small.yaml
 # saturated red the default thresholds accept); its last bytes pick size, parameters and hues.
 string(REPEAT "~  ~" 1024 px)
 file(WRITE ${OUT}/blob_detector_fuzz/red.txt "${px}")
+
+# PNG files as they are (the renderer's golden images: RGB, refused after the header), and a few small images to
+# encode and corrupt (the target's second mode): size bytes, then pixels.
+file(GLOB pngs ${SRC}/tests/render/golden/*.png)
+foreach(p IN LISTS pngs)
+  get_filename_component(name ${p} NAME)
+  file(COPY_FILE ${p} ${OUT}/png_codec_fuzz/${name})
+endforeach()
+file(WRITE ${OUT}/png_codec_fuzz/small-a.txt "ab the pixels of a small frame, some text")
+file(WRITE ${OUT}/png_codec_fuzz/small-b.txt "zz0123456789abcdefghijklmnopqrstuvwxyz0123456789")

@@ -116,12 +116,19 @@ void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
   ranges_m.assign(m.sonars.size(), hi);
   if (!r.in_world || m.sonars.empty()) return;
   const Isometry3 X = I.X_W_B(r);
-  if (I.ray_query == RayQuery::filtered) I.ray_filter.collect(*I.dyn, r.bodies());
+  const std::vector<int>* reachable = nullptr;
+  if (I.ray_query == RayQuery::filtered) {
+    I.ray_filter.collect(*I.dyn, r.bodies());
+    // Only what a ray from the ring can reach: in a crowd, most robots are out of sonar range.
+    double ring_m = 0.0;
+    for (const auto& s : m.sonars) ring_m = std::max(ring_m, s.position_B_m.norm());
+    reachable = &I.ray_filter.within_reach(X.translation(), ring_m + kSonarRayBackoff_m, hi);
+  }
   for (std::size_t i = 0; i < m.sonars.size(); ++i) {
     const auto& s = m.sonars[i];
     double d = hi;
     I.scan(r, X, s.position_B_m, Vec3(std::cos(s.yaw_rad), std::sin(s.yaw_rad), 0.0), hi,
-           kSonarRayBackoff_m, nullptr, d);
+           kSonarRayBackoff_m, reachable, d);
     ranges_m[i] = std::clamp(d, std::min(lo, hi), hi);
   }
 }

@@ -16,13 +16,18 @@ namespace {
 // threshold) outside the shape once the world has stepped.
 constexpr double kBoxSlack_m = 1e-4;
 
+// How far outside an object's leaf box Bullet may still report a hit: its convex cast's 1 cm
+// reach (ray_filter.h) beyond a box that is tight before the first step, with room to spare.
+constexpr double kEntrySlack_m = 0.02;
+
 Vec3 widen(const btVector3& v) {
   return {static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z())};
 }
 
-// Whether the segment p + t u, t in [0, length] (u unit), meets the box [lo - pad, hi + pad].
+// Whether the segment p + t u, t in [0, length] (u unit), meets the box [lo - pad, hi + pad];
+// `entry` (when given) gets the t where it enters (0 from inside).
 bool crosses_box(const Vec3& p, const Vec3& u, const Vec3& lo, const Vec3& hi, double length,
-                 double pad) {
+                 double pad, double* entry = nullptr) {
   double t0 = 0.0, t1 = length;
   for (int k = 0; k < 3; ++k) {
     const double a_k = lo[k] - pad, b_k = hi[k] + pad;
@@ -36,6 +41,7 @@ bool crosses_box(const Vec3& p, const Vec3& u, const Vec3& lo, const Vec3& hi, d
     t1 = std::min(t1, b);
     if (t0 > t1) return false;
   }
+  if (entry) *entry = t0;
   return true;
 }
 
@@ -170,12 +176,14 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
   const Vec3 U = D / length;
   const int n = subset ? static_cast<int>(subset->size()) : static_cast<int>(targets_.size());
 
-  // Built on the first object asked (most rays of a scan ask none).
-  std::optional<btCollisionWorld::ClosestRayResultCallback> cb;
-  btTransform from_T, to_T;
+  // The objects to ask, nearest box first: once the closest hit so far lies before the next
+  // object's box (grown by kEntrySlack_m), no object left can give a smaller fraction, and
+  // Bullet's answer (the smallest over all) is already known.
+  candidates_.clear();
   for (int k = 0; k < n; ++k) {
     const RayTarget& g =
         targets_[static_cast<std::size_t>(subset ? (*subset)[static_cast<std::size_t>(k)] : k)];
+    double entry_m = 0.0;  // the plane: asked first (its test is cheap)
     if (g.plane) {
       // The plane's triangle test returns at once when both ends lie on one side.
       const double sa = g.plane_normal_W.dot(P) - g.plane_offset_m;
@@ -192,7 +200,22 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
         ++tests_spared_;
         continue;
       }
+      crosses_box(P, U, g.box_min_W, g.box_max_W, length, kEntrySlack_m, &entry_m);
     }
+    candidates_.push_back({entry_m, &g});
+  }
+  std::sort(candidates_.begin(), candidates_.end(),
+            [](const Candidate& a, const Candidate& b) { return a.entry_m < b.entry_m; });
+
+  // Built on the first object asked (most rays of a scan ask none).
+  std::optional<btCollisionWorld::ClosestRayResultCallback> cb;
+  btTransform from_T, to_T;
+  for (const Candidate& c : candidates_) {
+    if (cb && cb->hasHit() && c.entry_m > static_cast<double>(cb->m_closestHitFraction) * length) {
+      tests_cut_ += static_cast<long long>(&candidates_.back() - &c) + 1;
+      break;
+    }
+    const RayTarget& g = *c.target;
     if (!cb) {
       cb.emplace(from, to);
       from_T.setIdentity();
@@ -244,6 +267,17 @@ void RayFilter::fan_windows(const Vec3& origin_W, const Mat3& R_W_L, double fov_
     }
     windows_.push_back(w);
   }
+}
+
+const std::vector<int>& RayFilter::within_reach(const Vec3& origin_W, double origin_radius_m,
+                                                double length_m) {
+  beam_.clear();
+  for (int ti = 0; ti < static_cast<int>(targets_.size()); ++ti) {
+    const RayTarget& g = targets_[static_cast<std::size_t>(ti)];
+    const double reach = origin_radius_m + length_m + g.radius_m + kBoxSlack_m;
+    if (g.plane || (g.centre_W - origin_W).squaredNorm() <= reach * reach) beam_.push_back(ti);
+  }
+  return beam_;
 }
 
 const std::vector<int>& RayFilter::beam_targets(int i) {

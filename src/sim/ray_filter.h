@@ -73,10 +73,17 @@ class RayFilter {
   // The targets whose fan window holds beam i (after fan_windows).
   const std::vector<int>& beam_targets(int i);
 
+  // The targets that a ray starting within origin_radius_m of origin_W and length_m long can
+  // reach (their sphere, and planes): the ones worth asking for a ring of sonars.
+  const std::vector<int>& within_reach(const Vec3& origin_W, double origin_radius_m,
+                                       double length_m);
+
   // rayTestSingle calls made by cast() since construction (for the roofline report), and the
   // objects whose box a ray crossed but whose shape it passed clear of, left unasked.
   long long tests_asked() const { return tests_asked_; }
   long long tests_spared() const { return tests_spared_; }
+  // ... and those left unasked because a hit before their box was found first.
+  long long tests_cut() const { return tests_cut_; }
 
  private:
   std::vector<RayTarget> targets_;
@@ -88,6 +95,12 @@ class RayFilter {
   std::vector<int> beam_;  // scratch for beam_targets
   mutable long long tests_asked_ = 0;
   mutable long long tests_spared_ = 0;
+  mutable long long tests_cut_ = 0;
+  struct Candidate {
+    double entry_m;  // where the ray enters the object's box grown by kEntrySlack_m
+    const RayTarget* target;
+  };
+  mutable std::vector<Candidate> candidates_;  // scratch for cast()
 };
 
 }  // namespace formsim::sim
