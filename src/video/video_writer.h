@@ -11,7 +11,8 @@ namespace formsim::video {
 
 class VideoWriter {
  public:
-  // Throws formsim::Error when no H.264 encoder can be opened.
+  // Throws formsim::Error when no H.264 encoder can be opened or the video module is missing
+  // (the message says where it was looked for).
   VideoWriter(const std::filesystem::path& path, int width_px, int height_px, double fps);
   ~VideoWriter();  // closes (and renames) if close() was not called
   VideoWriter(const VideoWriter&) = delete;
