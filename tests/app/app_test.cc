@@ -143,6 +143,28 @@ TEST(App, TheVideoModuleAndTheImageCodecsLoadOnlyForAVideo) {
     EXPECT_NE(with_video.find(lib), std::string::npos) << lib << " not loaded for --video";
 }
 
+// A formsim binary without its video module beside it (copied elsewhere): a run without
+// --video is unaffected, and --video fails that run with a message that says where it looked.
+TEST(App, AMissingVideoModuleIsAClearErrorOnlyForVideos) {
+  const fs::path d = scratch("no_module");
+  const fs::path bin = d / "bin" / "formsim";
+  fs::create_directories(bin.parent_path());
+  fs::copy_file(kBin, bin);
+  const std::string run = bin.string() + " run " + kSrc + "/worlds/follow-n2.yaml -q " +
+                          "--set duration.max_sim_s=1 --out ";
+  const ShellResult plain = sh(run + (d / "plain").string());
+  EXPECT_EQ(plain.status, 0) << plain.output;
+  const ShellResult video = sh(run + (d / "video").string() + " --video " + (d / "v.mp4").string());
+  EXPECT_EQ(video.status, 1) << video.output;  // a failed run, not bad input
+  EXPECT_NE(video.output.find("error: the video module libformsim_videoio.so is not installed"),
+            std::string::npos)
+      << video.output;
+  EXPECT_NE(video.output.find((d / "lib/formsim/libformsim_videoio.so").string()),
+            std::string::npos)
+      << video.output;  // where an install would have it, beside bin/
+  EXPECT_FALSE(fs::exists(d / "v.mp4"));
+}
+
 TEST(App, PerceptionFlagPicksTheOracle) {
   const fs::path d = scratch("oracle");
   const ShellResult r =
