@@ -57,6 +57,8 @@ TEST(PngCodec, OpenCvReadsOursAndWeReadOpenCvs) {
 
   std::vector<std::uint8_t> theirs;
   ASSERT_TRUE(cv::imencode(".png", bgra, theirs, {cv::IMWRITE_PNG_COMPRESSION, 3}));
+  // The same bytes as OpenCV's encoder at the level it was used with: recordings did not change.
+  EXPECT_EQ(png, std::string(theirs.begin(), theirs.end()));
   const auto back =
       decode_png_rgba(reinterpret_cast<const char*>(theirs.data()), theirs.size(), 21, 13);
   ASSERT_TRUE(back.has_value());
