@@ -1,4 +1,4 @@
-// Every world the repository ships (worlds/, all folders) loads without an error or a warning,
+// Every world the repository ships (worlds/, all folders) loads without an error,
 // and the scale world sets up its 32-robot column.
 #include <gtest/gtest.h>
 
