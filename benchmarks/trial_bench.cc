@@ -1,6 +1,12 @@
 // Whole-trial benchmark: runs each world for a fixed simulated time and prints the real-time
 // factor and milliseconds per control tick for each stage. Medians over --repeats runs.
-//   formsim_trial_bench [--sim-s 20] [--repeats 3] [--csv FILE] [world.yaml ...]
+//   formsim_trial_bench [--sim-s 20] [--repeats 3] [--csv FILE] [--set KEY=VALUE ...] [world.yaml
+//   ...]
+// --set applies to every world, as formsim run's does. The typical noisy camera of issue 14's goal
+// (microbench's BM_CameraModel effects):
+//   --set camera.effects.read_noise_dn=8 --set camera.effects.shot_noise_dn_per_dn=0.5
+//   --set camera.effects.defocus_sigma_px=0.8 --set camera.effects.vignetting=0.3
+//   --set camera.effects.jpeg_quality=80 --set camera.effects.distortion.k1=-0.1
 // RTF is simulated over wall seconds; RTF/cpu is simulated over this process's CPU seconds (all
 // threads, llvmpipe's included): what one core would give, and steadier than wall time on a
 // shared machine. --csv writes one row per world, with the calibration workload
@@ -31,7 +37,7 @@ int main(int argc, char** argv) {
   double sim_s = 20.0;
   int repeats = 3;
   std::string csv;
-  std::vector<std::string> worlds;
+  std::vector<std::string> worlds, sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--sim-s" && i + 1 < argc)
@@ -40,6 +46,8 @@ int main(int argc, char** argv) {
       repeats = std::atoi(argv[++i]);
     else if (a == "--csv" && i + 1 < argc)
       csv = argv[++i];
+    else if (a == "--set" && i + 1 < argc)
+      sets.emplace_back(argv[++i]);
     else
       worlds.push_back(a);
   }
@@ -56,8 +64,10 @@ int main(int argc, char** argv) {
            "calibration_ns\n";
   }
   for (const auto& rel : worlds) {
-    const model::World world = bench::load(
-        rel, {"duration.max_sim_s=" + std::to_string(sim_s), "duration.conductor_travel_m=1000"});
+    std::vector<std::string> overrides = sets;
+    overrides.push_back("duration.max_sim_s=" + std::to_string(sim_s));
+    overrides.push_back("duration.conductor_travel_m=1000");
+    const model::World world = bench::load(rel, overrides);
     std::vector<double> rtf, rtf_cpu, ph, re, vi, co, rc;
     for (int k = 0; k < repeats; ++k) {
       eval::TrialConfig cfg;
