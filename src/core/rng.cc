@@ -1,5 +1,6 @@
 #include "core/rng.h"
 
+#include <bit>
 #include <cmath>
 
 #include "core/math.h"
@@ -14,8 +15,6 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
 }  // namespace
 
 std::uint64_t stable_hash(std::string_view s) {
@@ -28,7 +27,7 @@ std::uint64_t stable_hash(std::string_view s) {
 }
 
 std::uint64_t hash_combine(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t x = a ^ rotl(b, 23) ^ 0x2545F4914F6CDD1Dull;
+  std::uint64_t x = a ^ std::rotl(b, 23) ^ 0x2545F4914F6CDD1Dull;
   return splitmix64(x);
 }
 

@@ -2,6 +2,7 @@
 // Seeded random streams. No global RNG exists in formsim: every consumer owns a stream derived
 // from (master seed, trial, robot, purpose) with a stable hash, and maps bits to numbers with the
 // code below rather than std::*_distribution (whose algorithms are implementation-defined).
+#include <bit>
 #include <cstdint>
 #include <string_view>
 
@@ -21,14 +22,14 @@ class RngStream {
 
   // Inline: the camera model draws one word per two noise values, 28 800 for a 160 x 120 frame.
   std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t result = std::rotl(s_[1] * 5, 7) * 9;
     const std::uint64_t t = s_[1] << 17;
     s_[2] ^= s_[0];
     s_[3] ^= s_[1];
     s_[1] ^= s_[2];
     s_[0] ^= s_[3];
     s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
+    s_[3] = std::rotl(s_[3], 45);
     return result;
   }
   // Uniform in [0, 1) with 53 random bits.
@@ -39,7 +40,6 @@ class RngStream {
   bool bernoulli(double p) { return uniform01() < p; }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
 };
 

@@ -74,7 +74,8 @@ class RayFilter {
   const std::vector<int>& beam_targets(int i);
 
   // The targets that a ray starting within origin_radius_m of origin_W and length_m long can
-  // reach (their sphere, and planes): the ones worth asking for a ring of sonars.
+  // reach (their sphere, and planes): the ones worth asking for a ring of sonars. Shares its
+  // scratch with beam_targets: valid until the next call of either.
   const std::vector<int>& within_reach(const Vec3& origin_W, double origin_radius_m,
                                        double length_m);
 
