@@ -181,6 +181,36 @@ std::optional<std::string> ply_header_problem(const std::filesystem::path& path)
   return "the PLY header has no end_header line";
 }
 
+// What is wrong with a text file of an OBJ mesh read as a material library, or nullopt. assimp
+// 5.2's MTL parser applies a texture statement (map_*, bump, disp, norm) and an anisotropy one (a
+// word starting with 'a') to its current material, which is null before the library's first
+// newmtl: it writes through a null pointer (found by fuzz/robot_mesh_fuzz: "map_emissive" first).
+// Every text file of an OBJ mesh is checked, the mesh too, since `mtllib` may name any of them.
+// Stricter than assimp, never looser: lines are cut at \n, \r and \f (assimp's line ends) and
+// read without leading blanks, any case; a newmtl counts only where assimp sees one (it does not
+// skip the blanks that begin the file, so a first line " newmtl" is not one).
+std::optional<std::string> material_statement_problem(std::string_view text) {
+  int line_number = 1;
+  for (std::size_t begin = 0; begin <= text.size();) {
+    std::size_t end = text.find_first_of("\n\r\f", begin);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view raw = text.substr(begin, end - begin);
+    const std::size_t first = raw.find_first_not_of(" \t");
+    const std::string_view line = first == std::string_view::npos ? "" : raw.substr(first);
+    const std::vector<std::string_view> w = words(line);
+    if (!w.empty() && w[0] == "newmtl" && (begin > 0 || first == 0)) return std::nullopt;
+    std::string key = w.empty() ? std::string() : std::string(w[0]);
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (starts_with(key, "map_") || starts_with(key, "bump") || starts_with(key, "disp") ||
+        starts_with(key, "norm") || starts_with(key, "a"))
+      return "line " + std::to_string(line_number) + ": '" + std::string(w[0].substr(0, 40)) +
+             "' before the first newmtl (a texture or anisotropy statement needs a material)";
+    if (end < text.size() && text[end] == '\n') ++line_number;
+    begin = end + 1;
+  }
+  return std::nullopt;
+}
+
 // Every file assimp opens for one mesh (the mesh itself and, for OBJ, its material libraries)
 // goes through this, so that each is held to what the mesh file is: a regular file (a FIFO or
 // device named by `mtllib` would block or never end) within the size limit, read whole into
@@ -214,6 +244,12 @@ class GuardedIOSystem : public Assimp::IOSystem {
     if ((obj_mesh_ || is_text_format(path)) && text->find('\0') != std::string::npos) {
       refuse(path, "a text file (OBJ, MTL) with a NUL byte");
       return nullptr;
+    }
+    if (obj_mesh_ || is_text_format(path)) {
+      if (const auto problem = material_statement_problem(*text)) {
+        refuse(path, *problem);
+        return nullptr;
+      }
     }
     auto data = std::make_unique<std::uint8_t[]>(text->size());
     std::memcpy(data.get(), text->data(), text->size());

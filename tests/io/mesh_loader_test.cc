@@ -236,5 +236,43 @@ TEST(MeshLoader, MaterialLibrariesAreHeldToTheMeshsRules) {
   std::filesystem::remove(lib);
 }
 
+// Regression (fuzz/robot_mesh_fuzz): assimp 5.2 applies a texture or anisotropy statement to its
+// current material, which is null before a library's first newmtl (a write through a null
+// pointer: SIGSEGV). Every text file of an OBJ mesh is checked, since mtllib may name the mesh.
+TEST(MeshLoader, ATextureStatementBeforeAnyMaterialIsAnErrorNotACrash) {
+  const std::string obj = "mtllib lib.mtl\no body\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::string mesh = temp_mesh("texture_first.obj", obj);
+  const std::filesystem::path lib = std::filesystem::path(mesh).parent_path() / "lib.mtl";
+  const std::pair<std::string, std::string> refused[] = {
+      {"map_emissive x.png\nnewmtl m\n",
+       "lib.mtl': line 1: 'map_emissive' before the first newmtl"},
+      {"# c\n\n\tMAP_Kd x.png\nnewmtl m\n", "line 3: 'MAP_Kd' before the first newmtl"},
+      {"bump b.png\r\nnewmtl m\r\n", "line 1: 'bump'"},
+      {"Kd 1 0 0\fnorm n.png\n", "line 1: 'norm'"},
+      {"a 1\nnewmtl m\n", "line 1: 'a'"},
+      // assimp skips a first line that begins with blanks, so this newmtl is not one to it.
+      {"  newmtl m\ndisp d.png\n", "line 2: 'disp'"},
+  };
+  for (const auto& [library, expected] : refused) {
+    std::ofstream(lib, std::ios::binary | std::ios::trunc) << library;
+    Diagnostics d;
+    EXPECT_FALSE(load_mesh(mesh, d).has_value()) << library;
+    EXPECT_NE(d.format_all().find(expected), std::string::npos) << d.format_all();
+  }
+  // The same statement after a newmtl is a material's texture, as before.
+  std::ofstream(lib, std::ios::trunc) << "# lib\n\nnewmtl m\nKd 1 0 0\nmap_Kd x.png\nbump b.png\n";
+  Diagnostics ok;
+  EXPECT_TRUE(load_mesh(mesh, ok).has_value()) << ok.format_all();
+  // An OBJ that names itself as its material library is read as one too.
+  const std::string self =
+      temp_mesh("self.obj", "mtllib self.obj\nmap_Kd x.png\n" + obj.substr(15));
+  Diagnostics s;
+  EXPECT_FALSE(load_mesh(self, s).has_value());
+  EXPECT_NE(s.format_all().find("self.obj': line 2: 'map_Kd' before the first newmtl"),
+            std::string::npos)
+      << s.format_all();
+  std::filesystem::remove(lib);
+}
+
 }  // namespace
 }  // namespace formsim::io
