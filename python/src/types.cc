@@ -85,12 +85,18 @@ void bind_types(py::module_& m) {
                ", cy=" + std::to_string(b.cy_px) + ", area=" + std::to_string(b.area_px) + ")";
       });
 
-  py::class_<ColorTarget>(m, "ColorTarget", "A marker to find: robot id and hue in degrees.")
+  py::class_<ColorTarget>(
+      m, "ColorTarget",
+      "A marker to find: robot id and hue in degrees; a two-band marker's "
+      "hue_deg is its upper half's, lower_hue_deg its lower half's (else None).")
       .def_readonly("id", &ColorTarget::id)
       .def_readonly("hue_deg", &ColorTarget::hue_deg)
+      .def_readonly("lower_hue_deg", &ColorTarget::lower_hue_deg)
       .def("__repr__", [](const ColorTarget& t) {
-        return "ColorTarget(id=" + std::to_string(t.id) + ", hue_deg=" + std::to_string(t.hue_deg) +
-               ")";
+        std::string s =
+            "ColorTarget(id=" + std::to_string(t.id) + ", hue_deg=" + std::to_string(t.hue_deg);
+        if (t.lower_hue_deg) s += ", lower_hue_deg=" + std::to_string(*t.lower_hue_deg);
+        return s + ")";
       });
 
   py::class_<CameraIntrinsics>(m, "Intrinsics", "Pinhole model of the delivered frames, pixels.")

@@ -131,7 +131,7 @@ void CameraPipeline::update(const SensorContext& c) {
     r.camera_frame_t_s = capture_t_s;
     targets.clear();
     for (int id : r.telemetry.watch_ids)
-      targets.push_back({id, model::marker_hue_deg(world_.appearance.marker, id)});
+      targets.push_back(model::marker_target(world_.appearance.marker, id));
     formsim::Detector& detector = r.detector ? *r.detector : detector_;
     detector.detect(view_of(*r.camera_frame), targets, r.vision_blobs);
   }

@@ -24,7 +24,8 @@ const Vec3 kLookAhead{250, 210, 40};
 const Vec3 kTruth{255, 230, 0};
 
 Vec3 marker_rgb(const model::World& world, int id) {
-  return 255.0 * model::hsv_to_rgb(model::marker_hue_deg(world.appearance.marker, id), 1.0, 1.0);
+  return 255.0 *
+         model::hsv_to_rgb(model::marker_target(world.appearance.marker, id).hue_deg, 1.0, 1.0);
 }
 
 // The failed criteria of a formation.csv row and by how much each misses (a criterion that

@@ -424,6 +424,10 @@ void WorldReader::read(const Node& root, model::World& w) {
       if (ma.hues_deg.empty())
         d.error(marker.loc_of("hues_deg"),
                 yaml::quote(marker.path_of("hues_deg")) + " must not be empty");
+      else if (ma.bands == 2 && ma.hues_deg.size() < 2)
+        d.error(marker.loc_of("hues_deg"),
+                yaml::quote(marker.path_of("hues_deg")) +
+                    " needs at least 2 hues for two-band markers (bands: 2)");
     }
   }
   double specular = 0.0, shininess = 0.0;

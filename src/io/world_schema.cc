@@ -315,6 +315,7 @@ const std::vector<Field<model::MarkerAppearance>>& marker_fields() {
   using S = model::MarkerAppearance;
   static const std::vector<Field<S>> f = {
       by_hand<S>("hues_deg"),
+      integer("bands", &S::bands, Range::closed(1, 2)),
       number("hue_offset_deg", &S::hue_offset_deg, Range::closed(-180, 180)),
       number("saturation", &S::saturation, Range::closed(0, 1)),
       number("value", &S::value, Range::closed(0, 1)),

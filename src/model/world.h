@@ -77,7 +77,8 @@ struct LightsSpec {
 // (hues_deg, else model::marker_hue_deg); hue_offset_deg shifts only the painted colour, so it
 // ablates a colour calibration that no longer matches the scene.
 struct MarkerAppearance {
-  std::vector<double> hues_deg;    // hue of id k is hues_deg[k % size]; empty: the built-in palette
+  std::vector<double> hues_deg;    // the palette; empty: the built-in one (model/marker_color.h)
+  int bands = 1;                   // 1: one hue per id; 2: an upper and a lower hue per id
   double hue_offset_deg = 0.0;     // painted hue = nominal hue + this
   double saturation = 1.0;         // HSV saturation of the painted albedo, in [0, 1]
   double value = 0.9;              // HSV value of the painted albedo, in [0, 1]

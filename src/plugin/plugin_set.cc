@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/helper_module.h"
+#include "formsim/plugin.h"
 #include "plugin/plugin_controller.h"
 #include "plugin/plugin_detector.h"
 
@@ -51,6 +52,14 @@ PluginSet PluginSet::load(const model::World& world, Diagnostics& diags) {
   auto want = [&](const model::PluginRef& ref, bool controller) {
     fs::path lib = ref.path;
     SymbolScope scope = SymbolScope::local;
+    // formsim_color_target (plugin ABI 1) holds one hue: a two-band marker cannot be asked for.
+    if (!controller && world.appearance.marker.bands == 2) {
+      diags.error(ref.where,
+                  "a detector plugin gets one hue per marker (plugin ABI " +
+                      std::to_string(FORMSIM_PLUGIN_ABI_VERSION) +
+                      "), so it cannot look for two-band markers ('appearance.marker.bands: 2')");
+      return false;
+    }
     if (ref.kind == model::PluginRef::Kind::python) {
       if (!controller) {
         diags.error(ref.where, "a detector cannot be a Python file (give a shared library)");

@@ -47,7 +47,9 @@ namespace {
 
 constexpr int kFloatsPerInstance = 20;  // mat4 model (column-major) + vec4 albedo override
 constexpr GLsizei kInstanceStride = kFloatsPerInstance * sizeof(float);
-constexpr int kRoles = 3;  // body, ptz, marker: the instance buffer holds one block per role
+// Body, ptz, marker (its upper band with two bands) and, with two bands, the marker's lower band:
+// the instance buffer holds one block per role.
+constexpr int kMaxRoles = 4;
 
 }  // namespace
 
@@ -55,7 +57,8 @@ struct Renderer::Impl {
   RendererOptions options;
   Vec3 camera_mount_B_m;
   model::MarkerAppearance marker_appearance;
-  SceneGeometry geometry;  // index ranges and bounds; the arrays are freed after upload
+  SceneGeometry geometry;     // index ranges and bounds; the arrays are freed after upload
+  int roles = kMaxRoles - 1;  // kMaxRoles with two-band markers
 
   GLuint scene_program = 0, shadow_program = 0;
   GLint u_scene_clip = -1, u_eye = -1, u_two_sided = -1, u_shadow_from_W = -1;
@@ -68,10 +71,10 @@ struct Renderer::Impl {
   // slot 1 + v the robots whose bounding sphere meets camera view v's frustum. Each slot has
   // one block of robot_capacity instances per role, and one VAO per role.
   int robot_capacity = 0, slot_capacity = 0;
-  std::vector<GLuint> vao_robot;        // [slot * kRoles + role]
+  std::vector<GLuint> vao_robot;        // [slot * roles + role]
   std::vector<GLsizei> slot_instances;  // instances per slot this frame
   std::vector<float> instance_data;     // all slots, as uploaded
-  std::vector<float> robot_records;     // this frame's visible robots: kRoles records each
+  std::vector<float> robot_records;     // this frame's visible robots: roles records each
   std::vector<Vec3> robot_centre_W;     // their bounding-sphere centres
   double robot_sphere_radius_m = 0.0;
 
@@ -187,6 +190,7 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
   // Static geometry, uploaded once.
   geometry = build_scene_geometry(
       world, options.floor_checker_m > 0.0 ? options.floor_checker_contrast : 0.0);
+  if (geometry.robot_marker_lower.count > 0) roles = kMaxRoles;
   glGenBuffers(1, &vbo);
   glBindBuffer(GL_ARRAY_BUFFER, vbo);
   glBufferData(GL_ARRAY_BUFFER,
@@ -293,7 +297,7 @@ void Renderer::Impl::ensure_instance_capacity(int robots, int slots) {
   if (robots <= robot_capacity && slots <= slot_capacity) return;
   robot_capacity = std::max(robots, robot_capacity);
   slot_capacity = std::max(slots, slot_capacity);
-  const std::size_t vaos = static_cast<std::size_t>(slot_capacity * kRoles);
+  const std::size_t vaos = static_cast<std::size_t>(slot_capacity * roles);
   const std::size_t old = vao_robot.size();
   vao_robot.resize(vaos, 0);
   glGenVertexArrays(static_cast<GLsizei>(vaos - old), vao_robot.data() + old);
@@ -326,8 +330,9 @@ bool sphere_in_view(const CameraView& v, const Vec3& c, double r) {
 
 void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* views,
                                    std::size_t n_views) {
-  // Per visible robot: its three instance records (body, ptz turned about the camera mount,
-  // marker painted with the world's marker appearance) and its bounding-sphere centre.
+  // Per visible robot: its instance records (body, ptz turned about the camera mount, marker
+  // painted with the world's marker appearance, and its lower band's when it has two) and its
+  // bounding-sphere centre.
   const Isometry3 T_mount_inv{Eigen::Translation3d(-camera_mount_B_m)};
   const Vec3 centre_B(0.0, 0.0, (geometry.robot_z_min_m + geometry.robot_z_max_m) / 2.0);
   robot_records.clear();
@@ -345,6 +350,8 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
     // The head's mesh is modelled in B: take it to the mount, then along with the camera frame.
     record(model::X_W_C(r.X_W_B, camera_mount_B_m, r.pan_rad) * T_mount_inv, Vec3::Zero(), 0.0f);
     record(r.X_W_B, model::marker_albedo(marker_appearance, r.id), 1.0f);
+    if (roles == kMaxRoles)
+      record(r.X_W_B, model::marker_lower_albedo(marker_appearance, r.id), 1.0f);
     robot_centre_W.push_back(r.X_W_B * centre_B);
   }
   const int n = static_cast<int>(robot_centre_W.size());
@@ -356,11 +363,11 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
     GLsizei count = 0;
     for (int i = 0; i < n; ++i) {
       if (!keep(i)) continue;
-      for (int role = 0; role < kRoles; ++role) {
+      for (int role = 0; role < roles; ++role) {
         const std::size_t dst =
-            (static_cast<std::size_t>((slot * kRoles + role) * robot_capacity) + count) * kRecord;
+            (static_cast<std::size_t>((slot * roles + role) * robot_capacity) + count) * kRecord;
         std::memcpy(instance_data.data() + dst,
-                    robot_records.data() + static_cast<std::size_t>(i * kRoles + role) * kRecord,
+                    robot_records.data() + static_cast<std::size_t>(i * roles + role) * kRecord,
                     kRecord * sizeof(float));
       }
       ++count;
@@ -378,7 +385,7 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
   if (n > 0) {
     glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
     glBufferSubData(GL_ARRAY_BUFFER, 0,
-                    static_cast<GLsizeiptr>(static_cast<std::size_t>(slots * kRoles) *
+                    static_cast<GLsizeiptr>(static_cast<std::size_t>(slots * roles) *
                                             robot_capacity * kInstanceStride),
                     instance_data.data());
   }
@@ -504,10 +511,10 @@ void Renderer::Impl::begin_target(Target& t, int w, int h) {
 void Renderer::Impl::draw_robots(int slot) {
   const GLsizei n = slot_instances[static_cast<std::size_t>(slot)];
   if (n == 0) return;
-  const IndexRange* ranges[kRoles] = {&geometry.robot_body, &geometry.robot_ptz,
-                                      &geometry.robot_marker};
-  for (int role = 0; role < kRoles; ++role) {
-    glBindVertexArray(vao_robot[static_cast<std::size_t>(slot * kRoles + role)]);
+  const IndexRange* ranges[kMaxRoles] = {&geometry.robot_body, &geometry.robot_ptz,
+                                         &geometry.robot_marker, &geometry.robot_marker_lower};
+  for (int role = 0; role < roles; ++role) {
+    glBindVertexArray(vao_robot[static_cast<std::size_t>(slot * roles + role)]);
     draw_range(*ranges[role], n);
   }
 }

@@ -9,6 +9,75 @@ namespace {
 
 constexpr int kCylinderSides = 24;
 
+// Unit vertex normals: the part's own, else area-weighted from its triangles (+z where none).
+std::vector<Vec3> vertex_normals(const model::MeshPart& p) {
+  std::vector<Vec3> normals(p.positions_m.size(), Vec3::Zero());
+  if (p.normals.size() == p.positions_m.size()) {
+    for (std::size_t i = 0; i < normals.size(); ++i) normals[i] = p.normals[i].cast<double>();
+  } else {
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+      const Vec3 a = p.positions_m[p.indices[t]].cast<double>();
+      const Vec3 b = p.positions_m[p.indices[t + 1]].cast<double>();
+      const Vec3 c = p.positions_m[p.indices[t + 2]].cast<double>();
+      const Vec3 n = (b - a).cross(c - a);  // length = 2 * area
+      for (int k = 0; k < 3; ++k) normals[p.indices[t + k]] += n;
+    }
+  }
+  for (Vec3& n : normals) n = n.norm() > 0.0 ? Vec3(n.normalized()) : Vec3::UnitZ();
+  return normals;
+}
+
+// The part's triangles on one side of the plane z = z_m (above it when `above`), cut where they
+// cross it, with normals interpolated along the cut edges, so that each band of a two-band
+// marker gets vertices of its own colour and the colour changes sharply at z_m under per-vertex
+// lighting. A triangle lying in the plane goes above only.
+model::MeshPart clip_at_height(const model::MeshPart& p, double z_m, bool above) {
+  const std::vector<Vec3> normals = vertex_normals(p);
+  model::MeshPart out = p;
+  out.positions_m.clear();
+  out.normals.clear();
+  out.indices.clear();
+  struct Corner {
+    Vec3 p, n;
+  };
+  const auto side = [&](const Vec3& q) { return above ? q.z() - z_m : z_m - q.z(); };
+  for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+    Corner tri[3];
+    bool in_plane = true;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = p.indices[t + static_cast<std::size_t>(k)];
+      tri[k] = {p.positions_m[i].cast<double>(), normals[i]};
+      in_plane = in_plane && tri[k].p.z() == z_m;
+    }
+    if (in_plane && !above) continue;
+    // Sutherland-Hodgman against one plane: at most four corners.
+    std::vector<Corner> poly;
+    for (int k = 0; k < 3; ++k) {
+      const Corner& a = tri[k];
+      const Corner& b = tri[(k + 1) % 3];
+      const double sa = side(a.p), sb = side(b.p);
+      if (sa >= 0.0 || in_plane) poly.push_back(a);
+      if (!in_plane && ((sa < 0.0 && sb > 0.0) || (sa > 0.0 && sb < 0.0))) {
+        const double f = sa / (sa - sb);
+        Vec3 n = a.n + f * (b.n - a.n);
+        n = n.norm() > 0.0 ? Vec3(n.normalized()) : a.n;
+        Vec3 q = a.p + f * (b.p - a.p);
+        q.z() = z_m;  // exactly on the cut, so both bands share it
+        poly.push_back({q, n});
+      }
+    }
+    if (poly.size() < 3) continue;
+    const auto first = static_cast<std::uint32_t>(out.positions_m.size());
+    for (const Corner& c : poly) {
+      out.positions_m.push_back(c.p.cast<float>());
+      out.normals.push_back(c.n.cast<float>());
+    }
+    for (std::uint32_t k = 1; k + 1 < poly.size(); ++k)
+      out.indices.insert(out.indices.end(), {first, first + k, first + k + 1});
+  }
+  return out;
+}
+
 class Builder {
  public:
   explicit Builder(SceneGeometry& g) : g_(g) {}
@@ -87,24 +156,11 @@ class Builder {
   void part(const Isometry3& X, const model::MeshPart& p, double scale = 1.0,
             const Vec3& centre = Vec3::Zero()) {
     const std::uint32_t first = static_cast<std::uint32_t>(g_.vertices.size());
-    std::vector<Vec3> normals(p.positions_m.size(), Vec3::Zero());
-    if (p.normals.size() == p.positions_m.size()) {
-      for (std::size_t i = 0; i < normals.size(); ++i) normals[i] = p.normals[i].cast<double>();
-    } else {
-      for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
-        const Vec3 a = p.positions_m[p.indices[t]].cast<double>();
-        const Vec3 b = p.positions_m[p.indices[t + 1]].cast<double>();
-        const Vec3 c = p.positions_m[p.indices[t + 2]].cast<double>();
-        const Vec3 n = (b - a).cross(c - a);  // length = 2 * area
-        for (int k = 0; k < 3; ++k) normals[p.indices[t + k]] += n;
-      }
-    }
+    const std::vector<Vec3> normals = vertex_normals(p);
     for (std::size_t i = 0; i < p.positions_m.size(); ++i) {
-      Vec3 n = normals[i];
-      n = n.norm() > 0.0 ? Vec3(n.normalized()) : Vec3::UnitZ();
       Vec3 q = p.positions_m[i].cast<double>();
       if (scale != 1.0) q = centre + scale * (q - centre);
-      vertex(X * q, X.linear() * n);
+      vertex(X * q, X.linear() * normals[i]);
     }
     for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3)
       triangle(first + p.indices[t], first + p.indices[t + 1], first + p.indices[t + 2]);
@@ -172,20 +228,33 @@ SceneGeometry build_scene_geometry(const model::World& world, double floor_check
   }
   end(g.floor);
 
+  // With two bands the marker parts are drawn twice, cut at the marker centre's height: the
+  // part above it (robot_marker) and the part below (robot_marker_lower).
+  enum class Band { whole, upper, lower };
+  const model::MarkerAppearance& look = world.appearance.marker;
+  const bool two_bands = look.bands == 2;
   const struct {
     model::PartRole role;
     IndexRange* range;
-  } groups[] = {{model::PartRole::body, &g.robot_body},
-                {model::PartRole::ptz, &g.robot_ptz},
-                {model::PartRole::marker, &g.robot_marker}};
+    Band band;
+  } groups[] = {{model::PartRole::body, &g.robot_body, Band::whole},
+                {model::PartRole::ptz, &g.robot_ptz, Band::whole},
+                {model::PartRole::marker, &g.robot_marker, two_bands ? Band::upper : Band::whole},
+                {model::PartRole::marker, &g.robot_marker_lower, Band::lower}};
   const Vec2 mount_xy = world.robot.camera_mount_B_m.head<2>();
-  const model::MarkerAppearance& look = world.appearance.marker;
   const Vec3& marker_centre = world.robot.marker_center_B_m;
   bool any_robot_vertex = false;
   for (const auto& grp : groups) {
     begin(*grp.range);
-    for (const model::MeshPart& p : world.robot.visual.parts) {
-      if (p.role != grp.role) continue;
+    if (grp.band == Band::lower && !two_bands) {
+      end(*grp.range);
+      continue;
+    }
+    for (const model::MeshPart& whole : world.robot.visual.parts) {
+      if (whole.role != grp.role) continue;
+      const model::MeshPart p = grp.band == Band::whole ? whole
+                                                        : clip_at_height(whole, marker_centre.z(),
+                                                                         grp.band == Band::upper);
       const bool marker = p.role == model::PartRole::marker;
       const double scale = marker ? look.scale : 1.0;
       b.set_material(p.albedo, marker ? look.specular.value_or(p.specular) : p.specular,

@@ -34,7 +34,8 @@ struct SceneGeometry {
   IndexRange floor;                // world frame, culled
   IndexRange robot_body;           // robot visual parts with PartRole::body, frame B
   IndexRange robot_ptz;            // PartRole::ptz, frame B
-  IndexRange robot_marker;         // PartRole::marker, frame B
+  IndexRange robot_marker;         // PartRole::marker, frame B (with two bands, the upper one)
+  IndexRange robot_marker_lower;   // two-band markers: the lower band, frame B; else empty
 
   // Bounds for shadow maps: obstacles in W (empty when there are none); the robot, at any yaw
   // and pan, lies within robot_radius_m of B's z axis and within [robot_z_min_m, robot_z_max_m].
@@ -45,7 +46,8 @@ struct SceneGeometry {
 };
 
 // Obstacle colours: boxes and cylinders take Obstacle::albedo, mesh obstacles their parts'
-// albedo. Robot parts keep their own albedo (marker parts get the id colour when drawn). Marker
+// albedo. Robot parts keep their own albedo (marker parts get the id colour when drawn; with
+// appearance.marker.bands 2 they are cut at marker_center_B_m's height into two bands). Marker
 // parts are scaled by world.appearance.marker.scale about world.robot.marker_center_B_m and take
 // its specular/shininess when set (the robot bounds include the scaled marker). Parts whose
 // normals are missing get area-weighted vertex normals.

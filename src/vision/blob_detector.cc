@@ -26,6 +26,21 @@ struct BlobDetector::Impl {
   // Hysteresis: keeps the 8-connected regions of the weak `mask` that hold a pixel of `seeds`.
   void keep_seeded_regions();
   std::vector<std::vector<cv::Point>> contours;
+  cv::Mat upper, upper_labels, upper_stats, lower_stats, centroids;
+  // Where an upper-hue region (label in upper_labels) meets a lower-hue one (in labels): how many
+  // columns, and which, [left, right).
+  struct Boundary {
+    int upper = 0, lower = 0, columns = 0, left = 0, right = 0, last_column = -1;
+  };
+  std::vector<Boundary> boundaries;
+
+  // The mask of one hue into `mask`, with the hysteresis and the opening the params ask for.
+  void band_mask(double hue_deg);
+  // The largest blob of the hue in `mask`, or false.
+  bool largest_blob(int id, Blob& out);
+  // The largest pair of an upper-hue region (in `upper`) above a lower-hue one (in `mask`), as
+  // one blob, or false.
+  bool largest_pair(int id, Blob& out);
 };
 
 void BlobDetector::Impl::hue_mask(const ColorTarget& t, double hue_tol_deg, int s_min, int v_min,
@@ -80,6 +95,139 @@ BlobDetector::BlobDetector(BlobDetectorParams params) : impl_(std::make_unique<I
 }
 BlobDetector::~BlobDetector() = default;
 
+void BlobDetector::Impl::band_mask(double hue_deg) {
+  const BlobDetectorParams& p = params;
+  const ColorTarget t{0, hue_deg, std::nullopt};
+  const bool hysteresis = p.mask == BlobMask::hysteresis;
+  if (hysteresis) {
+    hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, seeds);
+    hue_mask(t, std::max(p.weak_hue_tolerance_deg, p.hue_tolerance_deg),
+             std::min(p.weak_saturation_min, p.saturation_min),
+             std::min(p.weak_value_min, p.value_min), mask);
+  } else {
+    hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, mask);
+  }
+  if (!open_kernel.empty()) {
+    open(mask);
+    if (hysteresis) open(seeds);  // a lone noise pixel seeds nothing
+  }
+  if (hysteresis) keep_seeded_regions();
+}
+
+bool BlobDetector::Impl::largest_blob(int id, Blob& b) {
+  // findContours edits its input; the mask is still needed for pixel moments, so copy.
+  mask.copyTo(mask_part);
+  contours.clear();
+  cv::findContours(mask_part, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  int best = -1;
+  double best_area = 0.0;
+  cv::Rect best_box;
+  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
+    const cv::Rect box = cv::boundingRect(contours[static_cast<std::size_t>(i)]);
+    // Pixel count inside the box: exact for one blob per box, and robust for tiny blobs whose
+    // polygon area is zero.
+    const double area = cv::countNonZero(mask(box));
+    if (area > best_area) {
+      best_area = area;
+      best = i;
+      best_box = box;
+    }
+  }
+  if (best < 0 || best_area < params.area_min_px) return false;
+  const cv::Moments mo = cv::moments(mask(best_box), /*binaryImage=*/true);
+  b.color_id = id;
+  b.area_px = mo.m00;
+  b.cx_px = best_box.x + mo.m10 / mo.m00 + 0.5;  // pixel centres sit at +0.5
+  b.cy_px = best_box.y + mo.m01 / mo.m00 + 0.5;
+  b.left_px = best_box.x;
+  b.top_px = best_box.y;
+  b.right_px = best_box.x + best_box.width;
+  b.bottom_px = best_box.y + best_box.height;
+  return true;
+}
+
+bool BlobDetector::Impl::largest_pair(int id, Blob& b) {
+  const int n_upper =
+      cv::connectedComponentsWithStats(upper, upper_labels, upper_stats, centroids, 8, CV_32S);
+  const int n_lower =
+      cv::connectedComponentsWithStats(mask, labels, lower_stats, centroids, 8, CV_32S);
+  if (n_upper < 2 || n_lower < 2) return false;
+  // The boundary of each (upper region, lower region) pair: the columns where a pixel of the
+  // upper one has one of the lower one at most kGapRows rows below it (a camera model's blur or
+  // JPEG leaves boundary pixels of neither hue).
+  constexpr int kGapRows = 2;
+  boundaries.clear();
+  for (int x = 0; x < upper.cols; ++x) {
+    for (int y = 0; y + 1 < upper.rows; ++y) {
+      const int u = upper_labels.at<int>(y, x);
+      if (u == 0) continue;
+      for (int dy = 1; dy <= kGapRows + 1 && y + dy < upper.rows; ++dy) {
+        const int l = labels.at<int>(y + dy, x);
+        if (l == 0) continue;
+        auto it = std::find_if(boundaries.begin(), boundaries.end(),
+                               [&](const Boundary& e) { return e.upper == u && e.lower == l; });
+        if (it == boundaries.end()) {
+          boundaries.push_back({u, l, 0, x, x + 1, -1});
+          it = boundaries.end() - 1;
+        }
+        if (it->last_column != x) {
+          ++it->columns;
+          it->last_column = x;
+          it->right = x + 1;
+        }
+        break;
+      }
+    }
+  }
+  // A pair is one marker when its boundary runs along at least half the narrower region (two
+  // robots side by side touch at a corner at most). Its blob is the two regions' pixels within
+  // the boundary's columns, so that a region of the same hue touching the marker (another robot
+  // behind it) does not move the centroid.
+  const double band_min = std::max(1.0, params.area_min_px / 2.0);
+  double best_area = 0.0;
+  for (const Boundary& e : boundaries) {
+    const int up_width = upper_stats.at<int>(e.upper, cv::CC_STAT_WIDTH);
+    const int lo_width = lower_stats.at<int>(e.lower, cv::CC_STAT_WIDTH);
+    if (2 * e.columns < std::min(up_width, lo_width)) continue;
+    if (upper_stats.at<int>(e.upper, cv::CC_STAT_AREA) < band_min ||
+        lower_stats.at<int>(e.lower, cv::CC_STAT_AREA) < band_min)
+      continue;
+    const int top = std::min(upper_stats.at<int>(e.upper, cv::CC_STAT_TOP),
+                             lower_stats.at<int>(e.lower, cv::CC_STAT_TOP));
+    const int bottom = std::max(upper_stats.at<int>(e.upper, cv::CC_STAT_TOP) +
+                                    upper_stats.at<int>(e.upper, cv::CC_STAT_HEIGHT),
+                                lower_stats.at<int>(e.lower, cv::CC_STAT_TOP) +
+                                    lower_stats.at<int>(e.lower, cv::CC_STAT_HEIGHT));
+    double n = 0.0, sx = 0.0, sy = 0.0;
+    int left = e.right, right = e.left, first_row = bottom, last_row = top;
+    for (int y = top; y < bottom; ++y) {
+      const int* ul = upper_labels.ptr<int>(y);
+      const int* ll = labels.ptr<int>(y);
+      for (int x = e.left; x < e.right; ++x) {
+        if (ul[x] != e.upper && ll[x] != e.lower) continue;
+        n += 1.0;
+        sx += x;
+        sy += y;
+        left = std::min(left, x);
+        right = std::max(right, x + 1);
+        first_row = std::min(first_row, y);
+        last_row = std::max(last_row, y + 1);
+      }
+    }
+    if (n < params.area_min_px || n <= best_area) continue;
+    best_area = n;
+    b.color_id = id;
+    b.area_px = n;
+    b.cx_px = sx / n + 0.5;  // pixel centres sit at +0.5
+    b.cy_px = sy / n + 0.5;
+    b.left_px = left;
+    b.top_px = first_row;
+    b.right_px = right;
+    b.bottom_px = last_row;
+  }
+  return best_area > 0.0;
+}
+
 void BlobDetector::detect(const ImageView& image, const std::vector<ColorTarget>& targets,
                           std::vector<Blob>& out) {
   if (targets.empty() || image.empty()) return;
@@ -91,53 +239,16 @@ void BlobDetector::detect(const ImageView& image, const std::vector<ColorTarget>
   if (m.params.median_px >= 3) cv::medianBlur(m.rgb, m.rgb, m.params.median_px | 1);
   cv::cvtColor(m.rgb, m.hsv, cv::COLOR_RGB2HSV);  // H in [0, 180)
 
-  const bool hysteresis = m.params.mask == BlobMask::hysteresis;
   for (const ColorTarget& t : targets) {
-    const BlobDetectorParams& p = m.params;
-    if (hysteresis) {
-      m.hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, m.seeds);
-      m.hue_mask(t, std::max(p.weak_hue_tolerance_deg, p.hue_tolerance_deg),
-                 std::min(p.weak_saturation_min, p.saturation_min),
-                 std::min(p.weak_value_min, p.value_min), m.mask);
-    } else {
-      m.hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, m.mask);
-    }
-    if (!m.open_kernel.empty()) {
-      m.open(m.mask);
-      if (hysteresis) m.open(m.seeds);  // a lone noise pixel seeds nothing
-    }
-    if (hysteresis) m.keep_seeded_regions();
-
-    // findContours edits its input; the mask is still needed for pixel moments, so copy.
-    m.mask.copyTo(m.mask_part);
-    m.contours.clear();
-    cv::findContours(m.mask_part, m.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-    int best = -1;
-    double best_area = 0.0;
-    cv::Rect best_box;
-    for (int i = 0; i < static_cast<int>(m.contours.size()); ++i) {
-      const cv::Rect box = cv::boundingRect(m.contours[static_cast<std::size_t>(i)]);
-      // Pixel count inside the box: exact for one blob per box, and robust for tiny blobs whose
-      // polygon area is zero.
-      const double area = cv::countNonZero(m.mask(box));
-      if (area > best_area) {
-        best_area = area;
-        best = i;
-        best_box = box;
-      }
-    }
-    if (best < 0 || best_area < m.params.area_min_px) continue;
-    const cv::Moments mo = cv::moments(m.mask(best_box), /*binaryImage=*/true);
     Blob b;
-    b.color_id = t.id;
-    b.area_px = mo.m00;
-    b.cx_px = best_box.x + mo.m10 / mo.m00 + 0.5;  // pixel centres sit at +0.5
-    b.cy_px = best_box.y + mo.m01 / mo.m00 + 0.5;
-    b.left_px = best_box.x;
-    b.top_px = best_box.y;
-    b.right_px = best_box.x + best_box.width;
-    b.bottom_px = best_box.y + best_box.height;
-    out.push_back(b);
+    m.band_mask(t.hue_deg);
+    if (t.lower_hue_deg) {
+      std::swap(m.mask, m.upper);
+      m.band_mask(*t.lower_hue_deg);
+      if (m.largest_pair(t.id, b)) out.push_back(b);
+    } else if (m.largest_blob(t.id, b)) {
+      out.push_back(b);
+    }
   }
 }
 

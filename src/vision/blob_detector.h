@@ -1,6 +1,7 @@
 #pragma once
 // Colour-marker detection on rendered pixels (OpenCV inside the .cc only): HSV threshold around
-// each requested marker hue, external contours, the largest blob per colour.
+// each requested marker hue, external contours, the largest blob per colour; for a two-band
+// marker, the largest upper-hue region above a lower-hue one.
 #include <memory>
 #include <vector>
 

@@ -749,6 +749,29 @@ TEST(WorldLoaderErrors, CameraOpticsPtzEffectsLightsAppearance) {
                 ":19:35: error: 'detector.open_px' must be <= 15, got 16\n");
 }
 
+TEST(WorldLoader, TwoBandMarkers) {
+  const std::string f = data("worlds/full.yaml");
+  Diagnostics ok;
+  const auto w = load_world(f, {"appearance.marker.bands=2"}, ok);
+  ASSERT_TRUE(w) << ok.format_all();
+  EXPECT_EQ(w->appearance.marker.bands, 2);
+  EXPECT_EQ(model::MarkerAppearance{}.bands, 1);
+
+  Diagnostics three;
+  EXPECT_FALSE(load_world(f, {"appearance.marker.bands=3"}, three));
+  EXPECT_NE(three.format_all().find("error: 'appearance.marker.bands' must be <= 2, got 3"),
+            std::string::npos)
+      << three.format_all();
+  // Two bands need two hues at least (an ordered pair of distinct ones per id).
+  Diagnostics one_hue;
+  EXPECT_FALSE(
+      load_world(f, {"appearance.marker.bands=2", "appearance.marker.hues_deg=[100]"}, one_hue));
+  EXPECT_NE(one_hue.format_all().find("error: 'appearance.marker.hues_deg' needs at least 2 hues "
+                                      "for two-band markers (bands: 2)"),
+            std::string::npos)
+      << one_hue.format_all();
+}
+
 // Resource limits: each error names the limit and the flag that lifts them; without limits the
 // same world loads. Rates below 0.1 Hz are out of range (not a limit).
 TEST(WorldLoaderErrors, ResourceLimitsNameTheFlagThatLiftsThem) {

@@ -170,6 +170,19 @@ TEST(PluginSet, PythonLoadsTheBridgeWithTheFileFirst) {
   EXPECT_EQ(params_seen(*c), "file=/abs/f.py;k=v");
 }
 
+// The plugin ABI's colour target holds one hue, so a plugin cannot be asked for two-band markers.
+TEST(PluginSet, DetectorPluginsCannotLookForTwoBandMarkers) {
+  model::World w;
+  w.appearance.marker.bands = 2;
+  w.detector_plugins[3] = ref(TEST_PLUGIN, 8);
+  w.controller_plugins[2] = ref(TEST_PLUGIN, 3);  // a controller plugin is fine
+  Diagnostics d;
+  const PluginSet set = PluginSet::load(w, d);
+  EXPECT_EQ(d.format_all(),
+            "world.yaml:8:7: error: a detector plugin gets one hue per marker (plugin ABI 1), so "
+            "it cannot look for two-band markers ('appearance.marker.bands: 2')\n");
+}
+
 TEST(PluginSet, PythonDetectorsAreNotSupported) {
   model::World w;
   w.detector_plugins[2] = ref("/abs/d.py", 4, model::PluginRef::Kind::python);

@@ -28,7 +28,7 @@ class RecordingDetector:
 
     def detect(self, image, targets):
         self.frames.append(image.copy())
-        self.targets.append([(t.id, t.hue_deg) for t in targets])
+        self.targets.append([(t.id, t.hue_deg, t.lower_hue_deg) for t in targets])
         return []
 
 
@@ -107,6 +107,22 @@ class ObservationTest(unittest.TestCase):
         self.assertGreater(compared, 10)
         self.assertGreater(len(detector.frames), 10)
 
+    def test_two_band_targets_carry_both_hues(self):
+        for bands in (1, 2):
+            trial = formsim.Trial(FOLLOW_N2, seed=1, overrides={"appearance.marker.bands": bands})
+            detector = RecordingDetector()
+            trial.set_detector(2, detector)
+            first_frame(trial)
+            for _ in range(10):
+                trial.step()
+            friend, upper, lower = next(t for t in detector.targets if t)[0]
+            self.assertEqual(friend, 1)
+            if bands == 1:
+                self.assertIsNone(lower)
+            else:
+                self.assertIsInstance(lower, float)
+                self.assertNotEqual(upper, lower)
+
     def test_python_detector_feeds_the_controller(self):
         trial = formsim.Trial(FOLLOW_N2, seed=1)
         trial.set_detector(2, HsvDetector())
@@ -168,7 +184,7 @@ class ObservationTest(unittest.TestCase):
             trial.set_controller(2, Watcher(initial))
             trial.set_detector(2, detector)
             trial.reset()  # the first frame is taken before any step()
-            self.assertEqual([i for i, _ in detector.targets[0]], first_ids)
+            self.assertEqual([i for i, _, _ in detector.targets[0]], first_ids)
             self.assertEqual(trial.telemetry(2).friend_id, 1 if initial else -1)
 
     def test_commands_drive_the_robot(self):

@@ -1,6 +1,6 @@
 # Maths and data checks that need no GL context.
 formsim_add_test(render_unit_test
-  SOURCES projection_test.cc robot_mesh_test.cc
+  SOURCES projection_test.cc robot_mesh_test.cc scene_geometry_test.cc
   LIBS formsim_render)
 # Pixels from a real EGL context (Mesa llvmpipe on CPU machines).
 formsim_add_test(render_test

@@ -151,6 +151,36 @@ TEST_F(RendererTest, MarkerAlbedoIsTheIdColour) {
   }
 }
 
+// Two bands: the half above the marker centre takes the upper hue, the half below the lower one,
+// and they meet on the centre's image row (the camera at the centre's height: row 60).
+TEST_F(RendererTest, TwoBandMarkerPaintsItsHalvesAtTheCentre) {
+  model::World world = marker_square_world();
+  world.robot.marker_center_B_m = Vec3(0.0, 0.0, kMarkerZ);
+  world.appearance.marker.bands = 2;
+  Renderer renderer(*ctx_, world);
+  const Isometry3 X_W_C = planar(0.0, 0.0, 0.0, kMarkerZ);
+  for (int id = 1; id <= 110; id += 13) {
+    SceneState scene;
+    scene.robots = {{id, planar(1.0, 0.0, 0.0), 0.0, true}};
+    ImageRgba img;
+    renderer.render_camera(scene, camera_at(X_W_C), img);
+    const ColorTarget t = model::marker_target(world.appearance.marker, id);
+    const auto hue_at = [&](int row) {
+      const std::uint8_t* p = img.row(row) + 4 * 80;
+      EXPECT_TRUE(testing::saturated(p[0], p[1], p[2])) << "id " << id << " row " << row;
+      return testing::hue_deg(p[0], p[1], p[2]);
+    };
+    const auto near = [](double a, double b) {
+      const double d = std::abs(a - b);
+      return std::min(d, 360.0 - d) < 3.0;
+    };
+    EXPECT_TRUE(near(hue_at(52), t.hue_deg)) << "id " << id;
+    EXPECT_TRUE(near(hue_at(59), t.hue_deg)) << "id " << id;
+    EXPECT_TRUE(near(hue_at(60), *t.lower_hue_deg)) << "id " << id;
+    EXPECT_TRUE(near(hue_at(67), *t.lower_hue_deg)) << "id " << id;
+  }
+}
+
 // X_W_C = X_W_B * T(camera_mount) * Rz(pan), as sim::PhysicsWorld::X_W_C: a target at bearing
 // +30 degrees from the camera is centred when the camera pans to +30 degrees.
 TEST_F(RendererTest, PanCentresTargetAtItsBearing) {

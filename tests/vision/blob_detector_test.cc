@@ -79,6 +79,78 @@ TEST(BlobDetector, IgnoresOtherHuesGreyAndRed) {
   EXPECT_TRUE(blobs.empty());
 }
 
+// A two-band target is an upper-hue region standing on a lower-hue one; either band alone, the
+// two side by side, the wrong way up or too far apart is not the marker.
+TEST(BlobDetector, TwoBandTargetIsAnUpperRegionOnALowerOne) {
+  model::MarkerAppearance look;
+  look.bands = 2;
+  const ColorTarget target = model::marker_target(look, 7);
+  const Vec3 up = model::marker_albedo(look, 7), lo = model::marker_lower_albedo(look, 7);
+  BlobDetector det;
+  const auto detect = [&](const ImageRgba& im) {
+    std::vector<Blob> blobs;
+    det.detect(im, {target}, blobs);
+    return blobs;
+  };
+  ImageRgba im;
+  im.resize(160, 120);
+  // Stacked: found, as one blob over both bands.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 40, 28, 10, 8, lo, 0.7);
+  auto blobs = detect(im);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].color_id, 7);
+  EXPECT_DOUBLE_EQ(blobs[0].area_px, 160.0);
+  EXPECT_DOUBLE_EQ(blobs[0].cx_px, 45.0);
+  EXPECT_DOUBLE_EQ(blobs[0].cy_px, 28.0);
+  EXPECT_EQ(blobs[0].left_px, 40);
+  EXPECT_EQ(blobs[0].top_px, 20);
+  EXPECT_EQ(blobs[0].right_px, 50);
+  EXPECT_EQ(blobs[0].bottom_px, 36);
+  // Two rows of neither hue between the bands (blur, JPEG): still the marker.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 40, 30, 10, 8, lo, 1.0);
+  EXPECT_EQ(detect(im).size(), 1u);
+  // Five rows apart, one band alone, side by side, upside down: not the marker.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 40, 33, 10, 8, lo, 1.0);
+  EXPECT_TRUE(detect(im).empty());
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  EXPECT_TRUE(detect(im).empty());
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 50, 28, 10, 8, lo, 1.0);
+  EXPECT_TRUE(detect(im).empty());
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, lo, 1.0);
+  rect(im, 40, 28, 10, 8, up, 1.0);
+  EXPECT_TRUE(detect(im).empty());
+  // A lower-hue region under only a corner of the upper one (another robot's band peeking out)
+  // is not enough; the real pair elsewhere wins.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 48, 28, 12, 8, lo, 1.0);
+  rect(im, 100, 50, 6, 5, up, 1.0);
+  rect(im, 100, 55, 6, 5, lo, 1.0);
+  blobs = detect(im);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_DOUBLE_EQ(blobs[0].cx_px, 103.0);
+  // A region of the upper hue joined to the marker's side (a robot behind it) is cut off at the
+  // columns where the bands meet.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 20, 10, 8, up, 1.0);
+  rect(im, 40, 28, 10, 8, lo, 1.0);
+  rect(im, 30, 22, 10, 5, up, 1.0);
+  blobs = detect(im);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_DOUBLE_EQ(blobs[0].cx_px, 45.0);
+  EXPECT_EQ(blobs[0].left_px, 40);
+}
+
 TEST(MarkerColor, HuesDistinctAndNeighboursFarApart) {
   for (int a = 1; a <= 10; ++a) {
     for (int b = a + 1; b <= 10; ++b) EXPECT_NE(model::marker_hue_deg(a), model::marker_hue_deg(b));
