@@ -14,15 +14,21 @@
 namespace formsim {
 namespace {
 
+model::World demo_world(int marker_bands) {
+  model::World w = bench::load("worlds/demo-diamond-n4.yaml");
+  w.appearance.marker.bands = marker_bands;
+  return w;
+}
+
 struct Scene {
-  model::World world = bench::load("worlds/demo-diamond-n4.yaml");
+  model::World world;
   std::unique_ptr<render::GlContext> gl = render::GlContext::create(render::EglPlatform::automatic);
   render::Renderer renderer{*gl, world};
   std::unique_ptr<sim::PhysicsWorld> physics;
   render::SceneState scene;
   std::vector<render::CameraView> views;
 
-  Scene() {
+  explicit Scene(int marker_bands = 1) : world(demo_world(marker_bands)) {
     std::vector<sim::RobotInit> inits;
     for (const auto& r : world.robots) inits.push_back({r.id, r.pose_W});
     physics = std::make_unique<sim::PhysicsWorld>(world, inits);
@@ -40,6 +46,10 @@ struct Scene {
   }
   static Scene& get() {
     static Scene s;
+    return s;
+  }
+  static Scene& two_band() {
+    static Scene s(2);
     return s;
   }
 };
@@ -124,6 +134,38 @@ void BM_BlobDetect(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BlobDetect)->Unit(benchmark::kMicrosecond);
+
+// Robot 1's marker seen by robot 0's camera turned towards it, with two-band markers
+// (appearance.marker.bands: 2): two hue masks, and the upper band's regions paired with the lower
+// band's. BM_BlobDetectOneBandInView is the same view with one band.
+ImageRgba view_of_robot_1(Scene& s) {
+  const Vec3 from = s.physics->X_W_C(0).translation();
+  const Vec3 to = s.physics->X_W_B(1) * s.world.robot.marker_center_B_m;
+  Isometry3 X_W_C = Isometry3::Identity();
+  X_W_C.translate(from);
+  X_W_C.rotate(Eigen::AngleAxisd(std::atan2(to.y() - from.y(), to.x() - from.x()), Vec3::UnitZ()));
+  ImageRgba image;
+  s.renderer.render_camera(s.scene, render::camera_view(s.world.camera, X_W_C), image);
+  return image;
+}
+
+void detect_robot_1(benchmark::State& state, Scene& s) {
+  const ImageRgba image = view_of_robot_1(s);
+  const ColorTarget target = model::marker_target(s.world.appearance.marker, s.world.robots[1].id);
+  vision::BlobDetector det;
+  std::vector<Blob> blobs;
+  for (auto _ : state) {
+    blobs.clear();
+    det.detect(image, {target}, blobs);
+    benchmark::DoNotOptimize(blobs.data());
+  }
+  if (blobs.size() != 1) state.SkipWithError("robot 1's marker was not found");
+}
+
+void BM_BlobDetectTwoBand(benchmark::State& state) { detect_robot_1(state, Scene::two_band()); }
+void BM_BlobDetectOneBandInView(benchmark::State& state) { detect_robot_1(state, Scene::get()); }
+BENCHMARK(BM_BlobDetectOneBandInView)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BlobDetectTwoBand)->Unit(benchmark::kMicrosecond);
 
 void BM_PhysicsStep(benchmark::State& state) {
   Scene& s = Scene::get();

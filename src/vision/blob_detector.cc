@@ -147,21 +147,26 @@ bool BlobDetector::Impl::largest_blob(int id, Blob& b) {
 }
 
 bool BlobDetector::Impl::largest_pair(int id, Blob& b) {
+  // Only the rectangle that holds the pixels of both hues is labelled: labelling is most of the
+  // cost, and markers are small. Label coordinates below are relative to it.
+  const cv::Rect upper_box = cv::boundingRect(upper), lower_box = cv::boundingRect(mask);
+  if (upper_box.empty() || lower_box.empty()) return false;
+  const cv::Rect roi = upper_box | lower_box;
   const int n_upper =
-      cv::connectedComponentsWithStats(upper, upper_labels, upper_stats, centroids, 8, CV_32S);
+      cv::connectedComponentsWithStats(upper(roi), upper_labels, upper_stats, centroids, 8, CV_32S);
   const int n_lower =
-      cv::connectedComponentsWithStats(mask, labels, lower_stats, centroids, 8, CV_32S);
+      cv::connectedComponentsWithStats(mask(roi), labels, lower_stats, centroids, 8, CV_32S);
   if (n_upper < 2 || n_lower < 2) return false;
   // The boundary of each (upper region, lower region) pair: the columns where a pixel of the
   // upper one has one of the lower one at most kGapRows rows below it (a camera model's blur or
   // JPEG leaves boundary pixels of neither hue).
   constexpr int kGapRows = 2;
   boundaries.clear();
-  for (int x = 0; x < upper.cols; ++x) {
-    for (int y = 0; y + 1 < upper.rows; ++y) {
+  for (int x = 0; x < roi.width; ++x) {
+    for (int y = 0; y + 1 < roi.height; ++y) {
       const int u = upper_labels.at<int>(y, x);
       if (u == 0) continue;
-      for (int dy = 1; dy <= kGapRows + 1 && y + dy < upper.rows; ++dy) {
+      for (int dy = 1; dy <= kGapRows + 1 && y + dy < roi.height; ++dy) {
         const int l = labels.at<int>(y + dy, x);
         if (l == 0) continue;
         auto it = std::find_if(boundaries.begin(), boundaries.end(),
@@ -218,12 +223,12 @@ bool BlobDetector::Impl::largest_pair(int id, Blob& b) {
     best_area = n;
     b.color_id = id;
     b.area_px = n;
-    b.cx_px = sx / n + 0.5;  // pixel centres sit at +0.5
-    b.cy_px = sy / n + 0.5;
-    b.left_px = left;
-    b.top_px = first_row;
-    b.right_px = right;
-    b.bottom_px = last_row;
+    b.cx_px = roi.x + sx / n + 0.5;  // pixel centres sit at +0.5
+    b.cy_px = roi.y + sy / n + 0.5;
+    b.left_px = roi.x + left;
+    b.top_px = roi.y + first_row;
+    b.right_px = roi.x + right;
+    b.bottom_px = roi.y + last_row;
   }
   return best_area > 0.0;
 }
