@@ -1,7 +1,8 @@
 // vision::BlobDetector on a small RGBA image of fuzz-chosen size (up to 64 x 64) with detector
-// parameters in the ranges the world schema accepts (either mask) and up to 8 target hues; the rest
-// of the input is the pixels (zero when it runs out). Checks what callers rely on: at most one blob
-// per target, in target order, inside the image.
+// parameters in the ranges the world schema accepts (either mask) and up to 8 targets, each of
+// one hue or two (a two-band marker); the rest of the input is the pixels (zero when it runs
+// out). Checks what callers rely on: at most one blob per target, in target order, inside the
+// image.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstddef>
@@ -35,6 +36,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t i = 0; i < targets.size(); ++i) {
     targets[i].id = static_cast<int>(i) + 1;
     targets[i].hue_deg = in.ConsumeFloatingPointInRange(0.0, 360.0);
+    if (in.ConsumeBool())  // a two-band marker
+      targets[i].lower_hue_deg = in.ConsumeFloatingPointInRange(0.0, 360.0);
   }
   const std::vector<std::uint8_t> px = in.ConsumeRemainingBytes<std::uint8_t>();
   for (std::size_t i = 0; i < px.size() && i < image.pixels.size(); ++i) image.pixels[i] = px[i];

@@ -27,10 +27,10 @@ struct BlobDetector::Impl {
   void keep_seeded_regions();
   std::vector<std::vector<cv::Point>> contours;
   cv::Mat upper, upper_labels, upper_stats, lower_stats, centroids;
-  // Where an upper-hue region (label in upper_labels) meets a lower-hue one (in labels): how many
-  // columns, and which, [left, right).
+  // Where an upper-hue region (label in upper_labels) meets a lower-hue one (in labels): in how
+  // many columns.
   struct Boundary {
-    int upper = 0, lower = 0, columns = 0, left = 0, right = 0, last_column = -1;
+    int upper = 0, lower = 0, columns = 0, last_column = -1;
   };
   std::vector<Boundary> boundaries;
 
@@ -172,52 +172,67 @@ bool BlobDetector::Impl::largest_pair(int id, Blob& b) {
         auto it = std::find_if(boundaries.begin(), boundaries.end(),
                                [&](const Boundary& e) { return e.upper == u && e.lower == l; });
         if (it == boundaries.end()) {
-          boundaries.push_back({u, l, 0, x, x + 1, -1});
+          boundaries.push_back({u, l, 0, -1});
           it = boundaries.end() - 1;
         }
         if (it->last_column != x) {
           ++it->columns;
           it->last_column = x;
-          it->right = x + 1;
         }
         break;
       }
     }
   }
   // A pair is one marker when its boundary runs along at least half the narrower region (two
-  // robots side by side touch at a corner at most). Its blob is the two regions' pixels within
-  // the boundary's columns, so that a region of the same hue touching the marker (another robot
-  // behind it) does not move the centroid.
+  // robots side by side touch at a corner at most). Its blob is the two regions' pixels, each
+  // kept to the other's columns (the two bands of one marker share theirs), so that a region of
+  // the same hue joined to one band (another robot beside or behind it) does not move the
+  // centroid; but not to the columns of a band cut by the image border, which shows less of the
+  // marker than the other band does (a friend close by, its upper band above the picture).
+  struct Box {
+    int left, top, right, bottom;  // [left, right) x [top, bottom), in the rectangle
+    bool cut;                      // touches the image border
+  };
+  const auto box_of = [&](const cv::Mat& stats, int i) {
+    const int l = stats.at<int>(i, cv::CC_STAT_LEFT), t = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int r = l + stats.at<int>(i, cv::CC_STAT_WIDTH);
+    const int btm = t + stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool cut =
+        roi.x + l == 0 || roi.y + t == 0 || roi.x + r == mask.cols || roi.y + btm == mask.rows;
+    return Box{l, t, r, btm, cut};
+  };
   const double band_min = std::max(1.0, params.area_min_px / 2.0);
   double best_area = 0.0;
   for (const Boundary& e : boundaries) {
-    const int up_width = upper_stats.at<int>(e.upper, cv::CC_STAT_WIDTH);
-    const int lo_width = lower_stats.at<int>(e.lower, cv::CC_STAT_WIDTH);
-    if (2 * e.columns < std::min(up_width, lo_width)) continue;
+    const Box up = box_of(upper_stats, e.upper), lo = box_of(lower_stats, e.lower);
+    if (2 * e.columns < std::min(up.right - up.left, lo.right - lo.left)) continue;
     if (upper_stats.at<int>(e.upper, cv::CC_STAT_AREA) < band_min ||
         lower_stats.at<int>(e.lower, cv::CC_STAT_AREA) < band_min)
       continue;
-    const int top = std::min(upper_stats.at<int>(e.upper, cv::CC_STAT_TOP),
-                             lower_stats.at<int>(e.lower, cv::CC_STAT_TOP));
-    const int bottom = std::max(upper_stats.at<int>(e.upper, cv::CC_STAT_TOP) +
-                                    upper_stats.at<int>(e.upper, cv::CC_STAT_HEIGHT),
-                                lower_stats.at<int>(e.lower, cv::CC_STAT_TOP) +
-                                    lower_stats.at<int>(e.lower, cv::CC_STAT_HEIGHT));
+    const int up_left = lo.cut ? up.left : std::max(up.left, lo.left);
+    const int up_right = lo.cut ? up.right : std::min(up.right, lo.right);
+    const int lo_left = up.cut ? lo.left : std::max(lo.left, up.left);
+    const int lo_right = up.cut ? lo.right : std::min(lo.right, up.right);
     double n = 0.0, sx = 0.0, sy = 0.0;
-    int left = e.right, right = e.left, first_row = bottom, last_row = top;
-    for (int y = top; y < bottom; ++y) {
+    int left = roi.width, right = 0, first_row = roi.height, last_row = 0;
+    const auto add = [&](int x, int y) {
+      n += 1.0;
+      sx += x;
+      sy += y;
+      left = std::min(left, x);
+      right = std::max(right, x + 1);
+      first_row = std::min(first_row, y);
+      last_row = std::max(last_row, y + 1);
+    };
+    for (int y = up.top; y < up.bottom; ++y) {
       const int* ul = upper_labels.ptr<int>(y);
+      for (int x = up_left; x < up_right; ++x)
+        if (ul[x] == e.upper) add(x, y);
+    }
+    for (int y = lo.top; y < lo.bottom; ++y) {
       const int* ll = labels.ptr<int>(y);
-      for (int x = e.left; x < e.right; ++x) {
-        if (ul[x] != e.upper && ll[x] != e.lower) continue;
-        n += 1.0;
-        sx += x;
-        sy += y;
-        left = std::min(left, x);
-        right = std::max(right, x + 1);
-        first_row = std::min(first_row, y);
-        last_row = std::max(last_row, y + 1);
-      }
+      for (int x = lo_left; x < lo_right; ++x)
+        if (ll[x] == e.lower) add(x, y);
     }
     if (n < params.area_min_px || n <= best_area) continue;
     best_area = n;

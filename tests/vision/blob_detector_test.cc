@@ -149,6 +149,16 @@ TEST(BlobDetector, TwoBandTargetIsAnUpperRegionOnALowerOne) {
   ASSERT_EQ(blobs.size(), 1u);
   EXPECT_DOUBLE_EQ(blobs[0].cx_px, 45.0);
   EXPECT_EQ(blobs[0].left_px, 40);
+  // But a band cut by the image border shows less of the marker than the other: a friend close
+  // by, its upper band mostly above the picture. The lower band then counts whole.
+  fill(im, {0.5, 0.5, 0.5});
+  rect(im, 40, 0, 5, 2, up, 1.0);
+  rect(im, 40, 2, 12, 18, lo, 1.0);
+  blobs = detect(im);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_DOUBLE_EQ(blobs[0].area_px, 10.0 + 216.0);
+  EXPECT_NEAR(blobs[0].cx_px, (10 * 42.5 + 216 * 46.0) / 226.0, 1e-9);
+  EXPECT_EQ(blobs[0].right_px, 52);
 }
 
 TEST(MarkerColor, HuesDistinctAndNeighboursFarApart) {
