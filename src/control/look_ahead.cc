@@ -39,6 +39,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
   const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   double best_prox = -1.0, best_y = 0.0;
   double free_left = 0.0, free_right = 0.0;
+  double friend_prox = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
     const double range = obs.laser_ranges_m[i];
@@ -46,8 +47,13 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
     if (range >= obs.laser_range_max_m * 0.999) continue;
     const Vec2 pt = body.laser_mount_B_m + range * Vec2(std::cos(a), std::sin(a));
     if (pt.x() < box_x0 || pt.x() > box_x1 || pt.y() < box_y0 || pt.y() > box_y1) continue;
-    if (ignore_center_B && (pt - *ignore_center_B).norm() < ignore_radius_m) continue;
     const bool in_band = pt.y() >= band.y0_m && pt.y() <= band.y1_m;
+    if (ignore_center_B && (pt - *ignore_center_B).norm() < ignore_radius_m) {
+      // The friend: no obstacle, but closer than friend_clearance_m in our path it slows us.
+      if (in_band && pt.x() < box_x0 + p.friend_clearance_m)
+        friend_prox = std::max(friend_prox, 1.0 - (pt.x() - box_x0) / p.friend_clearance_m);
+      continue;
+    }
     if (!in_band && pt.x() < box_x0 + widen.from_m) continue;
     if (in_band) r.obstacle_in_path = true;
     const double prox = std::clamp(1.0 - (pt.x() - box_x0) / (box_x1 - box_x0), 0.0, 1.0);
@@ -56,6 +62,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
       best_y = pt.y();
     }
   }
+  r.tspeed_m_s = tspeed * (1.0 - std::clamp(friend_prox, 0.0, 1.0));
   if (best_prox < 0.0) return r;
   r.obstacle = true;
   r.proximity = best_prox;
@@ -63,7 +70,7 @@ LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, con
   double away =
       best_y > 0.05 ? -1.0 : (best_y < -0.05 ? 1.0 : (free_left >= free_right ? 1.0 : -1.0));
   r.rspeed_rad_s = rspeed + away * p.k_avoid * best_prox;
-  r.tspeed_m_s = tspeed * (1.0 - p.lookahead_slowdown * best_prox);
+  r.tspeed_m_s *= 1.0 - p.lookahead_slowdown * best_prox;
   return r;
 }
 

@@ -43,7 +43,8 @@ LookAheadBox look_ahead_box(const BodyGeometry& body, const ControllerDef& p, do
                             double rspeed_rad_s, double aheadbuffer_m);
 
 // `ignore_center_B` (with ignore_radius_m): laser points there are not obstacles (the friend,
-// which the robot is tracking and must be allowed to approach).
+// which the robot is tracking and must be allowed to approach); in the path closer than
+// p.friend_clearance_m to the front they slow it down, to a stop at the front.
 LookAheadResult look_ahead(const BodyGeometry& body, const ControllerDef& p, const Observation& obs,
                            double tspeed_m_s, double rspeed_rad_s, double aheadbuffer_m,
                            const std::optional<Vec2>& ignore_center_B, double ignore_radius_m,

@@ -43,6 +43,10 @@ struct ControllerDef {
   double friend_moving_min_m_s = 0.05;  // slower: the friend stands, take our own heading
   // Laser points within the friend's chassis half-diagonal + this of its position are the friend.
   double friend_ignore_margin_m = 0.1;
+  // ... but closer than this to our front and in our path the friend slows us, to nothing at the
+  // bumper (0: off). Off by default: 0.1 m cut robot-robot contacts in the 10-seed paper battery
+  // from 108 to 41 (Pioneer) and 76 to 34 (25 cm), and lost 3 and 5 Table 5 runs.
+  double friend_clearance_m = 0.0;
 
   // Search for a friend not in view.
   double search_pan_reached_rad = deg_to_rad(3.0);  // the sweep turns back this near its limit
