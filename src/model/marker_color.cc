@@ -64,17 +64,20 @@ double palette_hue_deg(const MarkerAppearance& a, int entry) {
   return a.bands == 2 ? two_band_hue_deg(entry) : marker_hue_deg(entry + 1);
 }
 
+// Two bands need two hues (io's loader says so); with fewer an id shows its one hue.
+bool two_bands(const MarkerAppearance& a) { return a.bands == 2 && palette_size(a) >= 2; }
+
 }  // namespace
 
 int marker_code_count(const MarkerAppearance& a) {
   const int n = palette_size(a);
-  return a.bands == 2 ? n * (n - 1) : n;
+  return two_bands(a) ? n * (n - 1) : n;
 }
 
 ColorTarget marker_target(const MarkerAppearance& a, int robot_id) {
   const int n = palette_size(a);
   const int k = positive_mod(a.hues_deg.empty() ? robot_id - 1 : robot_id, marker_code_count(a));
-  if (a.bands != 2) return {robot_id, palette_hue_deg(a, k), std::nullopt};
+  if (!two_bands(a)) return {robot_id, palette_hue_deg(a, k), std::nullopt};
   // The k-th ordered pair: upper entry u, lower entry u + 1 + j (never u), so that consecutive
   // ids step both bands by one palette entry.
   const int u = k % n, j = k / n;

@@ -16,9 +16,9 @@ struct BlobDetector::Impl {
   cv::Mat rgb, hsv, mask, mask_part, seeds, open_kernel, labels;
   std::vector<std::uint8_t> keep;
 
-  // The pixels within hue_tol_deg of `t` at the given floors, into `dst`; a range crossing 0 is
-  // split in two.
-  void hue_mask(const ColorTarget& t, double hue_tol_deg, int s_min, int v_min, cv::Mat& dst);
+  // The pixels within hue_tol_deg of hue_deg at the given floors, into `dst`; a range crossing 0
+  // is split in two.
+  void hue_mask(double hue_deg, double hue_tol_deg, int s_min, int v_min, cv::Mat& dst);
   // Morphological opening by open_kernel, in place. Erode, then dilate with the reflected
   // anchor: cv::morphologyEx(MORPH_OPEN) uses one anchor for both, which moves the mask by a
   // pixel right and down for an even kernel.
@@ -43,11 +43,11 @@ struct BlobDetector::Impl {
   bool largest_pair(int id, Blob& out);
 };
 
-void BlobDetector::Impl::hue_mask(const ColorTarget& t, double hue_tol_deg, int s_min, int v_min,
+void BlobDetector::Impl::hue_mask(double hue_deg, double hue_tol_deg, int s_min, int v_min,
                                   cv::Mat& dst) {
   // OpenCV hue is degrees / 2.
-  const double lo = (t.hue_deg - hue_tol_deg) / 2.0;
-  const double hi = (t.hue_deg + hue_tol_deg) / 2.0;
+  const double lo = (hue_deg - hue_tol_deg) / 2.0;
+  const double hi = (hue_deg + hue_tol_deg) / 2.0;
   auto in_range = [&](double a, double b, cv::Mat& out) {
     cv::inRange(hsv, cv::Scalar(a, double(s_min), double(v_min)), cv::Scalar(b, 255, 255), out);
   };
@@ -97,15 +97,14 @@ BlobDetector::~BlobDetector() = default;
 
 void BlobDetector::Impl::band_mask(double hue_deg) {
   const BlobDetectorParams& p = params;
-  const ColorTarget t{0, hue_deg, std::nullopt};
   const bool hysteresis = p.mask == BlobMask::hysteresis;
   if (hysteresis) {
-    hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, seeds);
-    hue_mask(t, std::max(p.weak_hue_tolerance_deg, p.hue_tolerance_deg),
+    hue_mask(hue_deg, p.hue_tolerance_deg, p.saturation_min, p.value_min, seeds);
+    hue_mask(hue_deg, std::max(p.weak_hue_tolerance_deg, p.hue_tolerance_deg),
              std::min(p.weak_saturation_min, p.saturation_min),
              std::min(p.weak_value_min, p.value_min), mask);
   } else {
-    hue_mask(t, p.hue_tolerance_deg, p.saturation_min, p.value_min, mask);
+    hue_mask(hue_deg, p.hue_tolerance_deg, p.saturation_min, p.value_min, mask);
   }
   if (!open_kernel.empty()) {
     open(mask);
