@@ -80,11 +80,17 @@ TEST(MarkerColor, TwoBandsOfAGivenPalette) {
   EXPECT_EQ(pairs.size(), 12u);
   // Id k's upper hue is hues_deg[k % 4], as with one band.
   EXPECT_EQ(marker_target(a, 5).hue_deg, 120);
+  // One hue cannot make a pair (io's loader refuses it): one band, not a modulo by zero.
+  model::MarkerAppearance one = a;
+  one.hues_deg = {100};
+  EXPECT_EQ(marker_code_count(one), 1);
+  EXPECT_EQ(marker_target(one, 7).hue_deg, 100);
+  EXPECT_FALSE(marker_target(one, 7).lower_hue_deg.has_value());
   // The offset moves the painted colours only.
   a.hue_offset_deg = 30;
   EXPECT_EQ(marker_albedo(a, 0), hsv_to_rgb(90, a.saturation, a.value));
-  EXPECT_EQ(marker_lower_albedo(a, 0), hsv_to_rgb(*marker_target(a, 0).lower_hue_deg + 30,
-                                                  a.saturation, a.value));
+  EXPECT_EQ(marker_lower_albedo(a, 0),
+            hsv_to_rgb(*marker_target(a, 0).lower_hue_deg + 30, a.saturation, a.value));
 }
 
 }  // namespace
