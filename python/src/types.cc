@@ -120,6 +120,12 @@ void bind_types(py::module_& m) {
       .def_readonly("from_id", &ConductorMessage::from_id)
       .def_readonly("formation", &ConductorMessage::formation);
 
+  py::class_<ObstacleMessage>(m, "ObstacleMessage",
+                              "A robot evades an obstacle (radio.obstacle_broadcast): its id and "
+                              "which way it turns (+1 left, -1 right, 0 it only slows).")
+      .def_readonly("from_id", &ObstacleMessage::from_id)
+      .def_readonly("turn_sign", &ObstacleMessage::turn_sign);
+
   py::class_<Inbox>(m, "Inbox", "Radio messages delivered at this tick.")
       .def_property_readonly("heartbeats",
                              [](const Inbox& in) {
@@ -127,7 +133,8 @@ void bind_types(py::module_& m) {
                                for (const auto& h : in.heartbeats) ids.push_back(h.from_id);
                                return ids;
                              })
-      .def_readonly("conductor", &Inbox::conductor);
+      .def_readonly("conductor", &Inbox::conductor)
+      .def_readonly("obstacles", &Inbox::obstacles);
 
   py::class_<OperatorOrders>(m, "Orders", "An operator's orders heard at this tick (None: none).")
       .def_readonly("switch_to", &OperatorOrders::switch_to)

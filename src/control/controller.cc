@@ -40,6 +40,29 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
   return best;
 }
 
+// The marker's height in the image at range t_m (camera to marker axis): its top and bottom
+// rims, each at its nearest or farthest point, whichever is further from the horizon.
+double marker_height_px(const ControllerParams& p, double fy_px, double t_m) {
+  const double r = p.body.marker_radius_m;
+  const double near = std::max(t_m - r, 1e-3), far = t_m + r;
+  const double top =
+      std::max(p.body.marker_top_above_camera_m / near, p.body.marker_top_above_camera_m / far);
+  const double bottom = std::min(p.body.marker_bottom_above_camera_m / near,
+                                 p.body.marker_bottom_above_camera_m / far);
+  return fy_px * (top - bottom);
+}
+
+// The range at which the marker is h_px tall (it shrinks with range): bisection between just
+// beyond the marker's radius and 100 m.
+double marker_range_for_height(const ControllerParams& p, double fy_px, double h_px) {
+  double lo = p.body.marker_radius_m + 1e-3, hi = 100.0;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (marker_height_px(p, fy_px, mid) > h_px ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double heartbeat_period_s(const ControllerParams& p) { return 1.0 / p.radio.heartbeat_hz; }
 double conductor_msg_period_s(const ControllerParams& p) { return 1.0 / p.radio.conductor_msg_hz; }
 
@@ -112,6 +135,7 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
   };
   Vec2 marker_B;
   bool from_laser = false;
+  std::optional<double> occluder_t;  // the laser's range of a partly hidden friend's marker
   if (!beams.empty()) {
     // Coarse scan over the laser's reach, then refine around the best.
     double best_t = -1.0, best_c = std::numeric_limits<double>::infinity();
@@ -128,15 +152,42 @@ std::optional<FriendFix> locate_friend(const ControllerParams& p, const Observat
       }
       marker_B = cam + best_t * u;
       from_laser = true;
+      // A marker cut by the image border is narrower for that reason alone.
+      const bool at_border = b->left_px <= 0 || b->right_px >= obs.camera.width_px;
+      if (!at_border && best_t > p.body.marker_radius_m) {
+        const double expected_px = 2.0 * fx * std::tan(std::asin(p.body.marker_radius_m / best_t));
+        const double seen_px = static_cast<double>(b->right_px - b->left_px);
+        if (seen_px + 1.0 < p.def.friend_occluded_width_frac * expected_px) {
+          from_laser = false;
+          occluder_t = best_t;
+        }
+      }
     }
   }
-  if (!from_laser) {
-    // Nothing in laser range along that bearing: use the marker's apparent width.
-    if (half_width_rad <= 0.0) return std::nullopt;
-    const double dist = p.body.marker_radius_m / std::sin(half_width_rad);
-    marker_B = cam + dist * unit(bearing);
+  if (!from_laser && half_width_rad <= 0.0) return std::nullopt;
+  // Nothing in laser range along that bearing, or only what hides part of the friend: the range
+  // from the marker's apparent width (too long by any hidden part).
+  const double width_t = p.body.marker_radius_m / std::sin(half_width_rad);
+  if (!from_laser) marker_B = cam + width_t * u;
+  FriendFix fix{marker_B - p.body.marker_B_m, from_laser};
+  if (occluder_t) {
+    // The friend is beyond the occluder and no further than the width says. A part hidden at
+    // the marker's side leaves its height whole: where the image shows that, within a pixel and
+    // a half either way, narrows the interval.
+    double near_t = *occluder_t, far_t = std::max(width_t, near_t);
+    const bool height_whole = b->top_px > 0 && b->bottom_px < obs.camera.height_px;
+    if (height_whole && obs.camera.fy_px > 0.0) {
+      const double h_px = static_cast<double>(b->bottom_px - b->top_px);
+      const double lo = std::max(near_t, marker_range_for_height(p, obs.camera.fy_px, h_px + 1.5));
+      const double hi =
+          std::min(far_t, marker_range_for_height(p, obs.camera.fy_px, std::max(h_px - 1.5, 0.5)));
+      if (lo <= hi) near_t = lo, far_t = hi;
+    }
+    fix.p_B_m = cam + far_t * u - p.body.marker_B_m;
+    fix.occluded = true;
+    fix.near_p_B_m = cam + near_t * u - p.body.marker_B_m;
   }
-  return FriendFix{marker_B - p.body.marker_B_m, from_laser};
+  return fix;
 }
 
 ControllerState initial_controller_state(const ControllerParams& p, int my_id,
@@ -336,8 +387,18 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   s.friend_seen = false;
   if (obs.camera_fresh) {
     if (auto fix = locate_friend(p, obs, k.slot.friend_id)) {
-      const Vec2 q = odom.position() + rotate(fix->p_B_m, odom.yaw_rad);
-      if (tr.valid && obs.t_s > tr.last_update_s) {
+      Vec2 p_B = fix->p_B_m;
+      if (fix->occluded && tr.valid) {
+        // Partly hidden: where the track predicts it, as far as the camera ray allows.
+        const Vec2 seg = fix->p_B_m - fix->near_p_B_m;
+        const double f = std::clamp((odom.to_local(tr.p_odom_m) - fix->near_p_B_m).dot(seg) /
+                                        std::max(seg.squaredNorm(), 1e-12),
+                                    0.0, 1.0);
+        p_B = fix->near_p_B_m + f * seg;
+      }
+      const Vec2 q = odom.position() + rotate(p_B, odom.yaw_rad);
+      // A hidden friend's range is a guess: it says nothing of its speed, now or at the next fix.
+      if (tr.valid && obs.t_s > tr.last_update_s && !fix->occluded && !tr.occluded_fix) {
         const double dt = obs.t_s - tr.last_update_s;
         const Vec2 v_raw = (q - tr.p_odom_m) / dt;
         // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm of
@@ -349,11 +410,12 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
         tr.has_velocity = true;
       }
       tr.p_odom_m = tr.last_seen_odom_m = q;
+      tr.occluded_fix = fix->occluded;
       tr.valid = true;
       tr.last_seen_s = tr.last_update_s = obs.t_s;
       s.friend_seen = true;
-      s.friend_range_m = fix->p_B_m.norm();
-      s.friend_bearing_rad = std::atan2(fix->p_B_m.y(), fix->p_B_m.x());
+      s.friend_range_m = p_B.norm();
+      s.friend_bearing_rad = std::atan2(p_B.y(), p_B.x());
     }
   }
   if (tr.valid && !s.friend_seen) {
@@ -363,6 +425,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       s.lost_at_s = obs.t_s;
       s.lost_friend_v_odom_m_s = tr.v_odom_m_s;
       s.lost_seen_s = tr.last_seen_s;
+      // It was evading when last seen, or began since: it went on round the obstacle.
+      s.lost_while_evading = s.friend_evading_until_s >= tr.last_seen_s;
       tr = FriendTrack{};
     } else {
       tr.p_odom_m += tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
@@ -405,6 +469,9 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       if (p.regain.enabled)
         target_odom +=
             std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s) * s.lost_friend_v_odom_m_s;
+      else if (s.lost_while_evading)
+        target_odom += std::min(obs.t_s - s.lost_seen_s, p.def.friend_obstacle_predict_max_s) *
+                       s.lost_friend_v_odom_m_s;
       const Vec2 target_B = odom.to_local(target_odom);
       if (target_B.norm() > p.def.chase_arrival_frac * p.d_desired_m) {
         const double want = std::atan2(target_B.y(), target_B.x());
@@ -522,6 +589,21 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   return friend_B;
 }
 
+// Whether this robot's friend said, lately, that it evades an obstacle (radio.obstacle_broadcast).
+bool friend_evading(const ControllerState& s, double t_s) {
+  return t_s <= s.friend_evading_until_s;
+}
+
+// Obstacle messages heard this tick: the friend's is noted (the others' are not this robot's
+// business: it follows only its friend). Which way the friend turns is not used: the follower's
+// own look-ahead, looking far ahead, finds the way round.
+void hear_obstacles(const ControllerParams& p, ControllerState& s, const Observation& obs) {
+  for (const ObstacleMessage& m : obs.inbox.obstacles) {
+    if (m.from_id != s.know.slot.friend_id || s.know.slot.conductor) continue;
+    s.friend_evading_until_s = obs.t_s + p.def.friend_obstacle_hold_s;
+  }
+}
+
 // The aheadbuffer: always high for the conductor; for a follower low until it has been in place,
 // when it has been out of place for long, or when it has robots in front in the formation.
 double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t_s) {
@@ -532,6 +614,8 @@ double aheadbuffer(const ControllerParams& p, const ControllerState& s, double t
   const double low = p.def.aheadbuffer_low_factor * size;
   const bool out_long = !k.in_place && t_s - k.out_of_place_since_s > p.def.out_of_place_long_s;
   const bool robots_in_front = std::abs(k.slot.camangle_rad) < kPi / 2 - p.def.in_front_margin_rad;
+  // The friend says it meets an obstacle: this robot will meet it too, look far ahead.
+  if (friend_evading(s, t_s)) return high;
   return (!k.been_in_place || out_long || robots_in_front) ? low : high;
 }
 
@@ -557,7 +641,10 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   if (listen(p, s, obs)) {
     s.track = FriendTrack{};
     s.lost_friend_odom_m.reset();
+    s.friend_evading_until_s = -1e9;
+    s.lost_while_evading = false;
   }
+  hear_obstacles(p, s, obs);
   talk(p, s, obs, cmd);
   if (obs.t_s < k.listening_until_s) return cmd;  // not yet heard who is out there
 
@@ -569,7 +656,12 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
     friend_B = follower_get_in_place(p, s, obs, cmd);
   }
 
+  // Holding back while the friend evades: no closing in on it, toward what it evades.
+  if (friend_B && friend_evading(s, obs.t_s) && s.track.has_velocity)
+    cmd.tspeed_m_s = std::min(cmd.tspeed_m_s, s.track.v_odom_m_s.norm());
+
   s.aheadbuffer_m = aheadbuffer(p, s, obs.t_s);
+  const double rspeed_before_look_ahead = cmd.rspeed_rad_s;
   const LookAheadResult la =
       look_ahead(p.body, p.def, obs, cmd.tspeed_m_s, cmd.rspeed_rad_s, s.aheadbuffer_m, friend_B,
                  p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m,
@@ -577,6 +669,10 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   s.obstacle_ahead = la.obstacle_in_path;
   cmd.tspeed_m_s = la.tspeed_m_s;
   cmd.rspeed_rad_s = std::clamp(la.rspeed_rad_s, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
+  if (p.radio.obstacle_broadcast && la.obstacle_in_path) {
+    const double push = la.rspeed_rad_s - rspeed_before_look_ahead;
+    cmd.outbox.obstacle = ObstacleMessage{k.my_id, push > 1e-9 ? 1 : (push < -1e-9 ? -1 : 0)};
+  }
 
   // Last resort: no forward motion with something right in front (sonar, then laser).
   if (cmd.tspeed_m_s > 0.0) {

@@ -24,7 +24,7 @@ namespace formsim::control {
 // where it vanished, and searching without turning in place for long. Controller tunables, not
 // yet world keys. Off: with it on, the 10-seed paper battery lost (Pioneer: 143 of 180 runs
 // successful against 173, ft2 later in Tables 1-2, Table 5's obstacle field 2/10 against 4/10;
-// docs/results.md). Not yet known why; a suspect is that the laser cannot tell a robot from an
+// measured before the laser's exact miss test). Not yet known why; a suspect is that the laser cannot tell a robot from an
 // obstacle, so that followers also sidestep robots that hide their friends while forming.
 struct RegainDef {
   bool enabled = false;
@@ -65,6 +65,7 @@ struct FriendTrack {
   double last_seen_s = -1e9;
   double last_update_s = -1e9;
   bool has_velocity = false;
+  bool occluded_fix = false;  // the last fix was of a partly hidden friend (FriendFix::occluded)
 };
 
 struct ControllerState {
@@ -87,6 +88,10 @@ struct ControllerState {
   bool search_translating = false;             // ... then it moves on along search_heading
   double search_drive_since_s = -1.0;          // it drives since (< 0: still turning back)
   double search_heading_rad = 0.0;             // odometry heading when the search first turned
+  // The friend's obstacle messages (radio.obstacle_broadcast): it evades until its last message
+  // plus friend_obstacle_hold_s; and whether it was evading when it was lost from view.
+  double friend_evading_until_s = -1e9;
+  bool lost_while_evading = false;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)
@@ -114,6 +119,11 @@ ControllerTelemetry telemetry_of(const ControllerState& state, const Command& la
 struct FriendFix {
   Vec2 p_B_m;
   bool from_laser;  // false: range from the marker's apparent width
+  // The laser's range was that of something in front of a partly hidden friend. The friend is
+  // then on the camera ray between near_p_B_m and p_B_m: beyond the occluder, no further than
+  // the marker's width allows, within what its height in the image says.
+  bool occluded = false;
+  Vec2 near_p_B_m = Vec2::Zero();
 };
 std::optional<FriendFix> locate_friend(const ControllerParams& params, const Observation& obs,
                                        int friend_id);

@@ -12,6 +12,7 @@ using formsim::ConductorMessage;
 using formsim::Heartbeat;
 using formsim::Inbox;
 using formsim::Observation;
+using formsim::ObstacleMessage;
 using formsim::OperatorOrders;
 using formsim::Outbox;
 

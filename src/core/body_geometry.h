@@ -16,6 +16,10 @@ struct BodyGeometry {
   Vec2 chassis_center_B_m = Vec2::Zero();  // laser-height outline: an axis-aligned box
   Vec2 chassis_half_size_m = Vec2::Zero();
   double marker_radius_m = 0.0;
+  // The marker's bottom and top edges above the camera's optical centre (negative: below it).
+  // Its height in the image gives a range that a part hidden at its side does not change.
+  double marker_bottom_above_camera_m = 0.0;
+  double marker_top_above_camera_m = 0.0;
   double robot_size_m = 0.0;  // the paper's robot-size: the larger chassis extent
   std::vector<double> sonar_yaw_rad;
 };

@@ -34,6 +34,11 @@ struct ControllerDef {
   double friend_scan_min_m = 0.2;            // the range scan starts here ...
   double friend_scan_step_m = 0.05;          // ... in these steps up to the laser's reach
   double friend_refine_step_m = 0.002;       // then refines within one step of the best
+  // The marker's image is never wider than it should be at its range, only narrower when
+  // something hides part of it. A marker narrower than this fraction of its width at the
+  // laser's range (less a pixel) means the laser saw an occluder in front of the friend: the
+  // range is then the marker's width's (0: always the laser's).
+  double friend_occluded_width_frac = 0.6;
   // Friend track.
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   // Time constant of the friend velocity estimate, whose direction is the formation's heading at
@@ -47,6 +52,13 @@ struct ControllerDef {
   // bumper (0: off). Off by default: 0.1 m cut robot-robot contacts in the 10-seed paper battery
   // from 108 to 41 (Pioneer) and 76 to 34 (25 cm), and lost 3 and 5 Table 5 runs.
   double friend_clearance_m = 0.0;
+
+  // With radio.obstacle_broadcast: a friend's obstacle message holds this long (a robot that
+  // evades repeats it every control tick). Meanwhile the follower looks far ahead (the high
+  // aheadbuffer) and does not close in on its friend; a friend lost while it evades is looked
+  // for where it would be by now, its last velocity carried on for at most predict_max.
+  double friend_obstacle_hold_s = 1.0;
+  double friend_obstacle_predict_max_s = 5.0;
 
   // Search for a friend not in view.
   double search_pan_reached_rad = deg_to_rad(3.0);  // the sweep turns back this near its limit

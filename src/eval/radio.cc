@@ -9,11 +9,15 @@ RadioChannel::RadioChannel(const model::RadioSpec& spec, std::uint64_t seed)
 
 void RadioChannel::send(int from_id, const Vec2& p_W, const control::Outbox& out, double t_s) {
   if (out.heartbeat) {
-    queue_.push_back({t_s, from_id, p_W, true, {}});
+    queue_.push_back({t_s, from_id, p_W, Kind::heartbeat, {}});
     ++stats_.sent;
   }
   if (out.conductor) {
-    queue_.push_back({t_s, from_id, p_W, false, out.conductor->formation});
+    queue_.push_back({t_s, from_id, p_W, Kind::conductor, out.conductor->formation});
+    ++stats_.sent;
+  }
+  if (out.obstacle && spec_.obstacle_broadcast) {
+    queue_.push_back({t_s, from_id, p_W, Kind::obstacle, {}, out.obstacle->turn_sign});
     ++stats_.sent;
   }
 }
@@ -45,10 +49,16 @@ void RadioChannel::deliver(double t_s, const std::vector<Receiver>& receivers,
         }
       }
       control::Inbox& in = inboxes[r.id];
-      if (m.heartbeat) {
-        in.heartbeats.push_back({m.from_id});
-      } else {
-        in.conductor.push_back({m.from_id, m.formation});
+      switch (m.kind) {
+        case Kind::heartbeat:
+          in.heartbeats.push_back({m.from_id});
+          break;
+        case Kind::conductor:
+          in.conductor.push_back({m.from_id, m.formation});
+          break;
+        case Kind::obstacle:
+          in.obstacles.push_back({m.from_id, m.turn_sign});
+          break;
       }
       ++stats_.delivered;
     }
@@ -58,6 +68,8 @@ void RadioChannel::deliver(double t_s, const std::vector<Receiver>& receivers,
     std::stable_sort(in.heartbeats.begin(), in.heartbeats.end(),
                      [](const auto& a, const auto& b) { return a.from_id < b.from_id; });
     std::stable_sort(in.conductor.begin(), in.conductor.end(),
+                     [](const auto& a, const auto& b) { return a.from_id < b.from_id; });
+    std::stable_sort(in.obstacles.begin(), in.obstacles.end(),
                      [](const auto& a, const auto& b) { return a.from_id < b.from_id; });
   }
 }

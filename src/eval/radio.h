@@ -1,5 +1,6 @@
 #pragma once
-// The runner's radio channel: broadcast heartbeats and conductor messages with loss, latency,
+// The runner's radio channel: broadcast heartbeats, conductor messages and (with the world's
+// obstacle_broadcast) obstacle messages with loss, latency,
 // range and a seeded loss stream per receiver. Deliveries happen at control ticks in a fixed
 // order (send time, sender id, kind), so runs are deterministic.
 #include <cstdint>
@@ -26,7 +27,8 @@ class RadioChannel {
  public:
   RadioChannel(const model::RadioSpec& spec, std::uint64_t seed);
 
-  // Queues a robot's outbox, sent at t_s from position p_W.
+  // Queues a robot's outbox, sent at t_s from position p_W (an obstacle message only with the
+  // world's obstacle_broadcast: without it the robot has no such channel).
   void send(int from_id, const Vec2& p_W, const control::Outbox& out, double t_s);
 
   struct Receiver {
@@ -43,12 +45,14 @@ class RadioChannel {
   void set_faults(const Faults* faults) { faults_ = faults; }
 
  private:
+  enum class Kind { heartbeat, conductor, obstacle };
   struct Message {
     double sent_s;
     int from_id;
     Vec2 from_W;
-    bool heartbeat;  // else a conductor message
-    std::string formation;
+    Kind kind;
+    std::string formation;  // a conductor message's
+    int turn_sign = 0;      // an obstacle message's
   };
   model::RadioSpec spec_;
   std::uint64_t seed_;

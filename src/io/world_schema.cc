@@ -225,11 +225,14 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       number("friend_scan_min_m", &S::friend_scan_min_m, gt0),
       number("friend_scan_step_m", &S::friend_scan_step_m, gt0),
       number("friend_refine_step_m", &S::friend_refine_step_m, gt0),
+      number("friend_occluded_width_frac", &S::friend_occluded_width_frac, frac),
       number("lost_timeout_s", &S::lost_timeout_s, ge0),
       number("velocity_filter_s", &S::velocity_filter_s, gt0),
       number("friend_moving_min_m_s", &S::friend_moving_min_m_s, ge0),
       number("friend_ignore_margin_m", &S::friend_ignore_margin_m, ge0),
       number("friend_clearance_m", &S::friend_clearance_m, ge0),
+      number("friend_obstacle_hold_s", &S::friend_obstacle_hold_s, ge0),
+      number("friend_obstacle_predict_max_s", &S::friend_obstacle_predict_max_s, ge0),
       degrees("search_pan_reached_deg", &S::search_pan_reached_rad, Range::gt(0)),
       degrees("search_turn_deg_s", &S::search_turn_rad_s, ge0),
       number("chase_lost_friend_s", &S::chase_lost_friend_s, ge0),
@@ -271,6 +274,7 @@ const std::vector<Field<RadioParams>>& radio_fields() {
       number("latency_s", &S::latency_s, Range::ge(0)),
       number("range_m", &S::range_m, Range::ge(0)),
       number("timeout_s", &S::timeout_s, Range::gt(0)),
+      boolean("obstacle_broadcast", &S::obstacle_broadcast),
   };
   return f;
 }

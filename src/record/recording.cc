@@ -82,6 +82,11 @@ void put_command(Out& o, const Command& c) {
     o.i32(c.outbox.conductor->from_id);
     o.str(c.outbox.conductor->formation);
   }
+  o.boolean(c.outbox.obstacle.has_value());
+  if (c.outbox.obstacle) {
+    o.i32(c.outbox.obstacle->from_id);
+    o.i32(c.outbox.obstacle->turn_sign);
+  }
 }
 
 void put_telemetry(Out& o, const Telemetry& t) {
@@ -204,6 +209,11 @@ void RecordingWriter::add_tick(const Tick& tick) {
     for (const ConductorMessage& m : ob.inbox.conductor) {
       o.i32(m.from_id);
       o.str(m.formation);
+    }
+    o.count(ob.inbox.obstacles.size());
+    for (const ObstacleMessage& m : ob.inbox.obstacles) {
+      o.i32(m.from_id);
+      o.i32(m.turn_sign);
     }
     o.opt_str(ob.orders.switch_to);
     o.opt_f64(ob.orders.conductor_speed_m_s);
@@ -328,6 +338,12 @@ Command get_command(In& in) {
     m.formation = in.str();
     c.outbox.conductor = std::move(m);
   }
+  if (in.boolean()) {
+    ObstacleMessage m;
+    m.from_id = in.i32();
+    m.turn_sign = in.i32();
+    c.outbox.obstacle = m;
+  }
   return c;
 }
 
@@ -428,6 +444,11 @@ Tick get_tick(In& in, std::map<int, Frame>& last_frame, const std::map<int, Robo
     for (ConductorMessage& m : ob.inbox.conductor) {
       m.from_id = in.i32();
       m.formation = in.str();
+    }
+    ob.inbox.obstacles.resize(in.count(8));
+    for (ObstacleMessage& m : ob.inbox.obstacles) {
+      m.from_id = in.i32();
+      m.turn_sign = in.i32();
     }
     ob.orders.switch_to = in.opt_str();
     ob.orders.conductor_speed_m_s = in.opt_f64();

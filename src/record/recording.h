@@ -19,7 +19,7 @@
 
 namespace formsim::record {
 
-inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kFormatVersion = 2;  // 2: obstacle messages
 
 // Where the recording came from: enough to build the same controllers again.
 struct RecordingHeader {

@@ -70,6 +70,15 @@ std::optional<int> conductor_from(const Command& c) {
   return c.outbox.conductor->from_id;
 }
 
+std::optional<int> obstacle_from(const Command& c) {
+  if (!c.outbox.obstacle) return std::nullopt;
+  return c.outbox.obstacle->from_id;
+}
+std::optional<int> obstacle_turn_sign(const Command& c) {
+  if (!c.outbox.obstacle) return std::nullopt;
+  return c.outbox.obstacle->turn_sign;
+}
+
 bool compare_commands(const Command& rec, const Command& rep, Comparison c) {
   c.field("command.tspeed_m_s", rec.tspeed_m_s, rep.tspeed_m_s);
   c.field("command.rspeed_rad_s", rec.rspeed_rad_s, rep.rspeed_rad_s);
@@ -79,6 +88,8 @@ bool compare_commands(const Command& rec, const Command& rep, Comparison c) {
   c.field("command.outbox.heartbeat", rec.outbox.heartbeat, rep.outbox.heartbeat);
   c.field("command.outbox.conductor.from_id", conductor_from(rec), conductor_from(rep));
   c.field("command.outbox.conductor.formation", conductor_formation(rec), conductor_formation(rep));
+  c.field("command.outbox.obstacle.from_id", obstacle_from(rec), obstacle_from(rep));
+  c.field("command.outbox.obstacle.turn_sign", obstacle_turn_sign(rec), obstacle_turn_sign(rep));
   return c.differs();
 }
 

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <utility>
+
 #include "core/diagnostics.h"
 #include "io/world_loader.h"
 #include "model/robot_model.h"
@@ -21,20 +26,37 @@ ControllerParams pioneer_params() {
   return p;
 }
 
-// A camera/laser observation of a friend straight ahead at `range_m` of laser range.
-Observation friend_ahead(int friend_id, double laser_range_m, double blob_cx_px) {
+// The image rows of the marker at range t_m straight ahead (camera to marker axis), its top and
+// bottom rims at their nearer or farther points as the camera sees them; cy = 60, fy = 177.
+std::pair<int, int> marker_rows(const ControllerParams& p, double t_m) {
+  const double r = p.body.marker_radius_m, fy = 177.0;
+  const double top = std::max(p.body.marker_top_above_camera_m / (t_m - r),
+                              p.body.marker_top_above_camera_m / (t_m + r));
+  const double bottom = std::min(p.body.marker_bottom_above_camera_m / (t_m - r),
+                                 p.body.marker_bottom_above_camera_m / (t_m + r));
+  return {static_cast<int>(std::lround(60.0 - fy * top)),
+          static_cast<int>(std::lround(60.0 - fy * bottom))};
+}
+
+// A camera/laser observation of a friend straight ahead at `range_m` of laser range, its marker
+// as wide and as tall as it is at that range (the Pioneer: laser 0.16 m ahead of B, the friend's
+// marker axis 0.22 + 0.04 - 0.04 m behind its back, the camera 0.13 m ahead of B).
+Observation friend_ahead(const ControllerParams& p, int friend_id, double laser_range_m,
+                         double blob_cx_px) {
+  const double t_m = laser_range_m + 0.16 + 0.22 - 0.13;
   Observation o;
   o.camera_fresh = true;
-  o.camera = {177.0, 80.0, 160};
+  o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
   Blob b;
   b.color_id = friend_id;
   b.cx_px = blob_cx_px;
   b.cy_px = 60;
   b.area_px = 100;
-  b.left_px = static_cast<int>(blob_cx_px) - 6;
-  b.right_px = static_cast<int>(blob_cx_px) + 6;
-  b.top_px = 50;
-  b.bottom_px = 70;
+  const auto half_px =
+      static_cast<int>(std::lround(177.0 * std::tan(std::asin(p.body.marker_radius_m / t_m))));
+  b.left_px = static_cast<int>(blob_cx_px) - half_px;
+  b.right_px = static_cast<int>(blob_cx_px) + half_px;
+  std::tie(b.top_px, b.bottom_px) = marker_rows(p, t_m);
   o.blobs = {b};
   o.laser_fov_rad = kPi;
   o.laser_range_max_m = 8.0;
@@ -61,16 +83,102 @@ TEST(Controller, LocatesFriendFromLaserAndBlob) {
   const ControllerParams p = pioneer_params();
   // Laser surface hit at 0.5 m straight ahead: friend's box centre is half a length further,
   // the B origin 4 cm ahead of the box centre (the marker axis comes from the float mesh).
-  const auto fix = locate_friend(p, friend_ahead(1, 0.5, 80.0), 1);
+  const auto fix = locate_friend(p, friend_ahead(p, 1, 0.5, 80.0), 1);
   ASSERT_TRUE(fix.has_value());
   EXPECT_TRUE(fix->from_laser);
+  EXPECT_FALSE(fix->occluded);
   EXPECT_NEAR(fix->p_B_m.x(), 0.16 + 0.5 + 0.22 + 0.04, 1e-6);
   EXPECT_NEAR(fix->p_B_m.y(), 0.0, 1e-9);
 }
 
+// A friend 1.5 m ahead (laser range) with the left 60 % of its marker hidden behind something
+// the laser sees 0.6 m ahead: the laser's 0.6 m is the occluder's, not the friend's. The fix
+// says so, and puts the friend on the camera ray between the occluder and the width's range,
+// where the marker's height (whole) says it is.
+TEST(Controller, APartlyHiddenFriendIsRangedByItsMarkersHeightNotTheOccluder) {
+  ControllerParams p = pioneer_params();
+  const Observation clear = friend_ahead(p, 1, 1.5, 80.0);
+  const double true_x = 0.16 + 1.5 + 0.22 + 0.04;
+  const auto clear_fix = locate_friend(p, clear, 1);
+  ASSERT_TRUE(clear_fix.has_value());
+  ASSERT_TRUE(clear_fix->from_laser);
+  EXPECT_NEAR(clear_fix->p_B_m.x(), true_x, p.def.friend_refine_step_m);
+
+  Observation hidden = clear;
+  Blob& b = hidden.blobs[0];
+  b.left_px = b.right_px - static_cast<int>(std::lround(0.4 * (b.right_px - b.left_px)));
+  b.cx_px = 0.5 * (b.left_px + b.right_px);
+  for (int i = 80; i <= 100; ++i) hidden.laser_ranges_m[static_cast<std::size_t>(i)] = 0.6;
+  const auto fix = locate_friend(p, hidden, 1);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_TRUE(fix->occluded);
+  EXPECT_FALSE(fix->from_laser);
+  // Beyond the occluder (0.6 m from the laser), no further than the friend really is by more
+  // than the height's pixel and a half allows, and the truth within the interval.
+  EXPECT_GT(fix->near_p_B_m.x(), 0.16 + 0.6 + 0.3);
+  EXPECT_LE(fix->near_p_B_m.x(), true_x + 0.02);
+  EXPECT_GE(fix->p_B_m.x(), true_x - 0.02);
+  EXPECT_LT(fix->p_B_m.x() - fix->near_p_B_m.x(), 0.4);
+  EXPECT_LT(fix->p_B_m.y(), 0.0);  // the visible part is right of the axis
+
+  // The marker cut by the top of the image: its height says nothing, the interval reaches out
+  // to the width's range.
+  Observation cut = hidden;
+  cut.blobs[0].top_px = 0;
+  const auto cut_fix = locate_friend(p, cut, 1);
+  ASSERT_TRUE(cut_fix.has_value());
+  EXPECT_TRUE(cut_fix->occluded);
+  EXPECT_GT(cut_fix->p_B_m.x(), true_x + 0.5);  // the width's range, too long by the hidden part
+
+  // Turned off: the laser's range, as before.
+  p.def.friend_occluded_width_frac = 0.0;
+  const auto off = locate_friend(p, hidden, 1);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_TRUE(off->from_laser);
+  EXPECT_FALSE(off->occluded);
+  EXPECT_LT(off->p_B_m.x(), 0.16 + 0.6 + 0.5);
+
+  // A marker narrowed only by the image border is not taken for a hidden one.
+  Observation border = hidden;
+  border.blobs[0].right_px = 160;
+  const auto border_fix = locate_friend(p, border, 1);
+  ASSERT_TRUE(border_fix.has_value());
+  EXPECT_FALSE(border_fix->occluded);
+}
+
+// A fix of a partly hidden friend has a guessed range: it changes neither the friend's velocity
+// estimate nor, differenced against it, the next one's.
+TEST(Controller, APartlyHiddenFriendSaysNothingOfItsSpeed) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, 0.0};
+  s.know.n = 2;
+  Observation clear = friend_ahead(p, 1, 1.5, 80.0);
+  Observation hidden = clear;
+  Blob& b = hidden.blobs[0];
+  b.left_px = b.right_px - static_cast<int>(std::lround(0.4 * (b.right_px - b.left_px)));
+  b.cx_px = 0.5 * (b.left_px + b.right_px);
+  for (int i = 80; i <= 100; ++i) hidden.laser_ranges_m[static_cast<std::size_t>(i)] = 0.6;
+
+  clear.t_s = 1.0;
+  control_step(p, s, clear);
+  ASSERT_TRUE(s.track.valid);
+  clear.t_s = 1.1;
+  control_step(p, s, clear);  // standing still
+  const Vec2 v_before = s.track.v_odom_m_s;
+  hidden.t_s = 1.2;
+  control_step(p, s, hidden);
+  EXPECT_TRUE(s.track.occluded_fix);
+  EXPECT_EQ(s.track.v_odom_m_s, v_before);
+  clear.t_s = 1.3;
+  control_step(p, s, clear);
+  EXPECT_FALSE(s.track.occluded_fix);
+  EXPECT_EQ(s.track.v_odom_m_s, v_before);
+}
+
 TEST(Controller, BlobLeftOfCentreIsPositiveBearing) {
   const ControllerParams p = pioneer_params();
-  const auto fix = locate_friend(p, friend_ahead(1, 0.5, 40.0), 1);
+  const auto fix = locate_friend(p, friend_ahead(p, 1, 0.5, 40.0), 1);
   ASSERT_TRUE(fix.has_value());
   EXPECT_GT(fix->p_B_m.y(), 0.0);
 }
@@ -79,14 +187,14 @@ TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
   const ControllerParams p = pioneer_params();
   ControllerState s;
   s.know.slot = {2, false, 1, 1, 0.0};
-  const Command far = control_step(p, s, friend_ahead(1, 1.5, 80.0));
+  const Command far = control_step(p, s, friend_ahead(p, 1, 1.5, 80.0));
   EXPECT_GT(far.tspeed_m_s, 0.3);
   EXPECT_NEAR(far.rspeed_rad_s, 0.0, 1e-6);
   ASSERT_EQ(far.watch_ids.size(), 1u);
   EXPECT_EQ(far.watch_ids[0], 1);
   ControllerState s2;
   s2.know.slot = s.know.slot;
-  const Command close = control_step(p, s2, friend_ahead(1, 0.1, 80.0));
+  const Command close = control_step(p, s2, friend_ahead(p, 1, 0.1, 80.0));
   EXPECT_LE(close.tspeed_m_s, 0.0);
 }
 
@@ -119,7 +227,7 @@ TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   s.track.p_odom_m = Vec2(2.0, 0.0);
   s.track.last_seen_odom_m = Vec2(2.0, 0.0);
   s.track.last_seen_s = s.track.last_update_s = 0.0;
-  Observation o = friend_ahead(1, 1.0, 80.0);
+  Observation o = friend_ahead(p, 1, 1.0, 80.0);
   o.blobs.clear();  // hidden
   for (int i = 85; i <= 100; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 1.0;
   o.t_s = 1.0;
@@ -161,6 +269,107 @@ TEST(Controller, SearchTurnsInPlaceOnlyForAWhile) {
   c = control_step(p, s, o);
   EXPECT_GT(c.tspeed_m_s, 0.0);  // driving on
   EXPECT_TRUE(s.search_translating);
+}
+
+// radio.obstacle_broadcast: a conductor whose look-ahead meets an obstacle right of its path
+// says so, with its id and its turn away from it (left); without the broadcast it says nothing.
+TEST(Controller, ARobotSaysItMeetsAnObstacleAndWhichWayItTurns) {
+  ControllerParams p = pioneer_params();
+  for (const bool on : {true, false}) {
+    p.radio.obstacle_broadcast = on;
+    ControllerState s = initial_controller_state(p, 7, "line", 0.0);
+    Observation o;
+    o.t_s = 1.0;
+    o.laser_fov_rad = kPi;
+    o.laser_range_max_m = 8.0;
+    o.laser_ranges_m.assign(181, 8.0);
+    for (int i = 84; i <= 89; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.3;
+    const Command c = control_step(p, s, o);
+    ASSERT_TRUE(s.know.slot.conductor);
+    ASSERT_TRUE(s.obstacle_ahead);
+    EXPECT_GT(c.rspeed_rad_s, 0.0);
+    if (!on) {
+      EXPECT_FALSE(c.outbox.obstacle.has_value());
+      continue;
+    }
+    ASSERT_TRUE(c.outbox.obstacle.has_value());
+    EXPECT_EQ(c.outbox.obstacle->from_id, 7);
+    EXPECT_EQ(c.outbox.obstacle->turn_sign, 1);
+  }
+}
+
+// A follower too far behind its friend (it would speed up) hears that its friend meets an
+// obstacle: it looks far ahead (the high aheadbuffer, not the low one of a robot with robots in
+// front) and does not close in faster than the friend moves. Another robot's message, or the
+// message gone stale, changes nothing.
+TEST(Controller, AFollowerWhoseFriendEvadesLooksFarAheadAndHoldsBack) {
+  ControllerParams p = pioneer_params();
+  p.radio.obstacle_broadcast = true;
+  auto run = [&](int from_id, double heard_at_s) {
+    ControllerState s;
+    s.know.slot = {2, false, 1, 1, 0.0};
+    s.know.n = 2;
+    Observation o = friend_ahead(p, 1, 1.5, 80.0);
+    o.t_s = 1.0;
+    control_step(p, s, o);
+    o = friend_ahead(p, 1, 1.53, 80.0);  // it moves on
+    o.t_s = 1.1;
+    if (heard_at_s == o.t_s) o.inbox.obstacles = {ObstacleMessage{from_id, -1}};
+    control_step(p, s, o);
+    o = friend_ahead(p, 1, 1.56, 80.0);
+    o.t_s = 1.1 + (heard_at_s == 1.1 ? 0.1 : p.def.friend_obstacle_hold_s + 0.2);
+    const Command c = control_step(p, s, o);
+    return std::pair{c, s};
+  };
+  const auto [c, s] = run(1, 1.1);
+  EXPECT_NEAR(s.friend_evading_until_s, 1.1 + p.def.friend_obstacle_hold_s, 1e-12);
+  EXPECT_NEAR(s.aheadbuffer_m, p.def.aheadbuffer_high_factor * p.body.robot_size_m * s.know.n,
+              1e-12);
+  EXPECT_LE(c.tspeed_m_s, s.track.v_odom_m_s.norm() + 1e-12);
+  EXPECT_LT(c.tspeed_m_s, 0.1);
+
+  const auto [other, s_other] = run(5, 1.1);  // not its friend
+  EXPECT_GT(other.tspeed_m_s, 0.3);
+  EXPECT_NEAR(s_other.aheadbuffer_m, p.def.aheadbuffer_low_factor * p.body.robot_size_m, 1e-12);
+  const auto [stale, s_stale] = run(1, 1.0);  // never heard at 1.1: no message at all
+  EXPECT_GT(stale.tspeed_m_s, 0.3);
+}
+
+// A friend lost from view while it said it evades an obstacle went on round it: the follower
+// notes so, and looks for it where its last velocity carried it (not where it vanished).
+TEST(Controller, AFriendLostWhileItEvadesIsLookedForFurtherOn) {
+  ControllerParams p = pioneer_params();
+  p.radio.obstacle_broadcast = true;
+  for (const bool evading : {true, false}) {
+    ControllerState s;
+    s.know.slot = {2, false, 1, 1, 0.0};
+    s.know.n = 2;
+    s.track.valid = s.track.has_velocity = true;
+    s.track.p_odom_m = s.track.last_seen_odom_m = Vec2(1.0, 0.0);
+    s.track.v_odom_m_s = Vec2(0.0, 0.3);  // it went off to the left
+    s.track.last_seen_s = s.track.last_update_s = 0.0;
+    Observation o;
+    o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
+    o.laser_fov_rad = kPi;
+    o.laser_range_max_m = 8.0;
+    o.laser_ranges_m.assign(181, 8.0);
+    o.t_s = 0.1;
+    if (evading) o.inbox.obstacles = {ObstacleMessage{1, 1}};
+    control_step(p, s, o);
+    o.inbox.obstacles.clear();
+    o.t_s = p.def.lost_timeout_s + 1.0;
+    const Command c = control_step(p, s, o);
+    ASSERT_FALSE(s.track.valid);
+    EXPECT_EQ(s.lost_while_evading, evading);
+    // Evading: the target is 1.5 m to the left of where it vanished, so the follower turns
+    // left; otherwise it drives to the point 1 m straight ahead.
+    if (evading) {
+      EXPECT_GT(c.rspeed_rad_s, 0.5);
+    } else {
+      EXPECT_NEAR(c.rspeed_rad_s, 0.0, 1e-9);
+      EXPECT_GT(c.tspeed_m_s, 0.0);
+    }
+  }
 }
 
 }  // namespace

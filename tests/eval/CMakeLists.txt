@@ -7,6 +7,7 @@ formsim_add_test(eval_perception_test SOURCES perception_test.cc LIBS formsim_ev
 formsim_add_test(eval_sensor_rates_test SOURCES sensor_rates_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_video_layout_test SOURCES video_layout_test.cc LIBS formsim_eval)
 formsim_add_test(eval_faults_test SOURCES faults_test.cc LIBS formsim_eval LABELS gl)
+formsim_add_test(eval_radio_test SOURCES radio_test.cc LIBS formsim_eval)
 # The Table 5 mini-battery (2 seeds, both robots; ctest -R eval_table5_battery_test): 18
 # closed-loop trials, run by CI with the rest (scripts/test).
 formsim_add_test(eval_table5_battery_test SOURCES table5_battery_test.cc LIBS formsim_eval LABELS gl)

@@ -1,7 +1,8 @@
 // A mini-battery of the paper's Table 5 (obstacle avoidance, N = 4), closed loop with rendering
 // and blob detection as the paper battery runs it: each row's world, with each robot model
 // (the Pioneer 2-DX and the paper's 25 cm robot), on seeds 1 and 2, must succeed (both
-// formation phases formed within the course, no error), but for the known gaps listed below.
+// formation phases formed within the course, no error), but for the known gaps listed below;
+// and the obstacle field with the obstacle broadcast on.
 // Success only: timings are the battery's business (docs/results.md), never asserted here.
 #include <gtest/gtest.h>
 
@@ -19,10 +20,12 @@ struct Row {
   const char* world;  // under worlds/paper/
   const char* robot;  // models/<robot>/<robot>.yaml
   int seed;
+  bool broadcast = false;  // radio.obstacle_broadcast
 };
 
 void PrintTo(const Row& r, std::ostream* os) {
-  *os << r.world << " with " << r.robot << ", seed " << r.seed;
+  *os << r.world << " with " << r.robot << ", seed " << r.seed
+      << (r.broadcast ? ", obstacle broadcast" : "");
 }
 
 class Table5Row : public ::testing::TestWithParam<Row> {};
@@ -31,8 +34,10 @@ TEST_P(Table5Row, Succeeds) {
   const Row& r = GetParam();
   const std::string robot =
       std::string(FORMSIM_SOURCE_DIR) + "/models/" + r.robot + "/" + r.robot + ".yaml";
-  const model::World world = testing::load_project_world(
-      std::string("worlds/paper/") + r.world + ".yaml", {"robot_model=" + robot});
+  std::vector<std::string> overrides = {"robot_model=" + robot};
+  if (r.broadcast) overrides.push_back("radio.obstacle_broadcast=true");
+  const model::World world =
+      testing::load_project_world(std::string("worlds/paper/") + r.world + ".yaml", overrides);
   ASSERT_EQ(world.robot.name, r.robot);
   TrialConfig cfg;
   cfg.seed = static_cast<std::uint64_t>(r.seed);
@@ -43,15 +48,14 @@ TEST_P(Table5Row, Succeeds) {
                                    << rec.summary.failure_reason;
 }
 
-// Known gaps, not asserted (each fails on seed 1 or 2; the 10-seed paper battery's successes in
-// docs/results.md): the obstacle field with the Pioneer (4/10; seeds 1 and 2 fail: a robot loses
-// its friend behind a box and the chain breaks), the obstacle field with the 25 cm robot (6/10;
-// seed 1 fails) and the line at wall1 with the 25 cm robot (6/10; seed 1 fails). They are
+// Known gaps, not asserted (each fails on seed 1 or 2 with the default controller): the obstacle
+// field with the Pioneer (6/10 in the 10-seed paper battery, docs/results.md; 17/30 over seeds
+// 1-30; seed 2 fails) and the line at wall1 with the 25 cm robot (6/10; seed 1 fails). They are
 // issue 13's item 6; a (row, robot) comes back here once both seeds pass, never with one seed.
 // Also: line at wall2 passes, but wall2 does not split the line yet (no second phase), so it
 // asserts only that the line forms and holds past the wall.
 bool known_gap(const std::string& world, const std::string& robot) {
-  return (world == "t5-diamond-obstacles-n4") ||
+  return (world == "t5-diamond-obstacles-n4" && robot == "pioneer2dx") ||
          (world == "t5-line-wall1-n4" && robot == "paper-25cm");
 }
 
@@ -63,12 +67,16 @@ std::vector<Row> rows() {
     for (const char* robot : {"pioneer2dx", "paper-25cm"})
       if (!known_gap(world, robot))
         for (int seed : {1, 2}) out.push_back({world, robot, seed});
+  // The obstacle field again with radio.obstacle_broadcast (the paper's announced extension,
+  // made for it): both robots, both seeds pass (Pioneer 28/30 over seeds 1-30 against 17/30).
+  for (const char* robot : {"pioneer2dx", "paper-25cm"})
+    for (int seed : {1, 2}) out.push_back({"t5-diamond-obstacles-n4", robot, seed, true});
   return out;
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, Table5Row, ::testing::ValuesIn(rows()), [](const auto& p) {
-  std::string name =
-      std::string(p.param.world) + "_" + p.param.robot + "_seed" + std::to_string(p.param.seed);
+  std::string name = std::string(p.param.world) + "_" + p.param.robot + "_seed" +
+                     std::to_string(p.param.seed) + (p.param.broadcast ? "_broadcast" : "");
   for (char& c : name)
     if (c == '-') c = '_';
   return name;

@@ -134,6 +134,7 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_EQ(w->radio.latency_s, 0.05);
   EXPECT_EQ(w->radio.range_m, 6.0);
   EXPECT_EQ(w->radio.timeout_s, 1.5);
+  EXPECT_TRUE(w->radio.obstacle_broadcast);
 
   ASSERT_EQ(w->events.size(), 2u);
   EXPECT_EQ(w->events[0].at_conductor_travel_m, 3.0);
@@ -171,6 +172,7 @@ TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
   EXPECT_EQ(w->radio.latency_s, def.radio.latency_s);
   EXPECT_EQ(w->radio.range_m, def.radio.range_m);
   EXPECT_EQ(w->radio.timeout_s, def.radio.timeout_s);
+  EXPECT_FALSE(w->radio.obstacle_broadcast);
   EXPECT_TRUE(w->events.empty());
   EXPECT_EQ(w->removal, def.removal);
   EXPECT_TRUE(w->obstacles.empty());
@@ -464,7 +466,8 @@ TEST(WorldLoaderErrors, RadioValues) {
                 f + ":10:14: error: 'radio.timeout_s' must be > 0, got 0\n" +         //
                 f +
                 ":11:3: error: unknown key 'power_dbm' in 'radio' (expected one of: "
-                "heartbeat_hz, conductor_msg_hz, loss, latency_s, range_m, timeout_s)\n");
+                "heartbeat_hz, conductor_msg_hz, loss, latency_s, range_m, timeout_s, "
+                "obstacle_broadcast)\n");
 }
 
 TEST(WorldLoaderErrors, RadioCrossChecks) {

@@ -1,13 +1,14 @@
 """Observation from Python: the image is the delivered frame without a copy (a read-only strided
 view whose base keeps the frame alive), byte-equal to what the robot's detector was handed and
 the same for the same seed; the other sensors arrive as their C++ values."""
+import os
 import unittest
 
 import cv2
 import numpy as np
 
 import formsim
-from support import FOLLOW_N2
+from support import FOLLOW_N2, SOURCE_DIR
 
 
 def first_frame(trial, robot_id=2, max_ticks=50):
@@ -157,6 +158,27 @@ class ObservationTest(unittest.TestCase):
         truth = trial.ground_truth(2)
         self.assertTrue(truth.alive)
         self.assertEqual(truth.friend_id, 1)
+
+    def test_obstacle_messages_reach_the_inbox(self):
+        # The column at wall1 with radio.obstacle_broadcast: the conductor meets the wall and
+        # says so; the others hear its id and which way it turns.
+        world = os.path.join(SOURCE_DIR, "worlds", "paper", "t5-column-wall1-n4.yaml")
+        trial = formsim.Trial(world, seed=1, overrides={"radio.obstacle_broadcast": True})
+        obs = trial.reset()
+        heard = []
+        while not trial.done and not heard:
+            for o in obs.values():
+                heard += o.inbox.obstacles
+            obs = trial.step({})
+        self.assertTrue(heard)
+        self.assertIsInstance(heard[0], formsim.ObstacleMessage)
+        self.assertIn(heard[0].from_id, trial.robot_ids)
+        self.assertIn(heard[0].turn_sign, (-1, 0, 1))
+        quiet = formsim.Trial(world, seed=1)  # off: the paper's protocol
+        obs = quiet.reset()
+        for _ in range(300):
+            self.assertFalse(any(o.inbox.obstacles for o in obs.values()))
+            obs = quiet.step({})
 
     def test_reset_rebuilds_the_same_trial(self):
         trial = formsim.Trial(FOLLOW_N2, seed=5)

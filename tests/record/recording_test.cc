@@ -55,6 +55,7 @@ RobotStep full_step(int id, double t_s, const std::shared_ptr<std::vector<std::u
   o.odometry = {1.25, -0.5, 0.3};
   o.inbox.heartbeats = {{1}, {3}, {4}};
   o.inbox.conductor = {{1, "diamond"}};
+  o.inbox.obstacles = {{1, -1}, {4, 1}};
   o.orders.switch_to = "wedge";
   o.orders.conductor_speed_m_s = 0.2;
   s.command.tspeed_m_s = 0.3;
@@ -64,6 +65,7 @@ RobotStep full_step(int id, double t_s, const std::shared_ptr<std::vector<std::u
   s.command.watch_ids = {3};
   s.command.outbox.heartbeat = true;
   s.command.outbox.conductor = ConductorMessage{id, "line"};
+  s.command.outbox.obstacle = ObstacleMessage{id, -1};
   s.telemetry.conductor = false;
   s.telemetry.friend_id = 3;
   s.telemetry.camangle_rad = 0.785;
@@ -108,6 +110,11 @@ void expect_same(const RobotStep& a, const RobotStep& b) {
   if (!x.inbox.conductor.empty()) {
     EXPECT_EQ(x.inbox.conductor[0].formation, y.inbox.conductor[0].formation);
   }
+  ASSERT_EQ(x.inbox.obstacles.size(), y.inbox.obstacles.size());
+  for (std::size_t i = 0; i < x.inbox.obstacles.size(); ++i) {
+    EXPECT_EQ(x.inbox.obstacles[i].from_id, y.inbox.obstacles[i].from_id);
+    EXPECT_EQ(x.inbox.obstacles[i].turn_sign, y.inbox.obstacles[i].turn_sign);
+  }
   EXPECT_EQ(x.orders.switch_to, y.orders.switch_to);
   EXPECT_EQ(x.orders.conductor_speed_m_s, y.orders.conductor_speed_m_s);
   EXPECT_TRUE(same_bits(a.command.tspeed_m_s, b.command.tspeed_m_s));
@@ -115,6 +122,11 @@ void expect_same(const RobotStep& a, const RobotStep& b) {
   EXPECT_EQ(a.command.watch_ids, b.command.watch_ids);
   EXPECT_EQ(a.command.outbox.heartbeat, b.command.outbox.heartbeat);
   ASSERT_EQ(a.command.outbox.conductor.has_value(), b.command.outbox.conductor.has_value());
+  ASSERT_EQ(a.command.outbox.obstacle.has_value(), b.command.outbox.obstacle.has_value());
+  if (a.command.outbox.obstacle) {
+    EXPECT_EQ(a.command.outbox.obstacle->from_id, b.command.outbox.obstacle->from_id);
+    EXPECT_EQ(a.command.outbox.obstacle->turn_sign, b.command.outbox.obstacle->turn_sign);
+  }
   EXPECT_EQ(a.telemetry.friend_id, b.telemetry.friend_id);
   EXPECT_EQ(a.telemetry.watch_ids, b.telemetry.watch_ids);
   EXPECT_EQ(a.telemetry.obstacle_ahead, b.telemetry.obstacle_ahead);
@@ -211,9 +223,11 @@ TEST(Recording, DamageIsNamed) {
   std::vector<Tick> ticks;
   const std::string bytes = slurp(write_sample(testing::scratch("rec_damage"), ticks));
   EXPECT_NE(error_of("hello").find("not a formsim recording"), std::string::npos);
-  std::string v2 = bytes;
-  v2[12] = 2;
-  EXPECT_NE(error_of(v2).find("format version 2"), std::string::npos) << error_of(v2);
+  ASSERT_EQ(bytes[12], 2);  // the format's version, before the obstacle messages 1
+  std::string v1 = bytes;
+  v1[12] = 1;
+  EXPECT_NE(error_of(v1).find("format version 1; this formsim reads 2"), std::string::npos)
+      << error_of(v1);
   EXPECT_NE(error_of(bytes + "x").find("after the end chunk"), std::string::npos);
   // Flip every byte once past the header: never a crash, and an error or a readable file.
   for (std::size_t i = 16; i < bytes.size(); i += 13) {

@@ -49,6 +49,7 @@ radio:
   latency_s: 0.05
   range_m: 6
   timeout_s: 1.5
+  obstacle_broadcast: true
 formation:
   initial: zigzag
   d_desired_m: 0.9
