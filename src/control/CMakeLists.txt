@@ -1,5 +1,6 @@
 add_library(formsim_control
   controller.cc
+  friend_fix.cc
   look_ahead.cc
   what_do_i_know.cc
 )

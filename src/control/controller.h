@@ -7,6 +7,7 @@
 // in ControllerState, owned by the runner. The robot never learns its world pose.
 #include <optional>
 
+#include "control/friend_fix.h"
 #include "control/look_ahead.h"
 #include "control/observation.h"
 #include "control/telemetry.h"
@@ -24,8 +25,9 @@ namespace formsim::control {
 // where it vanished, and searching without turning in place for long. Controller tunables, not
 // yet world keys. Off: with it on, the 10-seed paper battery lost (Pioneer: 143 of 180 runs
 // successful against 173, ft2 later in Tables 1-2, Table 5's obstacle field 2/10 against 4/10;
-// measured before the laser's exact miss test). Not yet known why; a suspect is that the laser cannot tell a robot from an
-// obstacle, so that followers also sidestep robots that hide their friends while forming.
+// measured before the laser's exact miss test). Not yet known why; a suspect is that the laser
+// cannot tell a robot from an obstacle, so that followers also sidestep robots that hide their
+// friends while forming.
 struct RegainDef {
   bool enabled = false;
   double after_s = 0.5;  // a friend unseen this long, whose estimate the laser shows hidden
@@ -114,18 +116,5 @@ Command control_step(const ControllerParams& params, ControllerState& state, con
 // What a controller in `state` reports, `last` being its latest Command (a default Command
 // before its first tick).
 ControllerTelemetry telemetry_of(const ControllerState& state, const Command& last);
-
-// A friend measurement from one frame: its B origin in the observer's B frame.
-struct FriendFix {
-  Vec2 p_B_m;
-  bool from_laser;  // false: range from the marker's apparent width
-  // The laser's range was that of something in front of a partly hidden friend. The friend is
-  // then on the camera ray between near_p_B_m and p_B_m: beyond the occluder, no further than
-  // the marker's width allows, within what its height in the image says.
-  bool occluded = false;
-  Vec2 near_p_B_m = Vec2::Zero();
-};
-std::optional<FriendFix> locate_friend(const ControllerParams& params, const Observation& obs,
-                                       int friend_id);
 
 }  // namespace formsim::control

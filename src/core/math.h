@@ -16,4 +16,7 @@ using Mat4 = Eigen::Matrix4d;
 using Mat4f = Eigen::Matrix4f;
 using Isometry3 = Eigen::Isometry3d;
 
+// The unit vector at angle_rad, CCW from the x axis.
+inline Vec2 heading_vector(double angle_rad) { return {std::cos(angle_rad), std::sin(angle_rad)}; }
+
 }  // namespace formsim

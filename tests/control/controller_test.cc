@@ -2,68 +2,15 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-#include <tuple>
 #include <utility>
 
-#include "core/diagnostics.h"
-#include "io/world_loader.h"
-#include "model/robot_model.h"
+#include "test_robot.h"
 
 namespace formsim::control {
 namespace {
 
-// The defaults of every section, on the Pioneer 2-DX of models/ (the body geometry has no
-// defaults of its own).
-ControllerParams pioneer_params() {
-  Diagnostics diags;
-  const auto robot =
-      io::load_robot_model(FORMSIM_SOURCE_DIR "/models/pioneer2dx/pioneer2dx.yaml", diags);
-  if (!robot) ADD_FAILURE() << diags.format_all();
-  ControllerParams p;
-  if (robot) p.body = model::body_geometry(*robot);
-  return p;
-}
-
-// The image rows of the marker at range t_m straight ahead (camera to marker axis), its top and
-// bottom rims at their nearer or farther points as the camera sees them; cy = 60, fy = 177.
-std::pair<int, int> marker_rows(const ControllerParams& p, double t_m) {
-  const double r = p.body.marker_radius_m, fy = 177.0;
-  const double top = std::max(p.body.marker_top_above_camera_m / (t_m - r),
-                              p.body.marker_top_above_camera_m / (t_m + r));
-  const double bottom = std::min(p.body.marker_bottom_above_camera_m / (t_m - r),
-                                 p.body.marker_bottom_above_camera_m / (t_m + r));
-  return {static_cast<int>(std::lround(60.0 - fy * top)),
-          static_cast<int>(std::lround(60.0 - fy * bottom))};
-}
-
-// A camera/laser observation of a friend straight ahead at `range_m` of laser range, its marker
-// as wide and as tall as it is at that range (the Pioneer: laser 0.16 m ahead of B, the friend's
-// marker axis 0.22 + 0.04 - 0.04 m behind its back, the camera 0.13 m ahead of B).
-Observation friend_ahead(const ControllerParams& p, int friend_id, double laser_range_m,
-                         double blob_cx_px) {
-  const double t_m = laser_range_m + 0.16 + 0.22 - 0.13;
-  Observation o;
-  o.camera_fresh = true;
-  o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
-  Blob b;
-  b.color_id = friend_id;
-  b.cx_px = blob_cx_px;
-  b.cy_px = 60;
-  b.area_px = 100;
-  const auto half_px =
-      static_cast<int>(std::lround(177.0 * std::tan(std::asin(p.body.marker_radius_m / t_m))));
-  b.left_px = static_cast<int>(blob_cx_px) - half_px;
-  b.right_px = static_cast<int>(blob_cx_px) + half_px;
-  std::tie(b.top_px, b.bottom_px) = marker_rows(p, t_m);
-  o.blobs = {b};
-  o.laser_fov_rad = kPi;
-  o.laser_range_max_m = 8.0;
-  o.laser_ranges_m.assign(181, 8.0);
-  for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = laser_range_m;
-  return o;
-}
+using testing::friend_ahead;
+using testing::pioneer_params;
 
 TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
   const ControllerParams p = pioneer_params();
@@ -77,73 +24,6 @@ TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
   EXPECT_DOUBLE_EQ(c.tspeed_m_s, p.def.conductor_speed_m_s);
   EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
   EXPECT_DOUBLE_EQ(c.pan_target_rad, 0.0);
-}
-
-TEST(Controller, LocatesFriendFromLaserAndBlob) {
-  const ControllerParams p = pioneer_params();
-  // Laser surface hit at 0.5 m straight ahead: friend's box centre is half a length further,
-  // the B origin 4 cm ahead of the box centre (the marker axis comes from the float mesh).
-  const auto fix = locate_friend(p, friend_ahead(p, 1, 0.5, 80.0), 1);
-  ASSERT_TRUE(fix.has_value());
-  EXPECT_TRUE(fix->from_laser);
-  EXPECT_FALSE(fix->occluded);
-  EXPECT_NEAR(fix->p_B_m.x(), 0.16 + 0.5 + 0.22 + 0.04, 1e-6);
-  EXPECT_NEAR(fix->p_B_m.y(), 0.0, 1e-9);
-}
-
-// A friend 1.5 m ahead (laser range) with the left 60 % of its marker hidden behind something
-// the laser sees 0.6 m ahead: the laser's 0.6 m is the occluder's, not the friend's. The fix
-// says so, and puts the friend on the camera ray between the occluder and the width's range,
-// where the marker's height (whole) says it is.
-TEST(Controller, APartlyHiddenFriendIsRangedByItsMarkersHeightNotTheOccluder) {
-  ControllerParams p = pioneer_params();
-  const Observation clear = friend_ahead(p, 1, 1.5, 80.0);
-  const double true_x = 0.16 + 1.5 + 0.22 + 0.04;
-  const auto clear_fix = locate_friend(p, clear, 1);
-  ASSERT_TRUE(clear_fix.has_value());
-  ASSERT_TRUE(clear_fix->from_laser);
-  EXPECT_NEAR(clear_fix->p_B_m.x(), true_x, p.def.friend_refine_step_m);
-
-  Observation hidden = clear;
-  Blob& b = hidden.blobs[0];
-  b.left_px = b.right_px - static_cast<int>(std::lround(0.4 * (b.right_px - b.left_px)));
-  b.cx_px = 0.5 * (b.left_px + b.right_px);
-  for (int i = 80; i <= 100; ++i) hidden.laser_ranges_m[static_cast<std::size_t>(i)] = 0.6;
-  const auto fix = locate_friend(p, hidden, 1);
-  ASSERT_TRUE(fix.has_value());
-  EXPECT_TRUE(fix->occluded);
-  EXPECT_FALSE(fix->from_laser);
-  // Beyond the occluder (0.6 m from the laser), no further than the friend really is by more
-  // than the height's pixel and a half allows, and the truth within the interval.
-  EXPECT_GT(fix->near_p_B_m.x(), 0.16 + 0.6 + 0.3);
-  EXPECT_LE(fix->near_p_B_m.x(), true_x + 0.02);
-  EXPECT_GE(fix->p_B_m.x(), true_x - 0.02);
-  EXPECT_LT(fix->p_B_m.x() - fix->near_p_B_m.x(), 0.4);
-  EXPECT_LT(fix->p_B_m.y(), 0.0);  // the visible part is right of the axis
-
-  // The marker cut by the top of the image: its height says nothing, the interval reaches out
-  // to the width's range.
-  Observation cut = hidden;
-  cut.blobs[0].top_px = 0;
-  const auto cut_fix = locate_friend(p, cut, 1);
-  ASSERT_TRUE(cut_fix.has_value());
-  EXPECT_TRUE(cut_fix->occluded);
-  EXPECT_GT(cut_fix->p_B_m.x(), true_x + 0.5);  // the width's range, too long by the hidden part
-
-  // Turned off: the laser's range, as before.
-  p.def.friend_occluded_width_frac = 0.0;
-  const auto off = locate_friend(p, hidden, 1);
-  ASSERT_TRUE(off.has_value());
-  EXPECT_TRUE(off->from_laser);
-  EXPECT_FALSE(off->occluded);
-  EXPECT_LT(off->p_B_m.x(), 0.16 + 0.6 + 0.5);
-
-  // A marker narrowed only by the image border is not taken for a hidden one.
-  Observation border = hidden;
-  border.blobs[0].right_px = 160;
-  const auto border_fix = locate_friend(p, border, 1);
-  ASSERT_TRUE(border_fix.has_value());
-  EXPECT_FALSE(border_fix->occluded);
 }
 
 // A fix of a partly hidden friend has a guessed range: it changes neither the friend's velocity
@@ -174,13 +54,6 @@ TEST(Controller, APartlyHiddenFriendSaysNothingOfItsSpeed) {
   control_step(p, s, clear);
   EXPECT_FALSE(s.track.occluded_fix);
   EXPECT_EQ(s.track.v_odom_m_s, v_before);
-}
-
-TEST(Controller, BlobLeftOfCentreIsPositiveBearing) {
-  const ControllerParams p = pioneer_params();
-  const auto fix = locate_friend(p, friend_ahead(p, 1, 0.5, 40.0), 1);
-  ASSERT_TRUE(fix.has_value());
-  EXPECT_GT(fix->p_B_m.y(), 0.0);
 }
 
 TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
