@@ -65,6 +65,27 @@ TEST(FriendFix, APartlyHiddenFriendIsRangedByItsMarkersHeightNotTheOccluder) {
   EXPECT_TRUE(cut_fix->occluded);
   EXPECT_GT(cut_fix->p_B_m.x(), true_x + 0.5);  // the width's range, too long by the hidden part
 
+  // A blob without width (only a detector plugin reports one) that the laser's range does not
+  // explain gives no fix, rather than an infinite range.
+  Observation thin = hidden;
+  thin.blobs[0].right_px = thin.blobs[0].left_px;
+  EXPECT_FALSE(locate_friend(p.def, p.body, thin, 1).has_value());
+
+  // A marker as narrow, but cut by the image border, is not taken for a hidden one: the laser's
+  // range stands. One pixel inside the border the same marker is.
+  Observation border = hidden;
+  for (int i = 50; i <= 130; ++i) border.laser_ranges_m[static_cast<std::size_t>(i)] = 0.6;
+  const int w = border.blobs[0].right_px - border.blobs[0].left_px;
+  for (const int right : {160, 159}) {
+    border.blobs[0].right_px = right;
+    border.blobs[0].left_px = right - w;
+    border.blobs[0].cx_px = right - 0.5 * w;
+    const auto border_fix = locate_friend(p.def, p.body, border, 1);
+    ASSERT_TRUE(border_fix.has_value());
+    EXPECT_EQ(border_fix->occluded, right == 159) << right;
+    EXPECT_EQ(border_fix->from_laser, right == 160) << right;
+  }
+
   // Turned off: the laser's range, as before.
   p.def.friend_occluded_width_frac = 0.0;
   const auto off = locate_friend(p.def, p.body, hidden, 1);
@@ -72,13 +93,6 @@ TEST(FriendFix, APartlyHiddenFriendIsRangedByItsMarkersHeightNotTheOccluder) {
   EXPECT_TRUE(off->from_laser);
   EXPECT_FALSE(off->occluded);
   EXPECT_LT(off->p_B_m.x(), 0.16 + 0.6 + 0.5);
-
-  // A marker narrowed only by the image border is not taken for a hidden one.
-  Observation border = hidden;
-  border.blobs[0].right_px = 160;
-  const auto border_fix = locate_friend(p.def, p.body, border, 1);
-  ASSERT_TRUE(border_fix.has_value());
-  EXPECT_FALSE(border_fix->occluded);
 }
 
 TEST(FriendFix, BlobLeftOfCentreIsPositiveBearing) {
