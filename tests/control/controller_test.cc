@@ -178,7 +178,8 @@ TEST(Controller, ARobotSaysItMeetsAnObstacleAndWhichWayItTurns) {
 TEST(Controller, AFollowerWhoseFriendEvadesLooksFarAheadAndHoldsBack) {
   ControllerParams p = pioneer_params();
   p.radio.obstacle_broadcast = true;
-  auto run = [&](int from_id, double heard_at_s) {
+  // The message is heard at 1.1 s; the command looked at comes `after_s` later.
+  auto run = [&](int from_id, double after_s) {
     ControllerState s;
     s.know.slot = {2, false, 1, 1, 0.0};
     s.know.n = 2;
@@ -187,25 +188,26 @@ TEST(Controller, AFollowerWhoseFriendEvadesLooksFarAheadAndHoldsBack) {
     control_step(p, s, o);
     o = friend_ahead(p, 1, 1.53, 80.0);  // it moves on
     o.t_s = 1.1;
-    if (heard_at_s == o.t_s) o.inbox.obstacles = {ObstacleMessage{from_id, -1}};
+    o.inbox.obstacles = {ObstacleMessage{from_id, -1}};
     control_step(p, s, o);
     o = friend_ahead(p, 1, 1.56, 80.0);
-    o.t_s = 1.1 + (heard_at_s == 1.1 ? 0.1 : p.def.friend_obstacle_hold_s + 0.2);
+    o.t_s = 1.1 + after_s;
     const Command c = control_step(p, s, o);
     return std::pair{c, s};
   };
-  const auto [c, s] = run(1, 1.1);
+  const auto [c, s] = run(1, 0.1);
   EXPECT_NEAR(s.friend_evading_until_s, 1.1 + p.def.friend_obstacle_hold_s, 1e-12);
   EXPECT_NEAR(s.aheadbuffer_m, p.def.aheadbuffer_high_factor * p.body.robot_size_m * s.know.n,
               1e-12);
   EXPECT_LE(c.tspeed_m_s, s.track.v_odom_m_s.norm() + 1e-12);
   EXPECT_LT(c.tspeed_m_s, 0.1);
 
-  const auto [other, s_other] = run(5, 1.1);  // not its friend
+  const auto [other, s_other] = run(5, 0.1);  // not its friend
   EXPECT_GT(other.tspeed_m_s, 0.3);
   EXPECT_NEAR(s_other.aheadbuffer_m, p.def.aheadbuffer_low_factor * p.body.robot_size_m, 1e-12);
-  const auto [stale, s_stale] = run(1, 1.0);  // never heard at 1.1: no message at all
+  const auto [stale, s_stale] = run(1, p.def.friend_obstacle_hold_s + 0.2);  // gone stale
   EXPECT_GT(stale.tspeed_m_s, 0.3);
+  EXPECT_NEAR(s_stale.aheadbuffer_m, p.def.aheadbuffer_low_factor * p.body.robot_size_m, 1e-12);
 }
 
 // A friend lost from view while it said it evades an obstacle went on round it: the follower
