@@ -47,6 +47,10 @@ ControllerState initial_controller_state(const ControllerParams& p, int my_id,
   return s;
 }
 
+bool lost_while_evading(const ControllerState& s) {
+  return s.friend_evading_until_s >= s.lost_seen_s;
+}
+
 namespace {
 
 // Listeners and operator orders; true if my friend changed (the old track is then useless).
@@ -271,8 +275,6 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       s.lost_at_s = obs.t_s;
       s.lost_friend_v_odom_m_s = tr.v_odom_m_s;
       s.lost_seen_s = tr.last_seen_s;
-      // It was evading when last seen, or began since: it went on round the obstacle.
-      s.lost_while_evading = s.friend_evading_until_s >= tr.last_seen_s;
       tr = FriendTrack{};
     } else {
       tr.p_odom_m += tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
@@ -315,7 +317,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       if (p.regain.enabled)
         target_odom +=
             std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s) * s.lost_friend_v_odom_m_s;
-      else if (s.lost_while_evading)
+      else if (lost_while_evading(s))
         target_odom += std::min(obs.t_s - s.lost_seen_s, p.def.friend_obstacle_predict_max_s) *
                        s.lost_friend_v_odom_m_s;
       const Vec2 target_B = odom.to_local(target_odom);
@@ -489,7 +491,6 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
     s.track = FriendTrack{};
     s.lost_friend_odom_m.reset();
     s.friend_evading_until_s = -1e9;
-    s.lost_while_evading = false;
   }
   hear_obstacles(p, s, obs);
   talk(p, s, obs, cmd);

@@ -91,9 +91,8 @@ struct ControllerState {
   double search_drive_since_s = -1.0;          // it drives since (< 0: still turning back)
   double search_heading_rad = 0.0;             // odometry heading when the search first turned
   // The friend's obstacle messages (radio.obstacle_broadcast): it evades until its last message
-  // plus friend_obstacle_hold_s; and whether it was evading when it was lost from view.
+  // plus friend_obstacle_hold_s.
   double friend_evading_until_s = -1e9;
-  bool lost_while_evading = false;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)
@@ -106,6 +105,10 @@ struct ControllerState {
 // speed, nothing else; it listens for one heartbeat period before moving.
 ControllerState initial_controller_state(const ControllerParams& params, int my_id,
                                          const std::string& formation, double t_s);
+
+// Whether a friend lost from view (ControllerState::lost_friend_odom_m) was evading an obstacle
+// when last seen, or began since, by its messages: then it went on round the obstacle.
+bool lost_while_evading(const ControllerState& state);
 
 // One control tick.
 Command control_step(const ControllerParams& params, ControllerState& state,

@@ -63,8 +63,7 @@ std::optional<FriendFix> locate_friend(const ControllerDef& def, const BodyGeome
   const double window = half_width_rad + def.friend_laser_window_margin_rad;
   const auto n = obs.laser_ranges_m.size();
   struct Beam {
-    Vec2
-        dir;  // heading_vector(angle), once per beam rather than once per beam and scanned distance
+    Vec2 dir;  // heading_vector(angle), once per beam, not per beam and scanned distance
     double range_m;
   };
   std::vector<Beam> beams;  // the hits near the ray

@@ -235,7 +235,7 @@ TEST(Controller, AFriendLostWhileItEvadesIsLookedForFurtherOn) {
     o.t_s = p.def.lost_timeout_s + 1.0;
     const Command c = control_step(p, s, o);
     ASSERT_FALSE(s.track.valid);
-    EXPECT_EQ(s.lost_while_evading, evading);
+    EXPECT_EQ(lost_while_evading(s), evading);
     // Evading: the target is 1.5 m to the left of where it vanished, so the follower turns
     // left; otherwise it drives to the point 1 m straight ahead.
     if (evading) {
