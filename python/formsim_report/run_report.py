@@ -8,6 +8,12 @@ def _fmt(v, digits=2):
     return "—" if v is None else f"{v:.{digits}f}"
 
 
+def _spin(spin):
+    if not spin:
+        return "—"
+    return f"{_fmt(spin['duration_s'], 1)} (robot {spin['id']}, from {_fmt(spin['t_s'], 1)})"
+
+
 def summary_table(s):
     ft2 = ", ".join(_fmt(v) for v in s.get("ft2_m", [])) or "—"
     det, odet = s.get("detection", {}), s.get("oracle_detection", {})
@@ -22,6 +28,7 @@ def summary_table(s):
         ("% in formation after ft2", _fmt(s.get("pct_in_formation_after_ft2"), 1)),
         ("times lost / longest out, s", f"{s.get('times_lost', 0)} / "
                                         f"{_fmt(s.get('longest_out_spell_s'), 1)}"),
+        ("longest spin on the spot, s (robot, from t)", _spin(s.get("longest_spin"))),
         ("vision: precision, recall, bearing RMS (rad)",
          f"{_fmt(det.get('precision'), 3)}, {_fmt(det.get('recall'), 3)}, "
          f"{_fmt(det.get('bearing_error_rad_rms'), 4)}"),

@@ -94,6 +94,29 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
       sum.longest_out_spell_s = std::max(sum.longest_out_spell_s, t - out_since_s_);
   }
   was_in_formation_ = in_formation;
+  track_spins(truth, sum);
+}
+
+void FormationScoring::track_spins(const TruthTick& truth, io::TrialSummary& sum) {
+  for (const auto& slot : truth.chain) {
+    const Pose2 p = truth.pose_W(slot.id);
+    const auto [it, first] = spins_.try_emplace(slot.id, SpinTrack{p, truth.t_s, std::nullopt});
+    if (first) continue;
+    SpinTrack& track = it->second;
+    const double dt = truth.t_s - track.last_t_s;  // > 0: one control tick
+    const double moved_m = (p.position() - track.last.position()).norm();
+    const double turned_rad = std::abs(wrap_angle_rad(p.yaw_rad - track.last.yaw_rad));
+    if (moved_m < kSpinMaxSpeed_m_s * dt && turned_rad > kSpinMinRate_rad_s * dt) {
+      if (!track.since_s) track.since_s = track.last_t_s;
+      const double spell = truth.t_s - *track.since_s;
+      if (!sum.longest_spin || spell > sum.longest_spin->duration_s)
+        sum.longest_spin = io::TrialSummary::Spin{spell, slot.id, *track.since_s};
+    } else {
+      track.since_s.reset();
+    }
+    track.last = p;
+    track.last_t_s = truth.t_s;
+  }
 }
 
 bool FormationScoring::finish(io::TrialSummary& s) {

@@ -3,7 +3,7 @@
 // simpler per-link test as a diagnostic column), one phase per formation-changing event and one
 // for the conductor's first obstacle, the paper's ft2 per phase and % in formation after the
 // first ft2, and the quality metrics of io::TrialSummary (time to form, times lost, longest spell
-// out, per-robot RMS errors).
+// out, per-robot RMS errors, the longest spin on the spot).
 #include <functional>
 #include <map>
 #include <optional>
@@ -57,6 +57,19 @@ class FormationScoring {
     double de2 = 0.0, be2 = 0.0;
   };
   std::map<int, ErrorSums> error_sums_;  // by robot id
+  struct SpinTrack {
+    Pose2 last;  // the pose at the last tick
+    double last_t_s = 0.0;
+    std::optional<double> since_s;  // spinning since (the tick before the first spinning step)
+  };
+  std::map<int, SpinTrack> spins_;  // by robot id (a robot gone keeps its entry: ids are unique)
+  void track_spins(const TruthTick& truth, io::TrialSummary& summary);
 };
+
+// A robot spins on the spot over a control tick when it translates slower than
+// kSpinMaxSpeed_m_s (a twelfth of a follower's top speed) while it turns faster than
+// kSpinMinRate_rad_s (11 deg/s): it turns without getting anywhere.
+inline constexpr double kSpinMaxSpeed_m_s = 0.05;
+inline constexpr double kSpinMinRate_rad_s = 0.2;
 
 }  // namespace formsim::eval

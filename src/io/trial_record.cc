@@ -160,6 +160,11 @@ std::string summary_json(const TrialSummary& s) {
   j["time_to_form_s"] = json_num(s.time_to_form_s);
   j["times_lost"] = s.times_lost;
   j["longest_out_spell_s"] = s.longest_out_spell_s;
+  j["longest_spin"] = s.longest_spin
+                          ? nlohmann::ordered_json{{"duration_s", s.longest_spin->duration_s},
+                                                   {"id", s.longest_spin->id},
+                                                   {"t_s", s.longest_spin->t_s}}
+                          : nlohmann::ordered_json(nullptr);
   auto errors = nlohmann::ordered_json::array();
   for (const auto& e : s.robot_errors)
     errors.push_back({{"id", e.id},

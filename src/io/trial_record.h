@@ -118,6 +118,14 @@ struct TrialSummary {
   std::optional<double> time_to_form_s;
   int times_lost = 0;  // in -> out transitions after first forming
   double longest_out_spell_s = 0.0;
+  // The longest a live robot turned on the spot, from the start (eval/formation_scoring.h says
+  // what counts): how long it went without translating, which robot and from when.
+  struct Spin {
+    double duration_s;
+    int id;
+    double t_s;
+  };
+  std::optional<Spin> longest_spin;
   struct RobotErrors {
     int id;
     int ticks;  // control ticks as a follower in the true chain, after the first formation

@@ -92,10 +92,10 @@ TEST(App, RunWritesContractOutputsAndVideo) {
   const std::string form = slurp(d / "out" / "formation.csv");
   EXPECT_EQ(form.rfind("t,conductor_travel_m,formation,n_alive,in_formation", 0), 0u);
   const std::string summary = slurp(d / "out" / "summary.json");
-  for (const char* key :
-       {"\"world\"", "\"seed\"", "\"sim_seconds\"", "\"wall_seconds\"", "\"ft2_m\"",
-        "\"pct_in_formation_after_ft2\"", "\"success\"", "\"time_to_form_s\"", "\"times_lost\"",
-        "\"longest_out_spell_s\"", "\"robot_errors\"", "\"contacts\"", "\"events\""})
+  for (const char* key : {"\"world\"", "\"seed\"", "\"sim_seconds\"", "\"wall_seconds\"",
+                          "\"ft2_m\"", "\"pct_in_formation_after_ft2\"", "\"success\"",
+                          "\"time_to_form_s\"", "\"times_lost\"", "\"longest_out_spell_s\"",
+                          "\"longest_spin\"", "\"robot_errors\"", "\"contacts\"", "\"events\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
   const std::string perception = slurp(d / "out" / "perception.csv");
   EXPECT_EQ(perception.rfind("t,id,friend,seen_vision,seen_oracle,", 0), 0u);

@@ -2,8 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <optional>
 
+#include "core/math.h"
+#include "eval/formation_scoring.h"
 #include "eval/trial.h"
 #include "test_world.h"
 
@@ -46,6 +50,49 @@ TEST(Metrics, SummaryAgreesWithTheFormationRecord) {
     EXPECT_GT(e.ticks, 100);
     EXPECT_LT(e.rms_distance_error_m, 0.1);
   }
+}
+
+// The longest spin on the spot agrees with the trajectory: per robot, the runs of consecutive
+// ticks over which it moved slower than kSpinMaxSpeed_m_s while it turned faster than
+// kSpinMinRate_rad_s. The obstacle field makes robots turn on the spot to look for a friend
+// hidden behind a box.
+TEST(Metrics, LongestSpinAgreesWithTheTrajectory) {
+  const model::World world =
+      testing::load_project_world("worlds/paper/t5-diamond-obstacles-n4.yaml");
+  TrialConfig cfg;
+  cfg.seed = 2;
+  Trial trial(world, cfg, testing::gl_context());
+  const io::TrialRecord rec = trial.run();
+  struct Last {
+    io::TrajectoryRow row;
+    std::optional<double> since;
+  };
+  std::map<int, Last> last;
+  std::optional<io::TrialSummary::Spin> longest;
+  int spinning_ticks = 0;
+  for (const auto& r : rec.trajectory) {
+    if (!r.alive) continue;
+    auto it = last.find(r.id);
+    std::optional<double> since;
+    if (it != last.end()) {
+      const double dt = r.t_s - it->second.row.t_s;
+      const double speed = std::hypot(r.x_m - it->second.row.x_m, r.y_m - it->second.row.y_m) / dt;
+      const double rate = std::abs(wrap_angle_rad(r.yaw_rad - it->second.row.yaw_rad)) / dt;
+      if (speed < kSpinMaxSpeed_m_s && rate > kSpinMinRate_rad_s) {
+        ++spinning_ticks;
+        since = it->second.since.value_or(it->second.row.t_s);
+        if (!longest || r.t_s - *since > longest->duration_s)
+          longest = io::TrialSummary::Spin{r.t_s - *since, r.id, *since};
+      }
+    }
+    last[r.id] = {r, since};
+  }
+  ASSERT_TRUE(longest.has_value());
+  EXPECT_GT(spinning_ticks, 10);
+  ASSERT_TRUE(rec.summary.longest_spin.has_value());
+  EXPECT_DOUBLE_EQ(rec.summary.longest_spin->duration_s, longest->duration_s);
+  EXPECT_EQ(rec.summary.longest_spin->id, longest->id);
+  EXPECT_DOUBLE_EQ(rec.summary.longest_spin->t_s, longest->t_s);
 }
 
 }  // namespace

@@ -110,6 +110,7 @@ TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
   s.sim_seconds = kNan;
   s.wall_seconds = kInf;
   s.longest_out_spell_s = -kInf;
+  s.longest_spin = TrialSummary::Spin{kNan, 3, kInf};
   s.ft2_m = {kInf, std::nullopt};
   s.time_to_form_s = kNan;
   s.robot_errors = {{2, 10, kNan, kInf}};
@@ -120,6 +121,7 @@ TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
   EXPECT_NE(j.find("\"sim_seconds\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"real_time_factor\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"longest_out_spell_s\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"duration_s\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"rms_distance_error_m\": null"), std::string::npos) << j;
 }
 
