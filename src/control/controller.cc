@@ -103,15 +103,29 @@ void conductor_get_in_place(const ControllerParams& p, ControllerState& s, const
       std::clamp(p.def.heading_return_gain * err, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
 }
 
-// The search sweep of the camera between the pan limits, starting on the camangle's side.
+// The search sweep of the camera between the pan limits, starting on the camangle's side. While
+// the body turns in place (`turning`), the camera stays at the limit on the turn's side once it
+// gets there, until the turn has brought the blind sector behind (what neither the sweep nor
+// the view's half width reaches) round into its view: its leading edge then meets what the turn
+// brings round, which a sweep back against the turn would look over again. Then it sweeps on.
 double sweep_pan(const ControllerParams& p, ControllerState& s, const Observation& obs,
-                 double camangle_rad) {
+                 double camangle_rad, bool turning) {
   if (std::abs(s.search_pan_target_rad) < 1e-9)
     s.search_pan_target_rad = camangle_rad >= 0 ? p.ptz.pan_max_rad : -p.ptz.pan_max_rad;
   if (std::abs(obs.pan_rad - s.search_pan_target_rad) < p.def.search_pan_reached_rad) {
-    s.search_pan_target_rad = -s.search_pan_target_rad;
+    if (turning && s.search_sweeps >= 1 &&
+        (s.search_pan_target_rad >= 0 ? 1.0 : -1.0) == s.search_turn_sign) {
+      const double yaw = obs.odometry.yaw_rad;
+      if (s.search_hold_yaw_rad)
+        s.search_hold_turned_rad += std::abs(wrap_angle_rad(yaw - *s.search_hold_yaw_rad));
+      s.search_hold_yaw_rad = yaw;
+      const double half_view_rad = std::atan2(obs.camera.cx_px, obs.camera.fx_px);
+      const double blind_rad = 2.0 * (kPi - p.ptz.pan_max_rad - half_view_rad);
+      if (s.search_hold_turned_rad < blind_rad) return s.search_pan_target_rad;
+    }
     // The turn keeps the direction the camera sweeps at the end of the first sweep (so it does
     // not rock back and forth with every sweep).
+    s.search_pan_target_rad = -s.search_pan_target_rad;
     if (++s.search_sweeps == 1) s.search_turn_sign = s.search_pan_target_rad >= 0 ? 1.0 : -1.0;
   }
   return s.search_pan_target_rad;
@@ -336,12 +350,12 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
           cmd.rspeed_rad_s = std::copysign(p.def.chase_reverse_turn_rad_s, want);
         }
-        cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
+        cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad, false);
         return std::nullopt;
       }
       s.lost_friend_odom_m.reset();  // got there and it is not in view: search in place
     }
-    cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad);
+    cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad, !p.regain.enabled);
     // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
     // the sweeping camera has covered the blind sector behind.
     cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.def.search_turn_rad_s : 0.0;
@@ -384,6 +398,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   }
   s.search_sweeps = 0;
   s.search_pan_target_rad = 0.0;
+  s.search_hold_yaw_rad.reset();
+  s.search_hold_turned_rad = 0.0;
   s.search_turn_since_s = -1.0;
   s.search_translating = false;
   s.search_drive_since_s = -1.0;

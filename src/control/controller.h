@@ -80,7 +80,12 @@ struct ControllerState {
   double announce_switch_until_s = -1e9;
   double search_pan_target_rad = 0.0;
   int search_sweeps = 0;
-  double search_turn_sign = 1.0;           // +1 left, -1 right: the search turn's direction
+  double search_turn_sign = 1.0;  // +1 left, -1 right: the search turn's direction
+  // The camera held at the pan limit on the turn's side (sweep_pan): the heading it was last
+  // held at and how far the body has turned while held (the hold ends once that has brought the
+  // blind sector behind round).
+  std::optional<double> search_hold_yaw_rad;
+  double search_hold_turned_rad = 0.0;
   std::optional<Vec2> lost_friend_odom_m;  // where a followed friend was last seen, once lost
   double lost_at_s = -1e9;
   Vec2 lost_friend_v_odom_m_s = Vec2::Zero();  // its velocity estimate then

@@ -71,6 +71,11 @@ TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
   EXPECT_LE(close.tspeed_m_s, 0.0);
 }
 
+// A follower that sees no friend sweeps the camera, to the camangle's side first. Once the search
+// turns the body (after that half sweep), the camera goes to the pan limit on the turn's side
+// and stays there (its leading edge meets what the turn brings round), instead of sweeping back
+// against the turn over what it has seen, until the blind sector behind has come round: 2 (180 -
+// 100 - 24.3) deg = 111 deg with the Pioneer's pan range and view. Then it sweeps on.
 TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   const ControllerParams p = pioneer_params();
   ControllerState s;
@@ -80,10 +85,23 @@ TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   o.camera = {177.0, 80.0, 160};
   const Command c = control_step(p, s, o);
   EXPECT_DOUBLE_EQ(c.tspeed_m_s, 0.0);
+  EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
   EXPECT_NEAR(c.pan_target_rad, p.ptz.pan_max_rad, 1e-12);  // toward the camangle side first
   o.pan_rad = p.ptz.pan_max_rad;
   const Command c2 = control_step(p, s, o);
   EXPECT_NEAR(c2.pan_target_rad, -p.ptz.pan_max_rad, 1e-12);  // then sweeps back
+  EXPECT_LT(c2.rspeed_rad_s, 0.0);  // and turns right, the way the camera sweeps
+  o.pan_rad = -p.ptz.pan_max_rad;   // there, and held while the body turns right
+  for (int deg = 0; deg <= 105; deg += 15) {
+    o.odometry.yaw_rad = -deg_to_rad(deg);
+    const Command held = control_step(p, s, o);
+    EXPECT_NEAR(held.pan_target_rad, -p.ptz.pan_max_rad, 1e-12) << deg;
+    EXPECT_LT(held.rspeed_rad_s, 0.0);
+  }
+  o.odometry.yaw_rad = -deg_to_rad(115);  // the blind sector has come round
+  const Command on = control_step(p, s, o);
+  EXPECT_NEAR(on.pan_target_rad, p.ptz.pan_max_rad, 1e-12);
+  EXPECT_LT(on.rspeed_rad_s, 0.0);
 }
 
 // A friend tracked 2 m ahead, unseen for 1 s, with an occluder 1 m ahead on the line of sight
