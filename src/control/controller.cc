@@ -123,9 +123,9 @@ double sweep_pan(const ControllerParams& p, ControllerState& s, const Observatio
       const double blind_rad = 2.0 * (kPi - p.ptz.pan_max_rad - half_view_rad);
       if (s.search_hold_turned_rad < blind_rad) return s.search_pan_target_rad;
     }
+    s.search_pan_target_rad = -s.search_pan_target_rad;
     // The turn keeps the direction the camera sweeps at the end of the first sweep (so it does
     // not rock back and forth with every sweep).
-    s.search_pan_target_rad = -s.search_pan_target_rad;
     if (++s.search_sweeps == 1) s.search_turn_sign = s.search_pan_target_rad >= 0 ? 1.0 : -1.0;
   }
   return s.search_pan_target_rad;

@@ -75,10 +75,11 @@ TEST(Metrics, LongestSpinAgreesWithTheTrajectory) {
     auto it = last.find(r.id);
     std::optional<double> since;
     if (it != last.end()) {
+      // The definition's own form: what the tick moved and turned against the limits times dt.
       const double dt = r.t_s - it->second.row.t_s;
-      const double speed = std::hypot(r.x_m - it->second.row.x_m, r.y_m - it->second.row.y_m) / dt;
-      const double rate = std::abs(wrap_angle_rad(r.yaw_rad - it->second.row.yaw_rad)) / dt;
-      if (speed < kSpinMaxSpeed_m_s && rate > kSpinMinRate_rad_s) {
+      const double moved_m = std::hypot(r.x_m - it->second.row.x_m, r.y_m - it->second.row.y_m);
+      const double turned_rad = std::abs(wrap_angle_rad(r.yaw_rad - it->second.row.yaw_rad));
+      if (moved_m < kSpinMaxSpeed_m_s * dt && turned_rad > kSpinMinRate_rad_s * dt) {
         ++spinning_ticks;
         since = it->second.since.value_or(it->second.row.t_s);
         if (!longest || r.t_s - *since > longest->duration_s)

@@ -122,6 +122,7 @@ TEST(TrialRecordCsv, NonFiniteValuesAreEmptyCellsAndJsonNull) {
   EXPECT_NE(j.find("\"real_time_factor\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"longest_out_spell_s\": null"), std::string::npos) << j;
   EXPECT_NE(j.find("\"duration_s\": null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"t_s\": null"), std::string::npos) << j;  // the spin's start
   EXPECT_NE(j.find("\"rms_distance_error_m\": null"), std::string::npos) << j;
 }
 
