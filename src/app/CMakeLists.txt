@@ -23,7 +23,7 @@ target_link_libraries(formsim_app_record
   PUBLIC formsim_record formsim_eval formsim_app_plugin CLI11::CLI11
   PRIVATE formsim_control formsim_warnings)
 
-add_executable(formsim main.cc batch_flags.cc)
+add_executable(formsim main.cc batch_flags.cc run_command.cc worker_server.cc)
 target_link_libraries(formsim PRIVATE formsim_app_worker formsim_app_report formsim_app_plugin
                                       formsim_app_record
                                       formsim_batch formsim_eval formsim_io formsim_plugin

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/worker_command.h"
+#include "app/worker_server.h"
 #include "batch/plan_file.h"
 #include "batch/tasks.h"
 #include "core/diagnostics.h"
@@ -71,10 +72,14 @@ void add_task_flags(CLI::App* cmd, BatchFlags& f) {
           ->expected(0, 1)
           ->type_name("[VAR]");
   cmd->add_option("--chunk", f.chunk,
-                  "Tasks per array index (--task-from-env, --backend slurm): amortises process "
-                  "start-up for short runs")
+                  "Tasks per array index (--task-from-env, --backend slurm): amortises the "
+                  "task's start-up for short runs")
       ->default_val(1)
       ->check(CLI::Range(1, 1000000));
+  cmd->add_flag("--process-per-run", f.process_per_run,
+                "Start a `formsim run` process for every run, rather than workers that run one "
+                "after another in the process and EGL context they keep (a run writes the same "
+                "bytes either way; a run with plugins always ends its worker)");
 }
 
 void add_batch_flags(CLI::App* cmd, BatchFlags& f) {
@@ -118,12 +123,14 @@ int run_batch(const batch::Plan& plan, const BatchFlags& f, batch::RunOptions o)
       return 0;
     }
     if (o.out.empty()) return bad(tool, "--out is required (but for --list-tasks)");
+    if (!f.process_per_run) o.server = worker_server_argv();
     o.tasks = selected_tasks(f, n);
     if (f.backend == "slurm") {
       if (o.tasks) return bad(tool, "--task, --task-range and --task-from-env run locally");
       o.backend = batch::Backend::slurm;
       o.slurm = f.slurm;
       o.slurm.chunk = f.chunk;
+      o.slurm.process_per_run = f.process_per_run;
       o.slurm.formsim_bin = f.formsim_bin.empty() ? self_exe() : fs::absolute(f.formsim_bin);
     }
     return batch::run_plan(plan, o);
@@ -146,8 +153,13 @@ int run_task_command(const RunTaskArgs& a) {
     const std::vector<batch::Job> jobs = batch::absolute_jobs(pf, a.out);
     const auto range = selected_tasks(a.tasks, jobs.size());
     if (!range) return bad("run-task", "give --task, --task-range or --task-from-env");
-    return batch::run_tasks(jobs, *range, a.jobs, run_worker_command(), batch::tool_name(pf.plan),
-                            a.quiet);
+    batch::PoolOptions po;
+    po.jobs = a.jobs;
+    po.command = run_worker_command();
+    if (!a.tasks.process_per_run) po.server = worker_server_argv();
+    po.quiet = a.quiet;
+    po.tool = batch::tool_name(pf.plan);
+    return batch::run_tasks(jobs, *range, po);
   } catch (const batch::ArgError& e) {
     return bad("run-task", e.what());
   } catch (const std::exception& e) {

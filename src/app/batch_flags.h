@@ -2,7 +2,8 @@
 // The flags that `formsim battery` and `formsim sweep` share beyond their plan: the task list
 // (--list-tasks, --task, --task-range, --task-from-env, --chunk) and the backend (--backend
 // local|slurm and the Slurm options), and what the command does with them once its plan is made.
-// Also `formsim run-task DIR` (an array task: its chunk of DIR/plan.json) and `formsim collect
+// How the runs are run: persistent workers (`formsim worker`), or --process-per-run. Also
+// `formsim run-task DIR` (an array task: its chunk of DIR/plan.json) and `formsim collect
 // DIR`.
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -20,6 +21,7 @@ struct BatchFlags {
   CLI::Option* task_from_env_opt = nullptr;
   std::string task_from_env;  // the variable; empty: the first of the known ones that is set
   std::size_t chunk = 1;
+  bool process_per_run = false;  // a `formsim run` process per run, not persistent workers
   std::string backend = "local";
   batch::SlurmOptions slurm;
   std::string formsim_bin;

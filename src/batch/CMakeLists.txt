@@ -20,6 +20,7 @@ add_library(formsim_batch STATIC
   summary_reader.cc
   sweep_report.cc
   tasks.cc
+  worker_protocol.cc
 )
 target_include_directories(formsim_batch PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formsim_batch

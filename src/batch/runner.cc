@@ -31,19 +31,27 @@ void prepare_out_dir(const fs::path& out, const std::string& tool, const char* s
   }
 }
 
-int run_tasks(const std::vector<Job>& jobs, TaskRange range, int workers, const WorkerCommand& cmd,
-              const std::string& tool, bool quiet) {
+namespace {
+
+PoolOptions pool_options(const RunOptions& o, const std::string& tool) {
+  PoolOptions po;
+  po.jobs = o.jobs;
+  po.command = o.command;
+  po.server = o.server;
+  po.quiet = o.quiet;
+  po.tool = tool;
+  return po;
+}
+
+}  // namespace
+
+int run_tasks(const std::vector<Job>& jobs, TaskRange range, const PoolOptions& po) {
   const std::vector<Job> chunk(jobs.begin() + static_cast<std::ptrdiff_t>(range.first),
                                jobs.begin() + static_cast<std::ptrdiff_t>(range.last + 1));
-  PoolOptions po;
-  po.jobs = workers;
-  po.command = cmd;
-  po.quiet = quiet;
-  po.tool = tool;
   const PoolOutcome pool = run_pool(chunk, po);
-  if (!quiet)
+  if (!po.quiet)
     std::fprintf(stderr, "formsim %s: tasks %zu-%zu: %d of %zu done (%d done before), %d failed\n",
-                 tool.c_str(), range.first, range.last, pool.done, chunk.size(), pool.skipped,
+                 po.tool.c_str(), range.first, range.last, pool.done, chunk.size(), pool.skipped,
                  pool.failed);
   return pool.interrupted ? 130 : 0;
 }
@@ -72,7 +80,7 @@ int run_plan(const Plan& plan, const RunOptions& o) {
     // Task runs may be many at once on a shared DIR: the first writes the plan, the others
     // leave it (it is the same text).
     if (!fs::exists(plan_file_path(out), ec)) write_plan_file(out, pf);
-    return run_tasks(jobs, *o.tasks, o.jobs, o.command, tool, o.quiet);
+    return run_tasks(jobs, *o.tasks, pool_options(o, tool));
   }
   write_plan_file(out, pf);
 
@@ -92,12 +100,7 @@ int run_plan(const Plan& plan, const RunOptions& o) {
         ch = '_';
     outcome = run_slurm(absolute_jobs(pf, out), out, o.slurm, run, &stored.inv.jobs);
   } else {
-    PoolOptions po;
-    po.jobs = o.jobs;
-    po.command = o.command;
-    po.quiet = o.quiet;
-    po.tool = tool;
-    outcome = run_pool(jobs, po);
+    outcome = run_pool(jobs, pool_options(o, tool));
   }
 
   stored.inv.skipped = outcome.skipped;

@@ -24,6 +24,7 @@ struct RunOptions {
   int jobs = 2;
   std::filesystem::path out;
   WorkerCommand command;               // a job -> the worker's argv (src/app: `formsim run`)
+  std::vector<std::string> server;     // a persistent worker's argv; empty: a process per job
   PaperTables paper;                   // what a battery's report.md sets its worlds beside
   std::filesystem::path paper_tables;  // where they came from (kept in DIR/plan.json)
   bool quiet = false;                  // no progress lines
@@ -43,8 +44,7 @@ int run_plan(const Plan& plan, const RunOptions& options);
 
 // Runs tasks `range` of `jobs` through the local pool, no reports. 0 when they are done
 // (successful or failed), 130 when interrupted.
-int run_tasks(const std::vector<Job>& jobs, TaskRange range, int workers, const WorkerCommand& cmd,
-              const std::string& tool, bool quiet);
+int run_tasks(const std::vector<Job>& jobs, TaskRange range, const PoolOptions& pool);
 
 // `formsim collect DIR`: the reports of DIR/plan.json's runs from what DIR/runs/ holds, with the
 // invocation fields of DIR/invocation.json (zeros without one), byte-identical to what the

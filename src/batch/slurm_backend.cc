@@ -91,7 +91,8 @@ std::string sbatch_script(const SbatchScript& s) {
   t += "\n# llvmpipe renders with the task's CPUs (a run's outputs do not depend on the count).\n";
   t += "export LP_NUM_THREADS=\"${LP_NUM_THREADS:-${SLURM_CPUS_PER_TASK:-1}}\"\n";
   t += "exec " + shell_quote(o.formsim_bin.string()) + " run-task " + shell_quote(out) +
-       " --chunk " + std::to_string(runs_per_chunk) + " --task-from-env SLURM_ARRAY_TASK_ID\n";
+       " --chunk " + std::to_string(runs_per_chunk) + " --task-from-env SLURM_ARRAY_TASK_ID" +
+       (o.process_per_run ? " --process-per-run" : "") + "\n";
   return t;
 }
 

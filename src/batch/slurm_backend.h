@@ -29,6 +29,7 @@ struct SlurmOptions {
   int max_running = 0;                  // the array's %M; 0: no limit
   std::filesystem::path formsim_bin;    // the binary on the nodes (a shared path)
   std::size_t chunk = 1;                // runs per array task
+  bool process_per_run = false;         // run-task --process-per-run
   double poll_s = 2;                    // between looks at the run directories and squeue
 };
 

@@ -129,6 +129,53 @@ TEST(Battery, StateAndOutputHashesDoNotDependOnTheWorkers) {
   EXPECT_NE(hashes[0][0], hashes[0][1]);  // the seeds differ, and so do their hashes
 }
 
+// A persistent worker (the default) writes what a process per run writes: one worker runs bad
+// input, two worlds with two robot models and three seeds in turn, and every output file but the
+// timings is the same bytes as --process-per-run's.
+TEST(Battery, PersistentWorkersWriteWhatAProcessPerRunWrites) {
+  const fs::path d = scratch("persistent");
+  copy_world("t1-column-n4", d / "worlds" / "a-broken-model.yaml", "no/such/robot.yaml");
+  copy_world("t1-line-n4", d / "worlds" / "b-line.yaml");
+  copy_world("t2-circle-n6", d / "worlds" / "c-circle-25cm.yaml",
+             kSrc + "/models/paper-25cm/paper-25cm.yaml");
+  for (const std::string mode : {"persistent", "process-per-run"}) {
+    const ShellResult r =
+        sh(kBin + " battery " + (d / "worlds").string() + " --seeds 3 -j 1 -q --no-report " +
+           "--set duration.max_sim_s=4 --out " + (d / mode).string() +
+           (mode == "persistent" ? "" : " --process-per-run"));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(d / "persistent" / "runs")) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), d / "persistent");
+    const std::string name = rel.filename().string();
+    if (name == "summary.json") {
+      // Wall-clock figures differ; the hashes of the state and of every output file do not.
+      const auto a = nlohmann::json::parse(slurp(e.path()));
+      const auto b = nlohmann::json::parse(slurp(d / "process-per-run" / rel));
+      EXPECT_EQ(a["state_sha256"], b["state_sha256"]) << rel;
+      EXPECT_EQ(a["outputs_sha256"], b["outputs_sha256"]) << rel;
+      EXPECT_EQ(a["success"], b["success"]) << rel;
+    } else if (name == "failure.txt") {
+      EXPECT_NE(slurp(e.path()).find("exit status 2: "), std::string::npos) << rel;
+      EXPECT_EQ(slurp(e.path()), slurp(d / "process-per-run" / rel)) << rel;
+    } else {
+      EXPECT_EQ(slurp(e.path()), slurp(d / "process-per-run" / rel)) << rel;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 6 * 6 + 3 * 2);  // six trials' outputs; three failures and their logs
+}
+
+// `formsim worker` is the pool's: started without its socket, it says so.
+TEST(Battery, TheWorkerCommandNeedsThePoolsSocket) {
+  const ShellResult r = sh(kBin + " worker 3<&-");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("fd 3 is not a socket"), std::string::npos) << r.output;
+  EXPECT_EQ(sh(kBin + " --help").output.find("\n  worker "), std::string::npos);  // not listed
+}
+
 TEST(Battery, FailingWorkerIsAFailedRowAndTheBatteryGoesOn) {
   const fs::path d = scratch("fail");
   // A copy of a paper world whose robot model does not exist: its worker exits with status 2.

@@ -125,4 +125,21 @@ TEST(PluginRun, BatteryRecordsACrashingPluginAsFailedAndGoesOn) {
   }
 }
 
+// A run with plugins is its worker's last: the next run gets a new process, so that no plugin's
+// code or state carries over (the plugin refuses a second trial in one process).
+TEST(PluginRun, ARunWithPluginsEndsItsWorker) {
+  const fs::path d = scratch("plugin_alone");
+  fs::create_directories(d / "pids");
+  const ShellResult r =
+      sh(kBin + " battery " + kFollow + " --seeds 3 -j 1 -q --no-report --out " +
+         (d / "out").string() + " --controller 2=plugin:" + kPlugin +
+         " --set controller.robots.2.params.alone=" + (d / "pids").string() + kShort);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string csv = slurp(d / "out" / "runs.csv");
+  EXPECT_EQ(csv.find("process "), std::string::npos) << csv;
+  int processes = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d / "pids")) ++processes;
+  EXPECT_EQ(processes, 3) << csv;
+}
+
 }  // namespace

@@ -508,6 +508,137 @@ TEST(BatteryProcesses, TheReportsAreRebuiltFromRunsAlone) {
   EXPECT_EQ(write_reports(b.plan(), b.options.out, inv, paper()).totals.done, 5);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Persistent workers (PoolOptions::server), with a script that serves batch/worker_protocol.h on
+// fd 3 and runs each job as kFakeWorker does.
+
+const char* kFakeServer = R"(#!/bin/sh
+ulimit -c 0
+run_job() {
+  exec >"$log" 2>&1
+  printf '%s\n' $$ > "$out/pid"
+  printf '%s\n' "${LP_NUM_THREADS:-unset}" > "$out/lp"
+  case "$world" in
+    crash) kill -SEGV $$ ;;
+    exit1) echo "first line" >&2; echo "boom: it broke" >&2; echo "done 1" >&3; return ;;
+    nosummary) echo "done 0" >&3; return ;;
+    garbled) printf '{"ft2_m": [' > "$out/summary.json"; echo "done 0" >&3; return ;;
+    badanswer) echo "finished!" >&3; sleep 5; return ;;
+    slow) sleep 1 ;;
+  esac
+  printf '{"world":"%s","seed":%s,"perception":"vision","sim_seconds":10,"wall_seconds":2,"ft2_m":[1.5],"pct_in_formation_after_ft2":90,"success":true,"failure_reason":""}\n' "$world" "$seed" > "$out/summary.json"
+  case "$world" in
+    *-ends) echo "done 0 last" >&3; exit 0 ;;  # its last run, as a worker's that ran plugins
+  esac
+  echo "done 0" >&3
+}
+n=0
+while IFS= read -r line <&3; do
+  case $line in
+    "log "*) log=${line#log }; n=0 ;;
+    "arg "*) n=$((n + 1)); v=${line#arg }
+             case $n in 2) world=$(basename "$v" .yaml) ;; 4) out=$v ;; 6) seed=$v ;; esac ;;
+    end) run_job ;;
+    *) exit 3 ;;
+  esac
+done
+)";
+
+struct FakeServedBattery : FakeBattery {
+  FakeServedBattery(const std::string& name, const std::vector<std::string>& names)
+      : FakeBattery(name, names) {
+    const fs::path exe = dir / "fake-formsim-worker";
+    std::ofstream(exe) << kFakeServer;
+    fs::permissions(exe, fs::perms::owner_all);
+    options.server = {exe.string()};
+  }
+  std::string pid(const std::string& world, int seed) const {
+    return slurp(run_dir(world, seed) / "pid");
+  }
+};
+
+TEST(BatteryWorkers, OneWorkerRunsJobAfterJob) {
+  FakeServedBattery b("served", {"good", "other"});
+  b.seeds = 2;
+  b.options.jobs = 1;
+  ASSERT_EQ(b.run(), 0);
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 5u);
+  EXPECT_EQ(l[1], "good,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[4], "other,2,vision,1.5,,90,true,,10,2");
+  EXPECT_FALSE(b.pid("good", 1).empty());
+  for (const auto& [w, s] : {std::pair{"good", 2}, {"other", 1}, {"other", 2}})
+    EXPECT_EQ(b.pid(w, s), b.pid("good", 1)) << w << " " << s;
+  EXPECT_FALSE(fs::exists(b.run_dir("good", 1) / "worker.log"));  // empty logs are not kept
+}
+
+TEST(BatteryWorkers, FailuresAreRowsAndADeadWorkerIsReplaced) {
+  FakeServedBattery b("served_failures",
+                      {"crash", "exit1", "garbled", "good", "good-ends", "good-next", "nosummary"});
+  b.options.jobs = 1;
+  ASSERT_EQ(b.run(), 0);
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 8u);
+  EXPECT_EQ(l[1].rfind("crash,1,,,,,false,worker exited with signal 11", 0), 0u) << l[1];
+  EXPECT_EQ(l[2], "exit1,1,,,,,false,exit status 1: boom: it broke,,");
+  EXPECT_EQ(l[3].rfind("garbled,1,,,,,false,\"garbled summary.json: not JSON", 0), 0u) << l[3];
+  EXPECT_EQ(l[4], "good,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[5], "good-ends,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[6], "good-next,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[7], "nosummary,1,,,,,false,worker wrote no summary.json,,");
+  EXPECT_EQ(slurp(b.run_dir("exit1", 1) / "worker.log"), "first line\nboom: it broke\n");
+  // The crash took its worker with it; the next one ran exit1 to good-ends, which ended it.
+  EXPECT_NE(b.pid("exit1", 1), b.pid("crash", 1));
+  EXPECT_EQ(b.pid("good", 1), b.pid("exit1", 1));
+  EXPECT_EQ(b.pid("good-ends", 1), b.pid("exit1", 1));
+  EXPECT_NE(b.pid("good-next", 1), b.pid("good-ends", 1));
+  EXPECT_EQ(b.pid("nosummary", 1), b.pid("good-next", 1));
+}
+
+TEST(BatteryWorkers, AGarbledAnswerFailsTheJobAndEndsTheWorker) {
+  FakeServedBattery b("served_badanswer", {"badanswer", "good"});
+  b.options.jobs = 1;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(b.run(), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(4));  // not waited for
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[1], "badanswer,1,,,,,false,bad worker reply 'finished!',,");
+  EXPECT_EQ(l[2], "good,1,vision,1.5,,90,true,,10,2");
+  EXPECT_NE(b.pid("good", 1), b.pid("badanswer", 1));
+}
+
+TEST(BatteryWorkers, AWorkerThatCannotStartFailsEachJobItWasGiven) {
+  FakeServedBattery b("served_noexec", {"good", "other"});
+  b.options.server = {(b.dir / "no-such-worker").string()};
+  b.options.jobs = 2;
+  ASSERT_EQ(b.run(), 0);
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 3u);
+  for (const auto& row : {l[1], l[2]})
+    EXPECT_NE(row.find(",false,exit status 127: formsim battery: cannot execute "),
+              std::string::npos)
+        << row;
+}
+
+TEST(BatteryWorkers, InterruptsWaitForOrStopTheRunningJobs) {
+  FakeServedBattery a("served_interrupt", {"slow", "slow2", "slow3"});
+  a.options.jobs = 1;
+  EXPECT_EQ(interrupted_battery(a, 1), 130);
+  auto l = lines(slurp(a.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 2u);  // the running job finished; no other was sent
+  EXPECT_EQ(l[1].rfind("slow,1,vision,1.5,", 0), 0u);
+  EXPECT_FALSE(fs::exists(a.run_dir("slow2", 1)));
+  ASSERT_EQ(a.run(), 0);  // resumed, it does the rest
+  EXPECT_EQ(lines(slurp(a.options.out / "runs.csv")).size(), 4u);
+
+  FakeServedBattery b("served_interrupt2", {"slow", "slow2"});
+  b.options.jobs = 1;
+  EXPECT_EQ(interrupted_battery(b, 2), 130);
+  EXPECT_EQ(lines(slurp(b.options.out / "runs.csv")).size(), 1u);  // header only
+  EXPECT_FALSE(fs::exists(b.run_dir("slow", 1) / "summary.json"));
+}
+
 TEST(BatteryProcesses, ThePoolRunsWhatTheWorkerCommandSays) {
   FakeBattery b("command", {"good", "other"});
   // Not `formsim run`'s flags at all: the pool knows only the argv the command returns.

@@ -237,6 +237,9 @@ TEST(Slurm, ScriptRendering) {
         "SLURM_ARRAY_TASK_ID\n",
         "#   sbatch '/cluster/out dir/formsim.sbatch'\n"})
     EXPECT_NE(t.find(line), std::string::npos) << line << "\n" << t;
+  s.options.process_per_run = true;  // passed on to the tasks
+  EXPECT_NE(sbatch_script(s).find(" --task-from-env SLURM_ARRAY_TASK_ID --process-per-run\n"),
+            std::string::npos);
   // What sbatch's --output would misread, and line breaks, are refused.
   s.out = "/cluster/100%";
   EXPECT_THROW(sbatch_script(s), ArgError);

@@ -7,12 +7,15 @@
  *   watch=N           n_watch_ids = N (watch_ids[i] = 100 + i for the first 16)
  *   blobs=N           the detector reports N blobs (default, or -1: one per target)
  *   wrong_id=1        the detector's blob has a colour nobody asked for
+ *   alone=DIR         create() fails when DIR/<its process id> exists, else creates it (a
+ *                     worker that ran a trial with a plugin must not run another)
  * Otherwise step() echoes its observation into the command (see the test) and announces the
  * parameters, "k=v;k=v", as the conductor formation. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "formsim/plugin.h"
 
@@ -26,6 +29,7 @@ typedef struct state {
 } state;
 
 uint32_t formsim_plugin_abi_version(void) { return FORMSIM_PLUGIN_ABI_VERSION; }
+
 
 static void* create(int32_t robot_id, const formsim_param* params, int32_t n_params, char* error,
                     size_t error_size) {
@@ -46,6 +50,17 @@ static void* create(int32_t robot_id, const formsim_param* params, int32_t n_par
     }
     if (strcmp(k, "fail_step_quiet") == 0) s->fail_step_quiet = 1;
     if (strcmp(k, "crash") == 0) s->crash = 1;
+    if (strcmp(k, "alone") == 0) {
+      char path[512];
+      snprintf(path, sizeof path, "%s/%ld", v, (long)getpid());
+      FILE* f = fopen(path, "wx"); /* fails when it exists */
+      if (!f) {
+        snprintf(error, error_size, "process %ld ran a trial with this plugin before", (long)getpid());
+        free(s);
+        return NULL;
+      }
+      fclose(f);
+    }
     if (strcmp(k, "unterminated") == 0) s->unterminated = 1;
     if (strcmp(k, "watch") == 0) s->watch = atoi(v);
     if (strcmp(k, "blobs") == 0) s->blobs = atoi(v);
