@@ -266,18 +266,10 @@ ImageRgba synthetic_frame(int w, int h) {
   return scene;
 }
 
-// The CPU camera corruption model with a typical noisy camera on one 160 x 120 frame (the
-// Pioneer camera of the demo world). The frame is synthetic (floor-like gradient, a coloured
-// marker) so the case needs no GL.
-void BM_CameraModel(benchmark::State& state) {
+// The CPU camera corruption model with `e` on one 160 x 120 frame (the Pioneer camera of the demo
+// world). The frame is synthetic (floor-like gradient, a coloured marker) so the case needs no GL.
+void run_camera_model(benchmark::State& state, const CameraEffects& e) {
   constexpr int w = 160, h = 120;
-  CameraEffects e;
-  e.read_noise_dn = 8.0;
-  e.shot_noise_dn_per_dn = 0.5;
-  e.defocus_sigma_px = 0.8;
-  e.vignetting = 0.3;
-  e.jpeg_quality = 80;
-  e.distortion.k1 = -0.1;
   const vision::CameraModel model(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
   const ImageRgba scene = synthetic_frame(w, h);
   ImageRgba im;
@@ -288,6 +280,18 @@ void BM_CameraModel(benchmark::State& state) {
     model.apply(im, 0.0, rng);
     benchmark::DoNotOptimize(im.pixels.data());
   }
+}
+
+// The typical noisy camera (issue 14's goal).
+void BM_CameraModel(benchmark::State& state) {
+  CameraEffects e;
+  e.read_noise_dn = 8.0;
+  e.shot_noise_dn_per_dn = 0.5;
+  e.defocus_sigma_px = 0.8;
+  e.vignetting = 0.3;
+  e.jpeg_quality = 80;
+  e.distortion.k1 = -0.1;
+  run_camera_model(state, e);
 }
 BENCHMARK(BM_CameraModel)->Unit(benchmark::kMicrosecond);
 
@@ -340,6 +344,23 @@ void BM_CameraEffect(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CameraEffect)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+
+// BM_CameraModel's typical camera, one part at a time on the same frame: 0 read + shot noise,
+// 1 defocus, 2 distortion, 3 JPEG, 4 vignetting, 5 noise + vignetting.
+void BM_CameraPart(benchmark::State& state) {
+  CameraEffects e;
+  const int k = static_cast<int>(state.range(0));
+  if (k == 0 || k == 5) {
+    e.read_noise_dn = 8.0;
+    e.shot_noise_dn_per_dn = 0.5;
+  }
+  if (k == 1) e.defocus_sigma_px = 0.8;
+  if (k == 2) e.distortion.k1 = -0.1;
+  if (k == 3) e.jpeg_quality = 80;
+  if (k == 4 || k == 5) e.vignetting = 0.3;
+  run_camera_model(state, e);
+}
+BENCHMARK(BM_CameraPart)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 
 // The rolling shutter's cost: the demo world's four cameras rendered as `bands` bands (one
 // render each) and composited, against 1 band (a global shutter's single render).

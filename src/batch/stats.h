@@ -5,10 +5,11 @@
 #include <optional>
 #include <vector>
 
+#include "core/normal_quantile.h"
+
 namespace formsim::batch {
 
-// Inverse of the standard normal CDF, p in (0, 1).
-double normal_quantile(double p);
+using formsim::normal_quantile;  // core/normal_quantile.h
 // The CDF of Student's t with df > 0 degrees of freedom (by the regularised incomplete beta).
 double student_t_cdf(double t, double df);
 // Its inverse, p in (0, 1): student_t_quantile(0.975, 4) = 2.776.

@@ -1,6 +1,7 @@
 add_library(formsim_core
   diagnostics.cc
   helper_module.cc
+  normal_quantile.cc
   rng.cc
   sha256.cc
 )

@@ -6,102 +6,70 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "core/normal_quantile.h"
+
 namespace formsim::vision {
 namespace {
 
-// Exact standard normals by the ziggurat method (Marsaglia & Tsang 2000, with Doornik's 2005 fix:
-// the layer index and the uniform come from disjoint bits). Each 32-bit half of an RngStream word
-// feeds one draw (7 bits pick the layer, 25 bits give a signed uniform at 2^-24 steps, finer than
-// float noise needs); about 99 % of draws end there with one multiply, which is what makes
-// per-value noise affordable. The rest take extra uniform01() draws from the same stream.
-class Ziggurat {
+// Standard normals from 16 random bits each: the 2^16 quantiles Phi^-1((i + 0.5) / 2^16), which
+// reach +-4.325, rescaled to unit variance (they lack 0.002 % of it beyond). Every quantile is
+// right to 2^-16 of probability, symmetric, zero mean; one table look-up per value, with no
+// branch and no rejection: a frame's 57 600 draws take about half a ziggurat's time.
+class NormalTable {
  public:
-  static constexpr std::uint32_t kLayers = 128;
+  static constexpr std::size_t kSize = std::size_t{1} << 16;
 
-  static const Ziggurat& get() {
-    static const Ziggurat z;
-    return z;
+  static const NormalTable& get() {
+    static const NormalTable t;
+    return t;
   }
 
-  // Layer edges x_i (decreasing; x_0 is the base strip's width including the tail) and the
-  // ratios x_{i+1} / x_i below which a uniform is inside the layer's rectangle.
-  std::array<float, kLayers> edge_f{}, ratio_f{};
-
-  // The rare draw outside the rectangles: the tail (layer 0) or a wedge. False: rejected.
-  bool slow(RngStream& rng, std::uint32_t i, float u, float& out) const {
-    if (i == 0) {
-      double x = 0.0, y = 0.0;
-      do {  // Marsaglia's tail beyond kR
-        double u1 = rng.uniform01();
-        while (u1 <= 0.0) u1 = rng.uniform01();
-        double u2 = rng.uniform01();
-        while (u2 <= 0.0) u2 = rng.uniform01();
-        x = std::log(u1) / kR;
-        y = std::log(u2);
-      } while (-2.0 * y < x * x);
-      out = static_cast<float>(u < 0.f ? x - kR : kR - x);
-      return true;
-    }
-    // Wedge: a uniform height between the layer's bottom and top density, under f(x) or not.
-    const double x = static_cast<double>(u) * edge_[i];
-    const double y = density_[i + 1] + rng.uniform01() * (density_[i] - density_[i + 1]);
-    if (y >= std::exp(-0.5 * x * x)) return false;
-    out = static_cast<float>(x);
-    return true;
-  }
+  std::array<float, kSize> z{};
 
  private:
-  static constexpr double kR = 3.442619855899;       // start of the tail
-  static constexpr double kV = 9.91256303526217e-3;  // area of each layer
-
-  Ziggurat() {
-    double f = std::exp(-0.5 * kR * kR);
-    edge_[0] = kV / f;
-    edge_[1] = kR;
-    edge_[kLayers] = 0.0;
-    for (std::size_t i = 2; i < kLayers; ++i) {
-      edge_[i] = std::sqrt(-2.0 * std::log(kV / edge_[i - 1] + f));
-      f = std::exp(-0.5 * edge_[i] * edge_[i]);
+  NormalTable() {
+    std::array<double, kSize / 2> half{};  // the lower half; the upper is its mirror image
+    double sum_sq = 0.0;
+    for (std::size_t i = 0; i < kSize / 2; ++i) {
+      half[i] = normal_quantile((static_cast<double>(i) + 0.5) / static_cast<double>(kSize));
+      sum_sq += 2.0 * half[i] * half[i];
     }
-    for (std::size_t i = 0; i <= kLayers; ++i) density_[i] = std::exp(-0.5 * edge_[i] * edge_[i]);
-    for (std::size_t i = 0; i < kLayers; ++i) {
-      edge_f[i] = static_cast<float>(edge_[i]);
-      ratio_f[i] = static_cast<float>(edge_[i + 1] / edge_[i]);
+    const double scale = 1.0 / std::sqrt(sum_sq / static_cast<double>(kSize));
+    for (std::size_t i = 0; i < kSize / 2; ++i) {
+      z[i] = static_cast<float>(half[i] * scale);
+      z[kSize - 1 - i] = -z[i];
     }
   }
-
-  std::array<double, kLayers + 1> edge_{};
-  std::array<double, kLayers + 1> density_{};  // exp(-edge^2 / 2)
 };
 
-// Fills out[0, n) with standard normals from rng, two per 64-bit word (high half first); a
-// rejected half leaves its slot to the next half.
+// Fills out[0, n) with standard normals from rng, four per 64-bit word, from its highest 16 bits
+// down.
 void fill_normals(RngStream& rng, float* out, std::size_t n) {
-  const Ziggurat& z = Ziggurat::get();
-  std::size_t k = 0;
-  auto one = [&](std::uint32_t bits) {
-    const std::uint32_t i = bits & (Ziggurat::kLayers - 1);
-    const float u =
-        static_cast<float>(static_cast<std::int32_t>(bits >> 7) - (1 << 24)) * 0x1.0p-24f;
-    if (std::fabs(u) < z.ratio_f[i]) {
-      out[k++] = u * z.edge_f[i];
-    } else {
-      float v = 0.f;
-      if (z.slow(rng, i, u, v)) out[k++] = v;
-    }
-  };
-  while (k < n) {
-    const std::uint64_t word = rng.next_u64();
-    one(static_cast<std::uint32_t>(word >> 32));
-    if (k < n) one(static_cast<std::uint32_t>(word));
+  const std::array<float, NormalTable::kSize>& t = NormalTable::get().z;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const std::uint64_t w = rng.next_u64();
+    out[i] = t[w >> 48];
+    out[i + 1] = t[(w >> 32) & 0xffff];
+    out[i + 2] = t[(w >> 16) & 0xffff];
+    out[i + 3] = t[w & 0xffff];
+  }
+  if (i < n) {
+    const std::uint64_t w = rng.next_u64();
+    for (int shift = 48; i < n; ++i, shift -= 16) out[i] = t[(w >> shift) & 0xffff];
   }
 }
 
@@ -138,6 +106,56 @@ bool undistort_normalised(const LensDistortion& d, const Vec2& xd, Vec2& out) {
   return true;
 }
 
+// One output pixel of the lens remap: the top-left of its four source pixels (-1: it sees
+// nothing the renderer drew, so it is black) and the fractions towards the right and lower ones.
+struct RemapTap {
+  int src = -1;
+  float fx = 0.f, fy = 0.f;
+};
+
+// The lens: RGBA bytes to RGB floats through bilinear taps, straight from the rendered bytes (no
+// float copy of the picture first).
+void remap_bilinear(const std::uint8_t* rgba, const std::vector<RemapTap>& taps, int step_x,
+                    int step_y, float* rgb) {
+  const std::size_t dx = 4 * static_cast<std::size_t>(step_x);
+  const std::size_t dy = 4 * static_cast<std::size_t>(step_y);
+  for (std::size_t p = 0; p < taps.size(); ++p) {
+    const RemapTap t = taps[p];
+    float* o = rgb + 3 * p;
+    if (t.src < 0) {
+      o[0] = o[1] = o[2] = 0.f;
+      continue;
+    }
+    const std::uint8_t* a = rgba + 4 * static_cast<std::size_t>(t.src);
+    const std::uint8_t* c = a + dy;
+#if defined(__SSE2__)
+    // The four channels of a pixel at once (the same operations, lane by lane).
+    const __m128i zero = _mm_setzero_si128();
+    const auto load = [&](const std::uint8_t* px) {
+      std::int32_t bits = 0;
+      std::memcpy(&bits, px, 4);
+      const __m128i b8 = _mm_cvtsi32_si128(bits);
+      return _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(b8, zero), zero));
+    };
+    const __m128 fx = _mm_set1_ps(t.fx), fy = _mm_set1_ps(t.fy);
+    const __m128 pa = load(a), pb = load(a + dx), pc = load(c), pd = load(c + dx);
+    const __m128 top = _mm_add_ps(pa, _mm_mul_ps(fx, _mm_sub_ps(pb, pa)));
+    const __m128 bottom = _mm_add_ps(pc, _mm_mul_ps(fx, _mm_sub_ps(pd, pc)));
+    alignas(16) float v[4];
+    _mm_store_ps(v, _mm_add_ps(top, _mm_mul_ps(fy, _mm_sub_ps(bottom, top))));
+    o[0] = v[0];
+    o[1] = v[1];
+    o[2] = v[2];
+#else
+    for (std::size_t ch = 0; ch < 3; ++ch) {
+      const float top = float(a[ch]) + t.fx * (float(a[ch + dx]) - float(a[ch]));
+      const float bottom = float(c[ch]) + t.fx * (float(c[ch + dx]) - float(c[ch]));
+      o[ch] = top + t.fy * (bottom - top);
+    }
+#endif
+  }
+}
+
 constexpr int kGammaSteps = 64;  // gamma table resolution: 1/64 DN of linear signal
 
 // The signal after the optics, in place over the w x h x 3 floats: gain (vignetting x exposure x
@@ -148,7 +166,6 @@ struct PointArgs {
   std::size_t count;
   const float* gain;   // per value, or null: unity
   const float* noise;  // standard normals per value, or null: no noise
-  float* sigma;        // scratch per value for shot noise
   float read_sigma, read_var, shot_k;
   float scale;  // auto exposure's 2^ev on top of the gain (1 without it)
 };
@@ -158,25 +175,16 @@ void point_stage(const PointArgs& a) {
   float* __restrict s = a.signal;
   const float* __restrict g = a.gain;
   const float* __restrict z = a.noise;
-  float* __restrict sd = a.sigma;
   const std::size_t n = a.count;
-  if constexpr (kShot) {
-    // Noise sigma^2 = read^2 + k * signal; sqrt through OpenCV's SIMD (exactly rounded) kernel,
-    // as std::sqrt's errno path keeps the compiler from vectorising it.
-    for (std::size_t j = 0; j < n; ++j) {
-      const float v = kGain ? s[j] * g[j] * a.scale : s[j];
-      s[j] = v;
-      sd[j] = a.read_var + a.shot_k * std::max(v, 0.f);
-    }
-    cv::hal::sqrt32f(sd, sd, static_cast<int>(n));
-    for (std::size_t j = 0; j < n; ++j) s[j] = std::min(std::max(s[j] + sd[j] * z[j], 0.f), 255.f);
-  } else {
-    for (std::size_t j = 0; j < n; ++j) {
-      float v = s[j];
-      if constexpr (kGain) v = v * g[j] * a.scale;
-      if constexpr (kNoise) v += a.read_sigma * z[j];
-      s[j] = std::min(std::max(v, 0.f), 255.f);
-    }
+  for (std::size_t j = 0; j < n; ++j) {
+    float v = s[j];
+    if constexpr (kGain) v = v * g[j] * a.scale;
+    // Shot and read noise as one Gaussian, their variances added: sigma^2 = read^2 + k signal.
+    if constexpr (kShot)
+      v += std::sqrt(a.read_var + a.shot_k * std::max(v, 0.f)) * z[j];
+    else if constexpr (kNoise)
+      v += a.read_sigma * z[j];
+    s[j] = std::min(std::max(v, 0.f), 255.f);
   }
 }
 
@@ -200,7 +208,8 @@ struct CameraModel::Impl {
   bool identity = true;
 
   bool remap_on = false;
-  cv::Mat map1, map2;  // fixed-point remap tables (CV_16SC2 + CV_16UC1)
+  std::vector<RemapTap> remap_taps;        // per output pixel
+  int remap_step_x = 1, remap_step_y = 0;  // from a tap's source pixel to its right and lower ones
   bool chroma_on = false;
   std::array<cv::Mat, 3> chroma_map1, chroma_map2;  // per channel; empty: scale 1
   bool defocus_on = false;
@@ -224,7 +233,7 @@ struct CameraModel::Impl {
   mutable cv::Mat rgb8, fa, fb, motion_kx, mosaic8;
   mutable std::array<cv::Mat, 3> planes;
   mutable std::vector<float> mosaic;
-  mutable std::vector<float> noise, sigma;
+  mutable std::vector<float> noise;
   mutable JpegRoundTrip jpeg;
 
   // Auto exposure: this frame's gain 2^ev from `st`, which then holds the next frame's offset.
@@ -306,34 +315,33 @@ CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int 
   if (effects.distortion.any()) {
     m.remap_on = true;
     // For each output (distorted) pixel centre, the undistorted source position in the pinhole
-    // picture, in OpenCV's remap coordinates (pixel centres at integers: ours - 0.5).
-    cv::Mat map_x(m.h, m.w, CV_32FC1), map_y(m.h, m.w, CV_32FC1);
-    constexpr float kOutside = -10.f;  // BORDER_CONSTANT: black
+    // picture, in remap coordinates (pixel centres at integers: ours - 0.5), as bilinear taps.
+    m.remap_taps.assign(n, RemapTap{});  // src -1: black
+    m.remap_step_x = m.w > 1 ? 1 : 0;
+    m.remap_step_y = m.h > 1 ? m.w : 0;
     for (int v = 0; v < m.h; ++v) {
-      float* mx = map_x.ptr<float>(v);
-      float* my = map_y.ptr<float>(v);
       for (int u = 0; u < m.w; ++u) {
+        RemapTap& tap = m.remap_taps[static_cast<std::size_t>(v) * static_cast<std::size_t>(m.w) +
+                                     static_cast<std::size_t>(u)];
         const Vec2 xd((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px);
         Vec2 x;
-        if (!undistort_normalised(effects.distortion, xd, x)) {
-          mx[u] = my[u] = kOutside;
-          continue;
-        }
+        if (!undistort_normalised(effects.distortion, xd, x)) continue;
         double sx = k.cx_px + k.fx_px * x.x() - 0.5;
         double sy = k.cy_px + k.fy_px * x.y() - 0.5;
         // Inside the rendered frame's footprint ([-0.5, w - 0.5] in these coordinates) the edge
         // pixel is used as is; beyond it the renderer saw nothing, so the pixel is black.
-        if (sx < -0.5 || sx > m.w - 0.5 || sy < -0.5 || sy > m.h - 0.5) {
-          mx[u] = my[u] = kOutside;
-          continue;
-        }
+        if (sx < -0.5 || sx > m.w - 0.5 || sy < -0.5 || sy > m.h - 0.5) continue;
         sx = std::clamp(sx, 0.0, m.w - 1.0);
         sy = std::clamp(sy, 0.0, m.h - 1.0);
-        mx[u] = static_cast<float>(sx);
-        my[u] = static_cast<float>(sy);
+        // The top-left of the four source pixels, kept one short of the last column and row
+        // so that its neighbours exist (the fraction is 1 there).
+        const int x0 = std::min(static_cast<int>(sx), std::max(m.w - 2, 0));
+        const int y0 = std::min(static_cast<int>(sy), std::max(m.h - 2, 0));
+        tap.src = y0 * m.w + x0;
+        tap.fx = static_cast<float>(sx - x0);
+        tap.fy = static_cast<float>(sy - y0);
       }
     }
-    cv::convertMaps(map_x, map_y, m.map1, m.map2, CV_16SC2, false);
   }
 
   for (int c = 0; c < 3; ++c) {
@@ -483,14 +491,13 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
   const bool optics = m.remap_on || m.chroma_on || m.defocus_on || motion_on;
   cv::Mat rgba(m.h, m.w, CV_8UC4, bytes);
   if (optics || m.gain_on || m.noise_on || m.gamma_on || m.bayer_on) {
-    // RGBA bytes to RGB floats in one pass (what cvtColor then convertTo gave, exactly).
-    m.fa.create(m.h, m.w, CV_32FC3);
-    float* rgb = m.fa.ptr<float>();
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(bytes[4 * i + c]);
     if (m.remap_on) {
-      cv::remap(m.fa, m.fb, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
-      std::swap(m.fa, m.fb);
+      m.fa.create(m.h, m.w, CV_32FC3);
+      remap_bilinear(bytes, m.remap_taps, m.remap_step_x, m.remap_step_y, m.fa.ptr<float>());
+    } else {
+      // RGBA bytes to RGB floats (OpenCV's SIMD kernels).
+      cv::cvtColor(rgba, m.rgb8, cv::COLOR_RGBA2RGB);
+      m.rgb8.convertTo(m.fa, CV_32F);
     }
     if (m.chroma_on) {
       cv::split(m.fa, m.planes.data());
@@ -532,13 +539,11 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
       if (m.noise_on) {
         m.noise.resize(count);
         fill_normals(rng, m.noise.data(), count);
-        if (m.shot_on) m.sigma.resize(count);
       }
       const PointArgs args{m.fa.ptr<float>(),
                            count,
                            m.gain_on ? m.gain_map.data() : nullptr,
                            m.noise_on ? m.noise.data() : nullptr,
-                           m.sigma.data(),
                            m.read_sigma,
                            m.read_var,
                            m.shot_k,

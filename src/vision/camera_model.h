@@ -47,10 +47,13 @@ struct CameraState {
 // Auto exposure meters the noise-free signal after the optics and the fixed gains, times this
 // frame's 2^auto_exposure, over the centred metering window (mean of r, g, b), unclipped.
 //
+// Noise: standard normals from a table of the 2^16 quantiles (to +-4.325 sigma, at unit
+// variance), one 16-bit draw each.
+//
 // Determinism: all randomness comes from the RngStream passed in (never cv::randn), drawn in a
 // fixed order: the noise of every value in row-major order (r, g, b per pixel, or one per
-// photosite with a Bayer pattern; ziggurat normals, two per 64-bit word), then one salt-and-pepper
-// word per pixel (two when the pixel is hit). Arithmetic is float, rounded to 8 bits once. OpenCV's
+// photosite with a Bayer pattern; four normals per 64-bit word), then one salt-and-pepper word per
+// pixel (two when the pixel is hit). Arithmetic is float, rounded to 8 bits once. OpenCV's
 // float remap/blur kernels pick SIMD paths by CPU, which could change the last float bit and so, at
 // an exact rounding tie, one DN; the same machine type gives identical bytes, whatever
 // cv::setNumThreads says.

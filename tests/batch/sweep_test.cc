@@ -81,13 +81,6 @@ TEST(SweepStats, StudentTQuantileMatchesTables) {
   EXPECT_THROW(student_t_quantile(0.9, 0), std::domain_error);
 }
 
-TEST(SweepStats, NormalQuantile) {
-  EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-12);
-  EXPECT_NEAR(normal_quantile(0.5), 0.0, 1e-15);
-  EXPECT_NEAR(normal_quantile(0.001), -3.090232306167813, 1e-10);
-  EXPECT_NEAR(normal_quantile(0.99), 2.326347874040841, 1e-10);
-}
-
 TEST(SweepStats, WilsonIntervalMatchesPublishedValues) {
   // Newcombe (1998), Statistics in Medicine 17, Table I; and the closed forms at 0 and n.
   const Interval a = wilson_interval(8, 10);

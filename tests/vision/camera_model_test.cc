@@ -120,7 +120,7 @@ TEST(CameraModel, ReadNoiseIsGaussianInTheTails) {
   const ImageRgba im = corrupt(e, flat(128, 128, 128), 0.0, 5);
   const double n = 3.0 * kW * kH;
   // The rounded value d differs from 128 by more than k DN when |noise| >= k + 0.5.
-  for (const int k : {0, 20, 40, 60, 70}) {
+  for (const int k : {0, 20, 40, 60, 70, 80}) {
     double count = 0.0, above = 0.0;
     for (std::size_t i = 0; i < im.pixels.size(); ++i) {
       const int d = int(im.pixels[i]) - 128;
@@ -134,6 +134,12 @@ TEST(CameraModel, ReadNoiseIsGaussianInTheTails) {
     // Both tails: as many above as below.
     EXPECT_NEAR(above, count / 2, 4.0 * std::sqrt(count / 4) + 1.0) << "k " << k;
   }
+  // The normals are the 2^16 quantiles, which end at +-4.325 sigma (camera_model.h).
+  int largest = 0;
+  for (std::size_t i = 0; i < im.pixels.size(); ++i)
+    if (i % 4 != 3) largest = std::max(largest, std::abs(int(im.pixels[i]) - 128));
+  EXPECT_LE(largest, static_cast<int>(std::ceil(4.325 * sigma + 0.5)));
+  EXPECT_GE(largest, static_cast<int>(3.5 * sigma));
 }
 
 TEST(CameraModel, ShotNoiseVarianceScalesWithSignal) {
