@@ -47,10 +47,6 @@ ControllerState initial_controller_state(const ControllerParams& p, int my_id,
   return s;
 }
 
-bool lost_while_evading(const ControllerState& s) {
-  return s.friend_evading_until_s >= s.lost_seen_s;
-}
-
 namespace {
 
 // Listeners and operator orders; true if my friend changed (the old track is then useless).
@@ -323,17 +319,18 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   // 2. No friend: stand still and sweep the camera, starting on the camangle's side; after a
   //    fruitless sweep, turn as well so that a friend behind the pan range comes into view.
   //    A friend lost after it was followed (typically behind an obstacle it went around) is
-  //    first looked for where it was last seen, driving there around what the laser sees.
+  //    first looked for where its last velocity has carried it since it was last seen, driving
+  //    there around what the laser sees.
   if (!tr.valid) {
     k.in_place = false;
     if (s.lost_friend_odom_m && obs.t_s - s.lost_at_s < p.def.chase_lost_friend_s) {
-      Vec2 target_odom = *s.lost_friend_odom_m;
-      if (p.regain.enabled)
-        target_odom +=
-            std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s) * s.lost_friend_v_odom_m_s;
-      else if (lost_while_evading(s))
-        target_odom += std::min(obs.t_s - s.lost_seen_s, p.def.friend_obstacle_predict_max_s) *
-                       s.lost_friend_v_odom_m_s;
+      // It went on at the velocity it had (the formation moves on; an evading friend went on
+      // round its obstacle), so it is looked for where that has carried it by now.
+      const double predict_max_s =
+          p.regain.enabled ? p.regain.prediction_max_s : p.def.chase_lost_friend_s;
+      const Vec2 target_odom =
+          *s.lost_friend_odom_m +
+          std::min(obs.t_s - s.lost_seen_s, predict_max_s) * s.lost_friend_v_odom_m_s;
       const Vec2 target_B = odom.to_local(target_odom);
       if (target_B.norm() > p.def.chase_arrival_frac * p.d_desired_m) {
         const double want = std::atan2(target_B.y(), target_B.x());

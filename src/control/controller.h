@@ -111,10 +111,6 @@ struct ControllerState {
 ControllerState initial_controller_state(const ControllerParams& params, int my_id,
                                          const std::string& formation, double t_s);
 
-// Whether a friend lost from view (ControllerState::lost_friend_odom_m) was evading an obstacle
-// when last seen, or began since, by its messages: then it went on round the obstacle.
-bool lost_while_evading(const ControllerState& state);
-
 // One control tick.
 Command control_step(const ControllerParams& params, ControllerState& state,
                      const Observation& obs);

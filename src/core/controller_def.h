@@ -55,16 +55,17 @@ struct ControllerDef {
 
   // With radio.obstacle_broadcast: a friend's obstacle message holds this long (a robot that
   // evades repeats it every control tick). Meanwhile the follower looks far ahead (the high
-  // aheadbuffer) and does not close in on its friend; a friend lost while it evades is looked
-  // for where it would be by now, its last velocity carried on for at most predict_max.
+  // aheadbuffer) and does not close in on its friend.
   double friend_obstacle_hold_s = 1.0;
-  double friend_obstacle_predict_max_s = 5.0;
 
   // Search for a friend not in view.
   double search_pan_reached_rad = deg_to_rad(3.0);  // the sweep turns back this near its limit
   double search_turn_rad_s = 0.8;                   // body turn rate after a fruitless pan sweep
-  // A friend lost after it was followed is looked for where it was last seen, for this long,
-  // driving at chase_speed along directions the laser shows free for chase_clearance.
+  // A friend lost after it was followed is looked for where its last velocity has carried it
+  // since it was last seen (its estimate moves on), for this long, driving at chase_speed along
+  // directions the laser shows free for chase_clearance. (Looked for where it was last seen, the
+  // line at wall2 went back to the wall's start and spun there for 13 s; 10 seeds, Pioneer: 170
+  // -> 173 runs successful, the obstacle field 7 -> 10 of 10.)
   double chase_lost_friend_s = 20.0;
   double chase_speed_m_s = 0.3;
   double chase_clearance_m = 1.0;

@@ -232,7 +232,6 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       number("friend_ignore_margin_m", &S::friend_ignore_margin_m, ge0),
       number("friend_clearance_m", &S::friend_clearance_m, ge0),
       number("friend_obstacle_hold_s", &S::friend_obstacle_hold_s, ge0),
-      number("friend_obstacle_predict_max_s", &S::friend_obstacle_predict_max_s, ge0),
       degrees("search_pan_reached_deg", &S::search_pan_reached_rad, Range::gt(0)),
       degrees("search_turn_deg_s", &S::search_turn_rad_s, ge0),
       number("chase_lost_friend_s", &S::chase_lost_friend_s, ge0),

@@ -228,39 +228,41 @@ TEST(Controller, AFollowerWhoseFriendEvadesLooksFarAheadAndHoldsBack) {
   EXPECT_NEAR(s_stale.aheadbuffer_m, p.def.aheadbuffer_low_factor * p.body.robot_size_m, 1e-12);
 }
 
-// A friend lost from view while it said it evades an obstacle went on round it: the follower
-// notes so, and looks for it where its last velocity carried it (not where it vanished).
-TEST(Controller, AFriendLostWhileItEvadesIsLookedForFurtherOn) {
+// A friend lost from view went on at the velocity it had: the follower looks for it where that
+// carried it by now (not where it vanished), whether or not it said it was evading; a friend
+// that stood still is looked for where it was.
+TEST(Controller, ALostFriendIsLookedForWhereItsVelocityCarriedIt) {
   ControllerParams p = pioneer_params();
   p.radio.obstacle_broadcast = true;
-  for (const bool evading : {true, false}) {
-    ControllerState s;
-    s.know.slot = {2, false, 1, 1, 0.0};
-    s.know.n = 2;
-    s.track.valid = s.track.has_velocity = true;
-    s.track.p_odom_m = s.track.last_seen_odom_m = Vec2(1.0, 0.0);
-    s.track.v_odom_m_s = Vec2(0.0, 0.3);  // it went off to the left
-    s.track.last_seen_s = s.track.last_update_s = 0.0;
-    Observation o;
-    o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
-    o.laser_fov_rad = kPi;
-    o.laser_range_max_m = 8.0;
-    o.laser_ranges_m.assign(181, 8.0);
-    o.t_s = 0.1;
-    if (evading) o.inbox.obstacles = {ObstacleMessage{1, 1}};
-    control_step(p, s, o);
-    o.inbox.obstacles.clear();
-    o.t_s = p.def.lost_timeout_s + 1.0;
-    const Command c = control_step(p, s, o);
-    ASSERT_FALSE(s.track.valid);
-    EXPECT_EQ(lost_while_evading(s), evading);
-    // Evading: the target is 1.5 m to the left of where it vanished, so the follower turns
-    // left; otherwise it drives to the point 1 m straight ahead.
-    if (evading) {
-      EXPECT_GT(c.rspeed_rad_s, 0.5);
-    } else {
-      EXPECT_NEAR(c.rspeed_rad_s, 0.0, 1e-9);
-      EXPECT_GT(c.tspeed_m_s, 0.0);
+  for (const bool moving : {true, false}) {
+    for (const bool evading : {true, false}) {
+      ControllerState s;
+      s.know.slot = {2, false, 1, 1, 0.0};
+      s.know.n = 2;
+      s.track.valid = s.track.has_velocity = true;
+      s.track.p_odom_m = s.track.last_seen_odom_m = Vec2(1.0, 0.0);
+      s.track.v_odom_m_s = moving ? Vec2(0.0, 0.3) : Vec2::Zero();  // it went off to the left
+      s.track.last_seen_s = s.track.last_update_s = 0.0;
+      Observation o;
+      o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
+      o.laser_fov_rad = kPi;
+      o.laser_range_max_m = 8.0;
+      o.laser_ranges_m.assign(181, 8.0);
+      o.t_s = 0.1;
+      if (evading) o.inbox.obstacles = {ObstacleMessage{1, 1}};
+      control_step(p, s, o);
+      o.inbox.obstacles.clear();
+      o.t_s = p.def.lost_timeout_s + 1.0;
+      const Command c = control_step(p, s, o);
+      ASSERT_FALSE(s.track.valid);
+      // Moving: the target is 1.5 m to the left of where it vanished, 1 m ahead, so the
+      // follower turns left; otherwise it drives to the point 1 m straight ahead.
+      if (moving) {
+        EXPECT_GT(c.rspeed_rad_s, 0.5) << evading;
+      } else {
+        EXPECT_NEAR(c.rspeed_rad_s, 0.0, 1e-9) << evading;
+        EXPECT_GT(c.tspeed_m_s, 0.0) << evading;
+      }
     }
   }
 }
