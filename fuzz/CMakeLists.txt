@@ -7,7 +7,8 @@ set(_fuzzers
   robot_mesh_fuzz:formsim_io
   sweep_spec_fuzz:formsim_batch
   blob_detector_fuzz:formsim_vision
-  png_codec_fuzz:formsim_vision)
+  png_codec_fuzz:formsim_vision
+  worker_protocol_fuzz:formsim_batch)
 
 add_custom_target(formsim_fuzz_seeds
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seeds

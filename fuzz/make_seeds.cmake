@@ -4,7 +4,7 @@
 set(sep "\n#---8<---\n")
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT}/world_loader_fuzz ${OUT}/robot_mesh_fuzz ${OUT}/sweep_spec_fuzz
-     ${OUT}/blob_detector_fuzz ${OUT}/png_codec_fuzz)
+     ${OUT}/blob_detector_fuzz ${OUT}/png_codec_fuzz ${OUT}/worker_protocol_fuzz)
 
 # Worlds, as they are and with a few --set overrides of the kinds sweeps use.
 file(GLOB worlds ${SRC}/worlds/*.yaml ${SRC}/worlds/paper/*.yaml ${SRC}/tests/io/data/worlds/*.yaml
@@ -86,3 +86,10 @@ foreach(p IN LISTS pngs)
 endforeach()
 file(WRITE ${OUT}/png_codec_fuzz/small-a.txt "ab the pixels of a small frame, some text")
 file(WRITE ${OUT}/png_codec_fuzz/small-b.txt "zz0123456789abcdefghijklmnopqrstuvwxyz0123456789")
+
+# The pool's requests and its workers' answers (batch/worker_protocol.h); the first byte ("E", "a")
+# sizes the chunks they arrive in.
+file(WRITE ${OUT}/worker_protocol_fuzz/request.txt
+     "Elog runs/a/seed-1/worker.log\narg run\narg worlds/a.yaml\narg --out\narg runs/a/seed-1\n"
+     "arg --set\narg name=two\\nlines\\\\\nend\nlog x.log\nend\n")
+file(WRITE ${OUT}/worker_protocol_fuzz/answers.txt "adone 0\ndone 2\ndone 0 last\ndone 137\n")
