@@ -3,7 +3,6 @@
 #include "vision/jpeg_codec.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 
 #if defined(__SSE2__)

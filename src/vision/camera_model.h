@@ -35,9 +35,9 @@ struct CameraState {
 // trials call cv::setNumThreads(1), since they parallelise by processes.
 //
 // Operators run in the order core/camera_effects.h gives, each skipped when off: distortion
-// (bilinear cv::remap through tables that invert distort_normalised; where the lens sees beyond
-// the rendered pinhole frame, e.g. barrel corners, the pixel is black), chromatic aberration (a
-// bilinear radial rescale of the red and blue planes about the principal point, edge pixels
+// (bilinear, with exact weights, through taps that invert distort_normalised; where the lens sees
+// beyond the rendered pinhole frame, e.g. barrel corners, the pixel is black), chromatic aberration
+// (a bilinear radial rescale of the red and blue planes about the principal point, edge pixels
 // replicated), defocus (Gaussian), motion blur, then per value: vignetting x 2^exposure_ev x
 // 2^auto_exposure x gain x white balance, shot + read noise, clip to [0, 255], gamma, one
 // rounding to 8 bits; then salt-and-pepper and JPEG. With a Bayer pattern the per-value stage
