@@ -1,6 +1,7 @@
 // batch::RequestReader and take_reply, the pool's line protocol with its persistent workers:
 // the input's bytes arrive in chunks (sized by its first byte), every complete request must
 // survive encode_request() and back, and no input may crash either parser.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>

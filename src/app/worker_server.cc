@@ -1,7 +1,6 @@
 #include "app/worker_server.h"
 
 #include <fcntl.h>
-#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -58,16 +57,6 @@ int serve(const batch::WorkerRequest& r, RunHost& host) {
   return status;
 }
 
-bool send_all(int fd, const std::string& bytes) {
-  for (std::size_t sent = 0; sent < bytes.size();) {
-    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 }  // namespace
 
 int worker_command() {
@@ -100,7 +89,7 @@ int worker_command() {
     batch::WorkerReply reply;
     reply.status = serve(*request, host);
     reply.last = host.plugins_loaded;
-    if (!send_all(sock, batch::encode_reply(reply))) return 1;
+    if (!batch::send_all(sock, batch::encode_reply(reply))) return 1;
     if (reply.last) return 0;
   }
 }

@@ -296,17 +296,9 @@ bool send_job(Worker& w, std::size_t index, const PoolOptions& o, const std::vec
   make_job_dir(job);
   std::vector<std::string> args = job_argv(o, job);
   args.erase(args.begin());
-  const std::string request = encode_request({log_path(job).string(), std::move(args)});
-  for (std::size_t sent = 0; sent < request.size();) {
-    const ssize_t n = ::send(w.sock, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      close_socket(w);
-      return false;
-    }
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
+  if (send_all(w.sock, encode_request({log_path(job).string(), std::move(args)}))) return true;
+  close_socket(w);
+  return false;
 }
 
 // Persistent workers: each runs job after job sent over its socket (batch/worker_protocol.h),

@@ -1,5 +1,8 @@
 #include "batch/worker_protocol.h"
 
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <charconv>
 
 #include "core/diagnostics.h"
@@ -98,6 +101,16 @@ std::optional<WorkerReply> take_reply(std::string& buffer) {
     throw Error("bad worker reply " + shown(buffer.substr(0, eol)));
   buffer.erase(0, eol + 1);
   return r;
+}
+
+bool send_all(int fd, std::string_view bytes) {
+  for (std::size_t sent = 0; sent < bytes.size();) {
+    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += static_cast<std::size_t>(n);
+  }
+  return true;
 }
 
 }  // namespace formsim::batch

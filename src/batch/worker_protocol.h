@@ -13,6 +13,7 @@
 // A worker that reaches the end of its socket exits with status 0.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace formsim::batch {
@@ -50,5 +51,9 @@ std::string encode_reply(const WorkerReply& r);
 // The reply at the start of `buffer`, erased from it; nullopt while its line is incomplete.
 // Throws formsim::Error on any other line.
 std::optional<WorkerReply> take_reply(std::string& buffer);
+
+// Writes all of `bytes` to the socket `fd` (MSG_NOSIGNAL: a peer that has gone is an error, not
+// a SIGPIPE). False when the peer has gone or the socket failed.
+bool send_all(int fd, std::string_view bytes);
 
 }  // namespace formsim::batch
