@@ -104,6 +104,33 @@ TEST(Controller, SearchesByPanningWhenFriendUnseen) {
   EXPECT_LT(on.rspeed_rad_s, 0.0);
 }
 
+// A friend expected at -90 deg (a line's left robot) and not in the first sweep, which went to the
+// right limit: it is most likely just past that limit, so the body turns right at once, the camera
+// held at the right limit, rather than sweeping back left and turning the long way round; once the
+// blind sector has come round, the camera sweeps on.
+TEST(Controller, SearchForAFriendExpectedBesideTurnsTowardItsSide) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, deg_to_rad(-90)};
+  Observation o;
+  o.camera_fresh = true;
+  o.camera = {177.0, 80.0, 160};
+  const Command c = control_step(p, s, o);
+  EXPECT_DOUBLE_EQ(c.rspeed_rad_s, 0.0);
+  EXPECT_NEAR(c.pan_target_rad, -p.ptz.pan_max_rad, 1e-12);
+  o.pan_rad = -p.ptz.pan_max_rad;
+  for (int deg = 0; deg <= 105; deg += 15) {
+    o.odometry.yaw_rad = -deg_to_rad(deg);
+    const Command held = control_step(p, s, o);
+    EXPECT_NEAR(held.pan_target_rad, -p.ptz.pan_max_rad, 1e-12) << deg;
+    EXPECT_LT(held.rspeed_rad_s, 0.0) << deg;
+  }
+  o.odometry.yaw_rad = -deg_to_rad(115);  // the blind sector has come round
+  const Command on = control_step(p, s, o);
+  EXPECT_NEAR(on.pan_target_rad, p.ptz.pan_max_rad, 1e-12);
+  EXPECT_LT(on.rspeed_rad_s, 0.0);
+}
+
 // A friend tracked 2 m ahead, unseen for 1 s, with an occluder 1 m ahead on the line of sight
 // (from 5 deg right to 10 deg left): the follower heads past the occluder's nearer edge, the
 // right one (sideways, driving), with the camera on the friend's estimate, rather than pressing
