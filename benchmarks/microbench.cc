@@ -200,6 +200,19 @@ void BM_LaserScanBullet(benchmark::State& state) {
 }
 BENCHMARK(BM_LaserScanBullet)->Unit(benchmark::kMicrosecond);
 
+// The same scan with physics.exact_rays: the shapes' geometry, no convex cast.
+void BM_LaserScanExact(benchmark::State& state) {
+  PhysicsScene& s = PhysicsScene::demo_frozen();
+  std::vector<double> ranges;
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::exact);
+  for (auto _ : state) {
+    s.physics->laser_scan(0, ranges);
+    benchmark::DoNotOptimize(ranges.data());
+  }
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+}
+BENCHMARK(BM_LaserScanExact)->Unit(benchmark::kMicrosecond);
+
 void physics_step(benchmark::State& state, PhysicsScene& s) {
   for (auto _ : state) s.physics->step();
   state.counters["us_per_robot_step"] = benchmark::Counter(
@@ -240,6 +253,10 @@ void BM_RangeScansCircle6Bullet(benchmark::State& state) {
   range_scans(state, PhysicsScene::circle6_frozen(), sim::PhysicsWorld::RayQuery::bullet);
 }
 BENCHMARK(BM_RangeScansCircle6Bullet)->Unit(benchmark::kMicrosecond);
+void BM_RangeScansCircle6Exact(benchmark::State& state) {
+  range_scans(state, PhysicsScene::circle6_frozen(), sim::PhysicsWorld::RayQuery::exact);
+}
+BENCHMARK(BM_RangeScansCircle6Exact)->Unit(benchmark::kMicrosecond);
 // The dense case: 32 robots 0.9 m apart, each scan crossing many robots' boxes.
 void BM_RangeScansColumn32(benchmark::State& state) {
   range_scans(state, PhysicsScene::column32_frozen(), sim::PhysicsWorld::RayQuery::filtered);
@@ -249,6 +266,10 @@ void BM_RangeScansColumn32Bullet(benchmark::State& state) {
   range_scans(state, PhysicsScene::column32_frozen(), sim::PhysicsWorld::RayQuery::bullet);
 }
 BENCHMARK(BM_RangeScansColumn32Bullet)->Unit(benchmark::kMicrosecond);
+void BM_RangeScansColumn32Exact(benchmark::State& state) {
+  range_scans(state, PhysicsScene::column32_frozen(), sim::PhysicsWorld::RayQuery::exact);
+}
+BENCHMARK(BM_RangeScansColumn32Exact)->Unit(benchmark::kMicrosecond);
 
 // A synthetic camera frame: a lit gradient with one red marker disc (no GL needed).
 ImageRgba synthetic_frame(int w, int h) {

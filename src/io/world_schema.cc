@@ -20,6 +20,7 @@ const std::vector<Field<model::PhysicsSpec>>& physics_fields() {
       number("world_bound_m", &S::world_bound_m, Range::gt(0)),
       degrees("tip_limit_deg", &S::tip_limit_rad, Range::open_closed(0, 180)),
       number("speed_limit_factor", &S::speed_limit_factor, Range::ge(1)),
+      boolean("exact_rays", &S::exact_rays),
   };
   return f;
 }

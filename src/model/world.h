@@ -33,6 +33,9 @@ struct PhysicsSpec {
   double world_bound_m = 100.0;             // beyond the floor's edge
   double tip_limit_rad = deg_to_rad(60.0);  // tilt of the body's z axis from the vertical
   double speed_limit_factor = 10.0;         // x the robot's max_speed_m_s and max_rspeed_deg_s
+  // Laser and sonar rays hit boxes, spheres, cylinders and planes by their exact geometry rather
+  // than by Bullet's convex cast (sim::PhysicsWorld::RayQuery).
+  bool exact_rays = false;
 };
 
 struct DurationSpec {

@@ -68,17 +68,21 @@ void PhysicsWorld::Impl::scan(const Robot& r, const Isometry3& X, const Vec3& fr
   const double length = range_m + backoff_m;
   const btVector3 from_b = to_bt(from);
   const btVector3 to_b = to_bt(Vec3(from + dir * length));
-  btScalar fraction = 1;
+  double fraction = 1.0;
   bool hit = false;
-  if (ray_query == RayQuery::filtered) {
-    hit = ray_filter.cast(from_b, to_b, subset, fraction);
+  if (ray_query == RayQuery::exact) {
+    hit = ray_filter.cast_exact(from_b, to_b, subset, fraction);
+  } else if (ray_query == RayQuery::filtered) {
+    btScalar f = 1;
+    hit = ray_filter.cast(from_b, to_b, subset, f);
+    fraction = static_cast<double>(f);
   } else {
     IgnoringRayCallback cb(from_b, to_b, r.bodies());
     dyn->rayTest(from_b, to_b, cb);
     hit = cb.hasHit();
-    fraction = cb.m_closestHitFraction;
+    fraction = static_cast<double>(cb.m_closestHitFraction);
   }
-  if (hit) out_m = static_cast<double>(fraction) * length - backoff_m;
+  if (hit) out_m = fraction * length - backoff_m;
 }
 
 void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
@@ -89,7 +93,7 @@ void PhysicsWorld::laser_scan(int robot, std::vector<double>& ranges_m) const {
   ranges_m.assign(static_cast<std::size_t>(n), L.range_m);
   if (n == 0 || !r.in_world) return;
   const Isometry3 X = I.X_W_B(r);
-  const bool filtered = I.ray_query == RayQuery::filtered;
+  const bool filtered = I.ray_query != RayQuery::bullet;
   if (filtered) {
     I.ray_filter.collect(*I.dyn, r.bodies());
     I.ray_filter.fan_windows(X * I.world.robot.laser_mount_B_m, X.linear(), L.fov_rad, n,
@@ -117,7 +121,7 @@ void PhysicsWorld::sonar_scan(int robot, std::vector<double>& ranges_m) const {
   if (!r.in_world || m.sonars.empty()) return;
   const Isometry3 X = I.X_W_B(r);
   const std::vector<int>* reachable = nullptr;
-  if (I.ray_query == RayQuery::filtered) {
+  if (I.ray_query != RayQuery::bullet) {
     I.ray_filter.collect(*I.dyn, r.bodies());
     // Only what a ray from the ring can reach: in a crowd, most robots are out of sonar range.
     double ring_m = 0.0;

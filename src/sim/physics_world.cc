@@ -121,6 +121,7 @@ PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotIni
     : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.world = world;
+  if (world.physics.exact_rays) I.ray_query = RayQuery::exact;
   if (!(world.physics.step_hz > 0.0)) throw std::invalid_argument("sim: step_hz must be > 0");
   I.dt = 1.0 / world.physics.step_hz;
   I.contact_hold_steps = std::max(1LL, std::llround(kContactHold_s * world.physics.step_hz));

@@ -85,8 +85,10 @@ class PhysicsWorld {
   // on every object analytically and runs Bullet's own per-object ray test only on the objects
   // that could give the closest hit (sim/ray_filter.h); bullet runs Bullet's rayTest over the
   // whole world. Both give the same ranges bit for bit (tests/sim/ray_filter_test.cc); bullet is
-  // kept as the reference for tests and benchmarks.
-  enum class RayQuery { filtered, bullet };
+  // kept as the reference for tests and benchmarks. exact (world key physics.exact_rays) hits
+  // boxes, spheres, cylinders and planes by their geometry (RayFilter::cast_exact): no convex
+  // cast, so no hit up to 1 cm short of a round shape or beside a grazed one.
+  enum class RayQuery { filtered, bullet, exact };
   void set_ray_query(RayQuery query);
   RayQuery ray_query() const;
   // Bullet per-object ray tests the filtered query has run since construction (a statistic for

@@ -92,6 +92,81 @@ bool maybe_hits(const RayTarget& g, const Vec3& P_W, const Vec3& D_W) {
   return true;
 }
 
+// Where the segment P + s D, s in [0, 1], enters the solid (s = 0 from inside); false when it
+// misses. Exact geometry in double precision: the box's faces, the sphere, the sharp cylinder
+// (its side and its caps).
+bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s_out) {
+  const Vec3 p = g.R_W_O.transpose() * (P_W - g.p_W_O);
+  const Vec3 d = g.R_W_O.transpose() * D_W;
+  double s0 = 0.0, s1 = 1.0;
+  // Clips [s0, s1] to the slab |p_k + s d_k| <= h; false when nothing is left.
+  const auto slab = [&](int k, double h) {
+    if (d[k] == 0.0) return std::abs(p[k]) <= h;
+    double a = (-h - p[k]) / d[k], b = (h - p[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    s0 = std::max(s0, a);
+    s1 = std::min(s1, b);
+    return s0 <= s1;
+  };
+  // Clips [s0, s1] to where |q + s e| <= r for the quadratic A s^2 + 2 B s + C <= 0.
+  const auto round = [&](double A, double B, double C) {
+    if (A == 0.0) return C <= 0.0;
+    const double disc = B * B - A * C;
+    if (disc < 0.0) return false;
+    const double root = std::sqrt(disc);
+    s0 = std::max(s0, (-B - root) / A);
+    s1 = std::min(s1, (-B + root) / A);
+    return s0 <= s1;
+  };
+  switch (g.solid) {
+    case RayTarget::Solid::box:
+      if (!slab(0, g.half_m.x()) || !slab(1, g.half_m.y()) || !slab(2, g.half_m.z())) return false;
+      break;
+    case RayTarget::Solid::sphere: {
+      const double r = g.half_m.x();
+      if (!round(d.squaredNorm(), p.dot(d), p.squaredNorm() - r * r)) return false;
+      break;
+    }
+    case RayTarget::Solid::cylinder: {
+      const int a = g.axis, i = (a + 1) % 3, j = (a + 2) % 3;
+      const double r = g.half_m.x();
+      if (!slab(a, g.half_m.y())) return false;
+      if (!round(d[i] * d[i] + d[j] * d[j], p[i] * d[i] + p[j] * d[j],
+                 p[i] * p[i] + p[j] * p[j] - r * r))
+        return false;
+      break;
+    }
+    case RayTarget::Solid::none:
+      return false;
+  }
+  s_out = s0;
+  return true;
+}
+
+// Whether the segment P + t U, t in [0, length], meets the target's broadphase box (its bounding
+// sphere first: most boxes are far from most rays); `entry` as crosses_box's.
+bool reaches_box(const RayTarget& g, const Vec3& P, const Vec3& U, double length,
+                 double* entry = nullptr) {
+  const Vec3 c = g.centre_W - P;
+  const double along = std::clamp(c.dot(U), 0.0, length);
+  if ((c - along * U).squaredNorm() > g.radius_m * g.radius_m) return false;
+  return crosses_box(P, U, g.box_min_W, g.box_max_W, length, kBoxSlack_m, entry);
+}
+
+// Bullet's own ray test of one object into cb (built on the first call).
+void bullet_ray_test(const RayTarget& g, const btVector3& from, const btVector3& to,
+                     std::optional<btCollisionWorld::ClosestRayResultCallback>& cb) {
+  if (!cb) cb.emplace(from, to);
+  btTransform from_T, to_T;
+  from_T.setIdentity();
+  from_T.setOrigin(from);
+  to_T.setIdentity();
+  to_T.setOrigin(to);
+  auto* o = const_cast<btCollisionObject*>(g.object);
+  btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(), o->getWorldTransform(),
+                                  *cb);
+}
+
 // The solid a shape is at most (its full extents, margin included), for the exact miss test.
 void read_solid(const btCollisionShape* shape, const btTransform& T, RayTarget& g) {
   const btVector3 one(1, 1, 1);
@@ -167,6 +242,44 @@ void RayFilter::collect(const btCollisionWorld& world,
   }
 }
 
+bool RayFilter::cast_exact(const btVector3& from, const btVector3& to,
+                           const std::vector<int>* subset, double& fraction) const {
+  const Vec3 P = widen(from);
+  const Vec3 D = widen(to) - P;
+  const double length = D.norm();
+  if (!(length > 0.0)) return false;
+  const Vec3 U = D / length;
+  const int n = subset ? static_cast<int>(subset->size()) : static_cast<int>(targets_.size());
+  double best = 2.0;  // the smallest entry fraction so far (> 1: none)
+  std::optional<btCollisionWorld::ClosestRayResultCallback> cb;  // other shapes: Bullet's test
+  for (int k = 0; k < n; ++k) {
+    const RayTarget& g =
+        targets_[static_cast<std::size_t>(subset ? (*subset)[static_cast<std::size_t>(k)] : k)];
+    if (g.plane) {
+      const double sa = g.plane_normal_W.dot(P) - g.plane_offset_m;
+      const double sb = g.plane_normal_W.dot(P + D) - g.plane_offset_m;
+      if ((sa > 0.0 && sb > 0.0) || (sa < 0.0 && sb < 0.0)) continue;
+      const double s = sa == sb ? 0.0 : sa / (sa - sb);
+      best = std::min(best, s);
+      continue;
+    }
+    double entry_m = 0.0;
+    if (!reaches_box(g, P, U, length, &entry_m)) continue;
+    if (entry_m > best * length) continue;  // the shape lies inside its box: no nearer hit here
+    if (g.solid != RayTarget::Solid::none) {
+      double s = 0.0;
+      if (exact_entry(g, P, D, s)) best = std::min(best, s);
+      continue;
+    }
+    ++tests_asked_;
+    bullet_ray_test(g, from, to, cb);
+    if (cb->hasHit()) best = std::min(best, static_cast<double>(cb->m_closestHitFraction));
+  }
+  if (best > 1.0) return false;
+  fraction = best;
+  return true;
+}
+
 bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vector<int>* subset,
                      btScalar& fraction) const {
   const Vec3 P = widen(from);
@@ -191,11 +304,7 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
       if ((sa > kBoxSlack_m && sb > kBoxSlack_m) || (sa < -kBoxSlack_m && sb < -kBoxSlack_m))
         continue;
     } else {
-      // Sphere around the box first: most boxes are far from most rays.
-      const Vec3 c = g.centre_W - P;
-      const double along = std::clamp(c.dot(U), 0.0, length);
-      if ((c - along * U).squaredNorm() > g.radius_m * g.radius_m) continue;
-      if (!crosses_box(P, U, g.box_min_W, g.box_max_W, length, kBoxSlack_m)) continue;
+      if (!reaches_box(g, P, U, length)) continue;
       if (!maybe_hits(g, P, D)) {
         ++tests_spared_;
         continue;
@@ -209,24 +318,13 @@ bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vect
 
   // Built on the first object asked (most rays of a scan ask none).
   std::optional<btCollisionWorld::ClosestRayResultCallback> cb;
-  btTransform from_T, to_T;
   for (const Candidate& c : candidates_) {
     if (cb && cb->hasHit() && c.entry_m > static_cast<double>(cb->m_closestHitFraction) * length) {
       tests_cut_ += static_cast<long long>(&candidates_.back() - &c) + 1;
       break;
     }
-    const RayTarget& g = *c.target;
-    if (!cb) {
-      cb.emplace(from, to);
-      from_T.setIdentity();
-      from_T.setOrigin(from);
-      to_T.setIdentity();
-      to_T.setOrigin(to);
-    }
-    auto* o = const_cast<btCollisionObject*>(g.object);
     ++tests_asked_;
-    btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(), o->getWorldTransform(),
-                                    *cb);
+    bullet_ray_test(*c.target, from, to, cb);
   }
   if (!cb || !cb->hasHit()) return false;
   fraction = cb->m_closestHitFraction;

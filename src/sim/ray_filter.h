@@ -66,6 +66,13 @@ class RayFilter {
   // a ClosestRayResultCallback ignoring the collected-out objects gives.
   bool cast(const btVector3& from, const btVector3& to, const std::vector<int>* subset,
             btScalar& fraction) const;
+  // The exact closest hit fraction of the same segment over the same targets: the boxes, spheres
+  // and cylinders (their full extents, margin included) and planes by their geometry in double
+  // precision, other shapes (meshes) by Bullet's rayTestSingle. Unlike cast(), no 1 cm reach of
+  // the convex cast: a grazing ray that misses the shape misses, and a ray into a cylinder or a
+  // sphere ends on its surface, not up to 1 cm before it.
+  bool cast_exact(const btVector3& from, const btVector3& to, const std::vector<int>* subset,
+                  double& fraction) const;
 
   // Laser fan: the indices of the targets that beam i of n (angle -fov/2 + fov * i / (n - 1) in
   // the scan plane of origin_W, rotation R_W_L, range length_m) may hit. Conservative.

@@ -193,5 +193,89 @@ TEST(RayFilter, SameRangesAfterDropOuts) {
   for (double v : r) EXPECT_EQ(v, s.world.laser.range_m);
 }
 
+// physics.exact_rays against Bullet's rayTest on the same random scenes. Bullet's convex cast ends
+// a ray once it is within 1 cm of a shape (its perpendicular distance), so its hits lie short of
+// the surface, by more than 1 cm along a ray that meets the surface obliquely, and a grazing ray
+// that passes within 1 cm of a corner stops there; the exact query's hits are on the surface. So
+// the exact range is never shorter than Bullet's (but for float rounding), most are within 1 cm
+// of it, and where only one of them hits, it is Bullet's, by a grazing ray (rare).
+TEST(RayFilter, ExactRangesAgreeWithBulletsToItsTolerance) {
+  long rays = 0, hits = 0, beyond_1cm = 0, beyond_5cm = 0, grazes = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Scene s = random_scene(seed, 2 + static_cast<int>(seed % 7),
+                           0.75 + 0.1 * static_cast<double>(seed % 5));
+    PhysicsWorld pw(s.world, s.robots);
+    RngStream rng(hash_combine(0xe8ac, seed));
+    for (int k = 0; k < 4; ++k) {
+      drive_randomly(pw, rng);
+      for (int j = 0; j < 60; ++j) pw.step();
+      std::vector<double> exact, ref;
+      for (int i = 0; i < pw.robot_count(); ++i) {
+        for (int kind = 0; kind < 2; ++kind) {
+          const double max_m = kind == 0 ? s.world.laser.range_m : s.world.robot.sonar_range_max_m;
+          pw.set_ray_query(PhysicsWorld::RayQuery::exact);
+          kind == 0 ? pw.laser_scan(i, exact) : pw.sonar_scan(i, exact);
+          pw.set_ray_query(PhysicsWorld::RayQuery::bullet);
+          kind == 0 ? pw.laser_scan(i, ref) : pw.sonar_scan(i, ref);
+          ASSERT_EQ(exact.size(), ref.size());
+          for (std::size_t b = 0; b < ref.size(); ++b) {
+            ++rays;
+            const bool hit_exact = exact[b] < max_m, hit_ref = ref[b] < max_m;
+            if (hit_ref) ++hits;
+            if (hit_exact && hit_ref) {
+              ASSERT_GE(exact[b], ref[b] - 1e-4) << "seed " << seed << " robot " << i;
+              beyond_1cm += exact[b] > ref[b] + 0.011;
+              beyond_5cm += exact[b] > ref[b] + 0.05;
+            } else if (hit_ref) {
+              ++grazes;
+            } else {
+              ASSERT_FALSE(hit_exact) << "seed " << seed << " robot " << i << " beam " << b
+                                      << ": a hit that Bullet's rayTest does not see";
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(hits, rays / 10);
+  EXPECT_LT(beyond_1cm, hits / 10) << beyond_1cm << " of " << hits;
+  // Measured: 811 of 25 050 hits over 1 cm farther, 316 over 5 cm (Bullet's ray stopped beside a
+  // corner, the exact one went on to what lies behind), 324 grazes that the exact query misses.
+  EXPECT_LT(beyond_5cm + grazes, hits / 20) << beyond_5cm << " + " << grazes << " of " << hits;
+  std::printf("%ld rays, %ld hits: %ld over 1 cm farther, %ld over 5 cm, %ld Bullet's grazes\n",
+              rays, hits, beyond_1cm, beyond_5cm, grazes);
+}
+
+// A cylinder 2 m straight ahead: the exact laser ends on its surface, Bullet's up to 1 cm short.
+TEST(RayFilter, ExactRangeEndsOnARoundSurface) {
+  model::World w = base_world();
+  model::Obstacle o;
+  o.shape = model::ObstacleShape::cylinder;
+  o.cylinder_radius_m = 0.3;
+  o.cylinder_height_m = 0.6;
+  o.pose_W = {2.0, 0.0, 0.0};
+  w.obstacles.push_back(o);
+  w.laser.beams = 1;
+  w.laser.fov_rad = 0.0;
+  PhysicsWorld pw(w, {{1, {0.0, 0.0, 0.0}}});
+  const Isometry3 X = pw.X_W_B(0);
+  const Vec3 mount_W = X * w.robot.laser_mount_B_m;
+  const Vec3 ahead_W = X.linear() * Vec3::UnitX();
+  // Where the beam meets the cylinder x^2 + y^2 = r^2 about (2, 0), in the plane of the beam.
+  const Vec3 q = mount_W - Vec3(2.0, 0.0, 0.0);
+  const double a = ahead_W.head<2>().squaredNorm(), bq = q.head<2>().dot(ahead_W.head<2>());
+  const double c = q.head<2>().squaredNorm() - 0.3 * 0.3;
+  const double expected_m = (-bq - std::sqrt(bq * bq - a * c)) / a;
+  std::vector<double> r;
+  pw.set_ray_query(PhysicsWorld::RayQuery::exact);
+  pw.laser_scan(0, r);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_NEAR(r[0], expected_m, 1e-6);  // the ray's ends are floats
+  pw.set_ray_query(PhysicsWorld::RayQuery::bullet);
+  pw.laser_scan(0, r);
+  EXPECT_LE(r[0], expected_m + 1e-5);
+  EXPECT_GE(r[0], expected_m - 0.011);  // Bullet's 1 cm tolerance, head on
+}
+
 }  // namespace
 }  // namespace formsim::sim
