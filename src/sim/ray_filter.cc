@@ -143,6 +143,17 @@ bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s
   return true;
 }
 
+// A ray's segment from -> to in double precision: P + s D, s in [0, 1], or P + t U, t in
+// [0, length].
+struct Segment {
+  Segment(const btVector3& from, const btVector3& to)
+      : P(widen(from)), D(widen(to) - P), U(D), length(D.norm()) {
+    if (length > 0.0) U = D / length;
+  }
+  Vec3 P, D, U;
+  double length;
+};
+
 // Whether the segment P + t U, t in [0, length], meets the target's broadphase box (its bounding
 // sphere first: most boxes are far from most rays); `entry` as crosses_box's.
 bool reaches_box(const RayTarget& g, const Vec3& P, const Vec3& U, double length,
@@ -244,11 +255,10 @@ void RayFilter::collect(const btCollisionWorld& world,
 
 bool RayFilter::cast_exact(const btVector3& from, const btVector3& to,
                            const std::vector<int>* subset, double& fraction) const {
-  const Vec3 P = widen(from);
-  const Vec3 D = widen(to) - P;
-  const double length = D.norm();
-  if (!(length > 0.0)) return false;
-  const Vec3 U = D / length;
+  const Segment seg(from, to);
+  if (!(seg.length > 0.0)) return false;
+  const Vec3 &P = seg.P, &D = seg.D, &U = seg.U;
+  const double length = seg.length;
   const int n = subset ? static_cast<int>(subset->size()) : static_cast<int>(targets_.size());
   double best = 2.0;  // the smallest entry fraction so far (> 1: none)
   std::optional<btCollisionWorld::ClosestRayResultCallback> cb;  // other shapes: Bullet's test
@@ -282,11 +292,10 @@ bool RayFilter::cast_exact(const btVector3& from, const btVector3& to,
 
 bool RayFilter::cast(const btVector3& from, const btVector3& to, const std::vector<int>* subset,
                      btScalar& fraction) const {
-  const Vec3 P = widen(from);
-  const Vec3 D = widen(to) - P;
-  const double length = D.norm();
-  if (!(length > 0.0)) return false;
-  const Vec3 U = D / length;
+  const Segment seg(from, to);
+  if (!(seg.length > 0.0)) return false;
+  const Vec3 &P = seg.P, &D = seg.D, &U = seg.U;
+  const double length = seg.length;
   const int n = subset ? static_cast<int>(subset->size()) : static_cast<int>(targets_.size());
 
   // The objects to ask, nearest box first: once the closest hit so far lies before the next
