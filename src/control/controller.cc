@@ -555,8 +555,16 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
           obs.sonar_ranges_m[i] < p.def.sonar_stop_m)
         cmd.tspeed_m_s = 0.0;
     }
-    if (laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad) < p.def.min_clearance_m)
-      cmd.tspeed_m_s = 0.0;
+    const double ahead_m = laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad);
+    if (ahead_m < p.def.min_clearance_m) cmd.tspeed_m_s = 0.0;
+    // ... and no faster than the drive's ramp can stop from before min_clearance_m, a control
+    // period late: v t + v^2 / (2 a) <= the free range ahead. Else a follower closing on its
+    // friend (whom the look-ahead ignores) as the friend slows rear-ends it, and the next one
+    // does the same: a wave of bumps down a column.
+    const double a = p.body.drive_accel_limit_m_s2, t = 1.0 / p.def.rate_hz;
+    const double free_m = ahead_m - p.def.min_clearance_m;
+    if (a > 0.0 && free_m >= 0.0)
+      cmd.tspeed_m_s = std::min(cmd.tspeed_m_s, a * (std::sqrt(t * t + 2.0 * free_m / a) - t));
   }
   return cmd;
 }

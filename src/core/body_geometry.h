@@ -20,7 +20,8 @@ struct BodyGeometry {
   // Its height in the image gives a range that a part hidden at its side does not change.
   double marker_bottom_above_camera_m = 0.0;
   double marker_top_above_camera_m = 0.0;
-  double robot_size_m = 0.0;  // the paper's robot-size: the larger chassis extent
+  double robot_size_m = 0.0;            // the paper's robot-size: the larger chassis extent
+  double drive_accel_limit_m_s2 = 0.0;  // the drive's speed ramp (0: none)
   std::vector<double> sonar_yaw_rad;
 };
 

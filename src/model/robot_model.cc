@@ -4,8 +4,15 @@
 
 namespace formsim::model {
 
+double drive_accel_limit_m_s2(const RobotModel& r) {
+  const double d = -r.chassis_center_B_m.x();
+  const double h = r.chassis_center_B_m.z();
+  return d > 0.0 && h > 0.0 ? 0.5 * kGravity_m_s2 * d / h : 0.0;
+}
+
 BodyGeometry body_geometry(const RobotModel& r) {
   BodyGeometry b;
+  b.drive_accel_limit_m_s2 = drive_accel_limit_m_s2(r);
   b.camera_mount_B_m = r.camera_mount_B_m.head<2>();
   b.laser_mount_B_m = r.laser_mount_B_m.head<2>();
   b.marker_B_m = r.marker_center_B_m.head<2>();

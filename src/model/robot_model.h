@@ -57,8 +57,19 @@ struct RobotModel {
   Mesh visual;  // low-poly visual mesh in B
 };
 
+inline constexpr double kGravity_m_s2 = 9.81;  // the simulation's gravity
+
+// The drive's speed ramp (m/s^2; 0: none), as the Pioneer's firmware does it. The hinge motors
+// alone stop a wheel within a few steps (8 N m per wheel decelerates the robot at ~19 m/s^2),
+// and the reaction torque on the chassis then pitches it forward over the axle: braking from
+// 0.6 m/s nose-dived 13 deg, from 1 m/s 21 deg (the chassis front hits the floor). The chassis
+// tips once a * h > g * d, with h the chassis COM height and d its distance behind the axle;
+// the ramp keeps the forward speed's rate of change at half that (1.4 m/s^2 for the Pioneer).
+// Rotation needs no ramp: the two wheels' reaction torques cancel in pitch.
+double drive_accel_limit_m_s2(const RobotModel& robot);
+
 // What a controller may know of the robot type: its sensor mounts, chassis outline (laser
-// height), marker and sonar directions, projected into the floor plane.
+// height), marker and sonar directions, projected into the floor plane, and its drive's ramp.
 BodyGeometry body_geometry(const RobotModel& robot);
 
 // The camera frame C in W given the body pose and the head's pan angle: C sits on the pan axis at

@@ -139,18 +139,7 @@ PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotIni
   I.dyn->getDispatchInfo().m_deterministicOverlappingPairs = true;
 
   const model::RobotModel& m = world.robot;
-  // Speed ramp, as the Pioneer's firmware does it. The hinge motors alone stop a wheel within a
-  // few steps (8 N m per wheel decelerates the robot at ~19 m/s^2), and the reaction torque on
-  // the chassis then pitches it forward over the axle: braking from 0.6 m/s nose-dived 13 deg,
-  // from 1 m/s 21 deg (the chassis front hits the floor). The chassis tips once a * h > g * d,
-  // with h the chassis COM height and d its distance behind the axle; the ramp keeps the forward
-  // speed's rate of change at half that (1.4 m/s^2 for the Pioneer). Rotation needs no ramp: the
-  // two wheels' reaction torques cancel in pitch.
-  {
-    const double d = -m.chassis_center_B_m.x();
-    const double h = m.chassis_center_B_m.z();
-    if (d > 0.0 && h > 0.0) I.accel_limit_m_s2 = 0.5 * kGravity_m_s2 * d / h;
-  }
+  I.accel_limit_m_s2 = model::drive_accel_limit_m_s2(m);  // the firmware's ramp (robot_model.h)
   I.chassis_shape = I.make_shape<btBoxShape>(to_bt(Vec3(0.5 * m.chassis_size_m)));
   I.chassis_shape->setMargin(bt(kBoxMargin));
   I.wheel_shape = I.make_shape<btCylinderShape>(

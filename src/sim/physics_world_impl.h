@@ -58,7 +58,7 @@ inline bool finite(const btVector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
-constexpr double kGravity_m_s2 = 9.81;
+using model::kGravity_m_s2;
 
 // Friction coefficients Bullet multiplies pairwise (wheel_friction * kFloorFriction is the tyre's).
 constexpr double kFloorFriction = 1.0;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <utility>
 
 #include "test_robot.h"
@@ -129,6 +130,32 @@ TEST(Controller, SearchForAFriendExpectedBesideTurnsTowardItsSide) {
   const Command on = control_step(p, s, o);
   EXPECT_NEAR(on.pan_target_rad, p.ptz.pan_max_rad, 1e-12);
   EXPECT_LT(on.rspeed_rad_s, 0.0);
+}
+
+// Something 0.15 m ahead on the laser (the look-ahead's own slowing and turning off here): the
+// robot drives no faster than its drive's ramp can stop from before min_clearance_m, a control
+// period late; nothing ahead, it drives at its speed.
+TEST(Controller, ForwardSpeedIsWhatTheRampCanStopFrom) {
+  ControllerParams p = pioneer_params();
+  p.def.lookahead_slowdown = 0.0;
+  p.def.k_avoid = 0.0;
+  ASSERT_GT(p.body.drive_accel_limit_m_s2, 0.0);
+  ControllerState s = initial_controller_state(p, 7, "line", 0.0);
+  Observation o;
+  o.laser_fov_rad = kPi;
+  o.laser_range_max_m = 8.0;
+  o.laser_ranges_m.assign(181, 8.0);
+  control_step(p, s, o);
+  o.t_s = 1.0;
+  EXPECT_DOUBLE_EQ(control_step(p, s, o).tspeed_m_s, p.def.conductor_speed_m_s);
+  for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.15;
+  o.t_s = 1.1;
+  const double a = p.body.drive_accel_limit_m_s2, t = 1.0 / p.def.rate_hz;
+  const double v = a * (std::sqrt(t * t + 2.0 * (0.15 - p.def.min_clearance_m) / a) - t);
+  ASSERT_LT(v, p.def.conductor_speed_m_s);
+  EXPECT_NEAR(control_step(p, s, o).tspeed_m_s, v, 1e-12);
+  // Stopping from v: a control period at v, then the ramp's braking distance.
+  EXPECT_NEAR(v * t + v * v / (2.0 * a), 0.15 - p.def.min_clearance_m, 1e-12);
 }
 
 // A friend tracked 2 m ahead, unseen for 1 s, with an occluder 1 m ahead on the line of sight
