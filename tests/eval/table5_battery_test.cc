@@ -50,7 +50,7 @@ TEST_P(Table5Row, Succeeds) {
 
 // Known gaps, not asserted (each fails on seed 1 or 2 with the default controller): the line at
 // wall1 with either robot (10-seed paper battery, docs/results.md: Pioneer 7/10, seed 2 fails;
-// 25 cm 6/10, seed 1 fails). It is issue 13's item 6; a (row, robot) comes back here once both
+// 25 cm 5/10, seed 1 fails). It is issue 13's item 6; a (row, robot) comes back here once both
 // seeds pass, never with one seed (the obstacle field with the Pioneer came back at 10/10).
 // Also: line at wall2 passes, but wall2 does not split the line yet (no second phase), so it
 // asserts only that the line forms and holds past the wall.
