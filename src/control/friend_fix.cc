@@ -109,10 +109,18 @@ std::optional<FriendFix> locate_friend(const ControllerDef& def, const BodyGeome
   bool from_laser = false;
   std::optional<double> occluder_t;  // the laser's range of a partly hidden friend's marker
   if (!beams.empty()) {
-    // Coarse scan over the laser's reach, then refine around the best.
+    // Coarse scan over the laser's reach, then refine around the best. The box at t lies at
+    // least t - reach_m from the laser, so beyond r_max + cap + reach_m every beam near the ray
+    // is capped and cost(t) is cap^2 (to rounding): once a fit clearly better than that is found,
+    // the rest of the scan cannot replace it.
+    double r_max = 0.0;
+    for (const auto& beam : beams) r_max = std::max(r_max, beam.range_m);
+    const double cap = def.friend_laser_residual_cap_m;
+    const double reach_m = (cam + box_offset - las).norm() + h.norm();
     double best_t = -1.0, best_c = std::numeric_limits<double>::infinity();
     for (double t = def.friend_scan_min_m; t <= obs.laser_range_max_m;
          t += def.friend_scan_step_m) {
+      if (t - reach_m > r_max + cap && best_c < (1.0 - 1e-9) * cap * cap) break;
       const double c = cost(t);
       if (c < best_c) best_c = c, best_t = t;
     }
