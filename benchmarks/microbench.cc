@@ -175,41 +175,29 @@ void BM_PhysicsStep(benchmark::State& state) {
 BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
 
 // Robot 0 of the demo world, in a scene that nothing steps (BM_PhysicsStep moves Scene's robots
-// by however many iterations it ran).
-void BM_LaserScan(benchmark::State& state) {
+// by however many iterations it ran), with each ray query.
+void laser_scan(benchmark::State& state, sim::PhysicsWorld::RayQuery q) {
   PhysicsScene& s = PhysicsScene::demo_frozen();
   std::vector<double> ranges;
+  s.physics->set_ray_query(q);
   for (auto _ : state) {
     s.physics->laser_scan(0, ranges);
     benchmark::DoNotOptimize(ranges.data());
   }
+  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+}
+void BM_LaserScan(benchmark::State& state) {
+  laser_scan(state, sim::PhysicsWorld::RayQuery::filtered);
 }
 BENCHMARK(BM_LaserScan)->Unit(benchmark::kMicrosecond);
-
-// The same scan through Bullet's rayTest over the whole world (the reference the filtered query
-// matches bit for bit).
+// Bullet's rayTest over the whole world (the reference the filtered query matches bit for bit).
 void BM_LaserScanBullet(benchmark::State& state) {
-  PhysicsScene& s = PhysicsScene::demo_frozen();
-  std::vector<double> ranges;
-  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::bullet);
-  for (auto _ : state) {
-    s.physics->laser_scan(0, ranges);
-    benchmark::DoNotOptimize(ranges.data());
-  }
-  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+  laser_scan(state, sim::PhysicsWorld::RayQuery::bullet);
 }
 BENCHMARK(BM_LaserScanBullet)->Unit(benchmark::kMicrosecond);
-
-// The same scan with physics.exact_rays: the shapes' geometry, no convex cast.
+// physics.exact_rays: the shapes' geometry, no convex cast.
 void BM_LaserScanExact(benchmark::State& state) {
-  PhysicsScene& s = PhysicsScene::demo_frozen();
-  std::vector<double> ranges;
-  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::exact);
-  for (auto _ : state) {
-    s.physics->laser_scan(0, ranges);
-    benchmark::DoNotOptimize(ranges.data());
-  }
-  s.physics->set_ray_query(sim::PhysicsWorld::RayQuery::filtered);
+  laser_scan(state, sim::PhysicsWorld::RayQuery::exact);
 }
 BENCHMARK(BM_LaserScanExact)->Unit(benchmark::kMicrosecond);
 

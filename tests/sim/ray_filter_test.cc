@@ -246,14 +246,15 @@ TEST(RayFilter, ExactRangesAgreeWithBulletsToItsTolerance) {
               rays, hits, beyond_1cm, beyond_5cm, grazes);
 }
 
-// A cylinder 2 m straight ahead: the exact laser ends on its surface, Bullet's up to 1 cm short.
+// A cylinder 2 m ahead, its axis 0.2 m beside the beam: the exact laser ends on its surface,
+// Bullet's short of it.
 TEST(RayFilter, ExactRangeEndsOnARoundSurface) {
   model::World w = base_world();
   model::Obstacle o;
   o.shape = model::ObstacleShape::cylinder;
   o.cylinder_radius_m = 0.3;
   o.cylinder_height_m = 0.6;
-  o.pose_W = {2.0, 0.0, 0.0};
+  o.pose_W = {2.0, 0.2, 0.0};  // off the beam's line: it meets the surface obliquely
   w.obstacles.push_back(o);
   w.laser.beams = 1;
   w.laser.fov_rad = 0.0;
@@ -261,8 +262,8 @@ TEST(RayFilter, ExactRangeEndsOnARoundSurface) {
   const Isometry3 X = pw.X_W_B(0);
   const Vec3 mount_W = X * w.robot.laser_mount_B_m;
   const Vec3 ahead_W = X.linear() * Vec3::UnitX();
-  // Where the beam meets the cylinder x^2 + y^2 = r^2 about (2, 0), in the plane of the beam.
-  const Vec3 q = mount_W - Vec3(2.0, 0.0, 0.0);
+  // Where the beam meets the cylinder of radius 0.3 about (2, 0.2), in the plane of the beam.
+  const Vec3 q = mount_W - Vec3(2.0, 0.2, 0.0);
   const double a = ahead_W.head<2>().squaredNorm(), bq = q.head<2>().dot(ahead_W.head<2>());
   const double c = q.head<2>().squaredNorm() - 0.3 * 0.3;
   const double expected_m = (-bq - std::sqrt(bq * bq - a * c)) / a;
@@ -273,8 +274,10 @@ TEST(RayFilter, ExactRangeEndsOnARoundSurface) {
   EXPECT_NEAR(r[0], expected_m, 1e-6);  // the ray's ends are floats
   pw.set_ray_query(PhysicsWorld::RayQuery::bullet);
   pw.laser_scan(0, r);
-  EXPECT_LE(r[0], expected_m + 1e-5);
-  EXPECT_GE(r[0], expected_m - 0.011);  // Bullet's 1 cm tolerance, head on
+  // Bullet's convex cast stops short of the round surface (measured: 2.9 mm), within its 1 cm
+  // tolerance (more along an oblique ray).
+  EXPECT_LT(r[0], expected_m - 1e-3);
+  EXPECT_GE(r[0], expected_m - 0.02);
 }
 
 }  // namespace
