@@ -10,6 +10,8 @@
 #include "sim/physics_world.h"
 #include "vision/blob_detector.h"
 #include "vision/camera_model.h"
+#include "vision/jpeg_artifacts.h"
+#include "vision/jpeg_codec.h"
 
 namespace formsim {
 namespace {
@@ -370,6 +372,31 @@ void BM_CameraPart(benchmark::State& state) {
   run_camera_model(state, e);
 }
 BENCHMARK(BM_CameraPart)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+
+// The JPEG stage alone at quality 80 on a frame the typical camera has made noisy (read noise
+// 8 DN): 0 libjpeg's encode + decode, 1 the same bytes without the entropy coding (the camera
+// model's).
+void BM_JpegStage(benchmark::State& state) {
+  constexpr int w = 160, h = 120;
+  CameraEffects e;
+  e.read_noise_dn = 8.0;
+  const vision::CameraModel noise(e, Intrinsics::from_hfov(w, h, deg_to_rad(48.8)), w, h);
+  ImageRgba noisy = synthetic_frame(w, h);
+  RngStream rng(0x5eed);
+  noise.apply(noisy, 0.0, rng);
+  vision::JpegRoundTrip codec;
+  vision::JpegArtifacts artifacts(80);
+  ImageRgba im;
+  for (auto _ : state) {
+    im = noisy;
+    if (state.range(0) == 0)
+      codec.apply(im.pixels.data(), w, h, 80);
+    else
+      artifacts.apply(im.pixels.data(), w, h);
+    benchmark::DoNotOptimize(im.pixels.data());
+  }
+}
+BENCHMARK(BM_JpegStage)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
 
 // The rolling shutter's cost: the demo world's four cameras rendered as `bands` bands (one
 // render each) and composited, against 1 band (a global shutter's single render).

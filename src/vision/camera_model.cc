@@ -1,6 +1,6 @@
 #include "vision/camera_model.h"
 
-#include "vision/jpeg_codec.h"
+#include "vision/jpeg_artifacts.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,9 +11,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -157,46 +159,59 @@ void remap_bilinear(const std::uint8_t* rgba, const std::vector<RemapTap>& taps,
 
 constexpr int kGammaSteps = 64;  // gamma table resolution: 1/64 DN of linear signal
 
-// The signal after the optics, in place over the w x h x 3 floats: gain (vignetting x exposure x
-// gain x white balance, per value), shot + read noise (one Gaussian, as their variances add),
-// clip to [0, 255]. Flat loops the compiler vectorises.
+// The signal after the optics, over the w x h x 3 floats: gain (vignetting x exposure x gain x
+// white balance, per value), shot + read noise (one Gaussian, as their variances add), clip to
+// [0, 255]; then either in place, or rounded into bytes. Flat loops the compiler vectorises.
 struct PointArgs {
   float* signal;
   std::size_t count;
   const float* gain;   // per value, or null: unity
   const float* noise;  // standard normals per value, or null: no noise
   float read_sigma, read_var, shot_k;
-  float scale;  // auto exposure's 2^ev on top of the gain (1 without it)
+  float scale;          // auto exposure's 2^ev on top of the gain (1 without it)
+  std::uint8_t* bytes;  // the rounded values, or null: the floats stay in `signal`
 };
 
-template <bool kGain, bool kNoise, bool kShot>
-void point_stage(const PointArgs& a) {
+template <bool kGain, bool kNoise, bool kShot, bool kBytes>
+[[gnu::always_inline]] inline void point_stage(const PointArgs& a) {
   float* __restrict s = a.signal;
   const float* __restrict g = a.gain;
   const float* __restrict z = a.noise;
+  std::uint8_t* __restrict b = a.bytes;
+  // Locals, so that the byte stores cannot alias them.
   const std::size_t n = a.count;
+  const float scale = a.scale, read_var = a.read_var, read_sigma = a.read_sigma, k = a.shot_k;
   for (std::size_t j = 0; j < n; ++j) {
     float v = s[j];
-    if constexpr (kGain) v = v * g[j] * a.scale;
+    if constexpr (kGain) v = v * g[j] * scale;
     // Shot and read noise as one Gaussian, their variances added: sigma^2 = read^2 + k signal.
     if constexpr (kShot)
-      v += std::sqrt(a.read_var + a.shot_k * std::max(v, 0.f)) * z[j];
+      v += std::sqrt(read_var + k * std::max(v, 0.f)) * z[j];
     else if constexpr (kNoise)
-      v += a.read_sigma * z[j];
+      v += read_sigma * z[j];
     s[j] = std::min(std::max(v, 0.f), 255.f);
   }
+  // A second pass: fused into the first, the compiler turns the clip into branches.
+  if constexpr (kBytes)
+    for (std::size_t j = 0; j < n; ++j)
+      // To nearest, ties to even, as cv::saturate_cast<uchar>(float) rounds: adding 1.5 x 2^23
+      // leaves the rounded value in the low mantissa bits.
+      b[j] = static_cast<std::uint8_t>(std::bit_cast<std::uint32_t>(s[j] + 0x1.8p23f));
 }
 
-using PointFn = void (*)(const PointArgs&);
-template <int M>
-void point_stage_by_mask(const PointArgs& a) {
-  point_stage<(M & 1) != 0, (M & 2) != 0, (M & 4) != 0>(a);
-}
 template <int... M>
-constexpr std::array<PointFn, sizeof...(M)> point_table(std::integer_sequence<int, M...>) {
-  return {&point_stage_by_mask<M>...};
+[[gnu::always_inline]] inline void point_stage_by_mask(const PointArgs& a, int mask,
+                                                       std::integer_sequence<int, M...>) {
+  ((mask == M ? point_stage<(M & 1) != 0, (M & 2) != 0, (M & 4) != 0, (M & 8) != 0>(a) : void()),
+   ...);
 }
-constexpr auto kPointStages = point_table(std::make_integer_sequence<int, 8>{});
+
+// One clone per instruction set: the floats are the same bits either way (no FMA is enabled, and
+// sqrt is exactly rounded), AVX2 just does eight at a time. mask: gain | noise << 1 | shot << 2 |
+// bytes << 3.
+[[gnu::target_clones("avx2", "default")]] void run_point_stage(const PointArgs& a, int mask) {
+  point_stage_by_mask(a, mask, std::make_integer_sequence<int, 16>{});
+}
 
 }  // namespace
 
@@ -226,14 +241,13 @@ struct CameraModel::Impl {
   bool salt_pepper_on = false;
   bool salt_pepper_all = false;             // probability 1
   std::uint64_t salt_pepper_threshold = 0;  // next_u64() below this hits the pixel
-  int jpeg_quality = 0;
 
   // Scratch (see the thread-safety note in the header).
   mutable cv::Mat rgb8, fa, fb, motion_kx, mosaic8;
   mutable std::array<cv::Mat, 3> planes;
   mutable std::vector<float> mosaic;
   mutable std::vector<float> noise;
-  mutable JpegRoundTrip jpeg;
+  mutable std::optional<JpegArtifacts> jpeg;  // quality > 0
 
   // Auto exposure: this frame's gain 2^ev from `st`, which then holds the next frame's offset.
   float auto_exposure(CameraState& st, double frame_period_s) const;
@@ -453,7 +467,7 @@ CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int 
     if (!m.salt_pepper_all)
       m.salt_pepper_threshold = static_cast<std::uint64_t>(effects.salt_pepper_prob * 0x1.0p64);
   }
-  m.jpeg_quality = std::clamp(effects.jpeg_quality, 0, 100);
+  if (effects.jpeg_quality > 0) m.jpeg.emplace(std::min(effects.jpeg_quality, 100));
 }
 
 CameraModel::~CameraModel() = default;
@@ -539,6 +553,8 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
         m.noise.resize(count);
         fill_normals(rng, m.noise.data(), count);
       }
+      // Without gamma the values are rounded into bytes in the same pass.
+      if (!m.gamma_on) m.rgb8.create(m.h, m.w, CV_8UC3);
       const PointArgs args{m.fa.ptr<float>(),
                            count,
                            m.gain_on ? m.gain_map.data() : nullptr,
@@ -546,9 +562,10 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
                            m.read_sigma,
                            m.read_var,
                            m.shot_k,
-                           ae_scale};
-      kPointStages[static_cast<std::size_t>(int(m.gain_on) | int(m.noise_on) << 1 |
-                                            int(m.noise_on && m.shot_on) << 2)](args);
+                           ae_scale,
+                           m.gamma_on ? nullptr : m.rgb8.ptr<std::uint8_t>()};
+      run_point_stage(args, int(m.gain_on) | int(m.noise_on) << 1 |
+                                int(m.noise_on && m.shot_on) << 2 | int(!m.gamma_on) << 3);
     }
 
     // Round once (to nearest) into the RGBA bytes; alpha becomes 255. (A demosaiced picture is
@@ -562,7 +579,6 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
         bytes[4 * i + 3] = 255;
       }
     } else {
-      m.fa.convertTo(m.rgb8, CV_8U);
       cv::cvtColor(m.rgb8, rgba, cv::COLOR_RGB2RGBA);  // writes into image.pixels
     }
   }
@@ -578,7 +594,7 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
     }
   }
 
-  if (m.jpeg_quality > 0) m.jpeg.apply(bytes, m.w, m.h, m.jpeg_quality);  // alpha 255
+  if (m.jpeg) m.jpeg->apply(bytes, m.w, m.h);  // alpha 255
 }
 
 FrameDelayLine::FrameDelayLine(int latency_frames, double drop_prob)

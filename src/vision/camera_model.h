@@ -40,9 +40,9 @@ struct CameraState {
 // (a bilinear radial rescale of the red and blue planes about the principal point, edge pixels
 // replicated), defocus (Gaussian), motion blur, then per value: vignetting x 2^exposure_ev x
 // 2^auto_exposure x gain x white balance, shot + read noise, clip to [0, 255], gamma, one
-// rounding to 8 bits; then salt-and-pepper and JPEG. With a Bayer pattern the per-value stage
-// runs per photosite on the mosaic (one colour per pixel), which is rounded to 8 bits and
-// demosaiced by cv::demosaicing before the gamma.
+// rounding to 8 bits; then salt-and-pepper and JPEG (jpeg_artifacts.h). With a Bayer pattern the
+// per-value stage runs per photosite on the mosaic (one colour per pixel), which is rounded to 8
+// bits and demosaiced by cv::demosaicing before the gamma.
 //
 // Auto exposure meters the noise-free signal after the optics and the fixed gains, times this
 // frame's 2^auto_exposure, over the centred metering window (mean of r, g, b), unclipped.

@@ -127,6 +127,27 @@ void round_trip(std::uint8_t* rgba, int width_px, int height_px, int quality,
 
 }  // namespace
 
+JpegQuantTables jpeg_quant_tables(int quality) {
+  if (quality < 1 || quality > 100) throw Error("vision: JPEG needs a quality in [1, 100]");
+  jpeg_compress_struct c{};
+  ErrorJump e{};
+  init_error(e, &c, nullptr);
+  JpegQuantTables tables{};
+  if (setjmp(e.jump)) {
+    jpeg_destroy_compress(&c);
+    throw Error(std::string("vision: JPEG: ") + (e.message[0] ? e.message : "libjpeg failed"));
+  }
+  jpeg_create_compress(&c);
+  c.in_color_space = JCS_RGB;
+  c.input_components = 3;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, quality, TRUE);
+  for (std::size_t t = 0; t < 2; ++t)
+    for (std::size_t i = 0; i < 64; ++i) tables[t][i] = c.quant_tbl_ptrs[t]->quantval[i];
+  jpeg_destroy_compress(&c);
+  return tables;
+}
+
 void JpegRoundTrip::apply(std::uint8_t* rgba, int width_px, int height_px, int quality) {
   if (width_px <= 0 || height_px <= 0 || quality < 1 || quality > 100)
     throw Error("vision: JPEG needs a non-empty frame and a quality in [1, 100]");

@@ -3,11 +3,20 @@
 // libjpeg-turbo directly (baseline tables, 4:2:0 chroma, the integer DCT, fancy upsampling: the
 // bytes OpenCV's imencode/imdecode give with the same library) without OpenCV's imgcodecs, whose
 // codec libraries are most of a process's start-up.
+#include <array>
 #include <cstdint>
 #include <vector>
 
 namespace formsim::vision {
 
+// The quantisation tables libjpeg's jpeg_set_quality(quality, baseline) makes: [0] luminance,
+// [1] chrominance, in natural (row-major) order. Throws formsim::Error unless quality is in
+// [1, 100].
+using JpegQuantTables = std::array<std::array<std::uint16_t, 64>, 2>;
+JpegQuantTables jpeg_quant_tables(int quality);
+
+// The real codec: encodes with libjpeg and decodes the result (see jpeg_artifacts.h for the
+// same pixels without the entropy coding).
 class JpegRoundTrip {
  public:
   // `rgba`: height_px rows of width_px * 4 bytes, tightly packed; the alpha bytes are ignored

@@ -12,3 +12,4 @@ formsim_add_test(png_codec_test SOURCES png_codec_test.cc
 # opencv_imgcodecs: the reference the JPEG stage must match byte for byte.
 formsim_add_test(jpeg_codec_test SOURCES jpeg_codec_test.cc
   LIBS formsim_vision opencv_core opencv_imgproc opencv_imgcodecs)
+formsim_add_test(jpeg_artifacts_test SOURCES jpeg_artifacts_test.cc LIBS formsim_vision)
