@@ -5,10 +5,6 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -21,6 +17,10 @@
 #include <utility>
 
 #include "core/normal_quantile.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace formsim::vision {
 namespace {
@@ -156,6 +156,41 @@ void remap_bilinear(const std::uint8_t* rgba, const std::vector<RemapTap>& taps,
 #endif
   }
 }
+
+#if defined(__x86_64__)
+// remap_bilinear's operations for one pixel with AVX2, where b is a's right-hand neighbour: one
+// 8-byte load fetches a and b (c and d), and the top and bottom rows' horizontal steps share one
+// 8-lane operation. The same operations per value as the SSE path, so the same bits.
+__attribute__((target("avx2"))) void remap_bilinear_avx2(const std::uint8_t* rgba,
+                                                         const std::vector<RemapTap>& taps,
+                                                         int step_y, float* rgb) {
+  const std::size_t dy = 4 * static_cast<std::size_t>(step_y);
+  for (std::size_t p = 0; p < taps.size(); ++p) {
+    const RemapTap t = taps[p];
+    float* o = rgb + 3 * p;
+    if (t.src < 0) {
+      o[0] = o[1] = o[2] = 0.f;
+      continue;
+    }
+    const std::uint8_t* a = rgba + 4 * static_cast<std::size_t>(t.src);
+    const __m128i ab = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a));
+    const __m128i cd = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + dy));
+    const __m128i acbd = _mm_unpacklo_epi32(ab, cd);
+    const __m256 ac = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(acbd));
+    const __m256 bd = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(acbd, 8)));
+    const __m256 h = _mm256_add_ps(ac, _mm256_mul_ps(_mm256_set1_ps(t.fx), _mm256_sub_ps(bd, ac)));
+    const __m128 top = _mm256_castps256_ps128(h), bottom = _mm256_extractf128_ps(h, 1);
+    const __m128 v = _mm_add_ps(top, _mm_mul_ps(_mm_set1_ps(t.fy), _mm_sub_ps(bottom, top)));
+    _mm_storel_pi(reinterpret_cast<__m64*>(o), v);
+    _mm_store_ss(o + 2, _mm_movehl_ps(v, v));
+  }
+}
+
+bool has_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+#endif
 
 constexpr int kGammaSteps = 64;  // gamma table resolution: 1/64 DN of linear signal
 
@@ -506,7 +541,12 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
   if (optics || m.gain_on || m.noise_on || m.gamma_on || m.bayer_on) {
     if (m.remap_on) {
       m.fa.create(m.h, m.w, CV_32FC3);
-      remap_bilinear(bytes, m.remap_taps, m.remap_step_x, m.remap_step_y, m.fa.ptr<float>());
+#if defined(__x86_64__)
+      if (m.remap_step_x == 1 && has_avx2())
+        remap_bilinear_avx2(bytes, m.remap_taps, m.remap_step_y, m.fa.ptr<float>());
+      else
+#endif
+        remap_bilinear(bytes, m.remap_taps, m.remap_step_x, m.remap_step_y, m.fa.ptr<float>());
     } else {
       // RGBA bytes to RGB floats (OpenCV's SIMD kernels).
       cv::cvtColor(rgba, m.rgb8, cv::COLOR_RGBA2RGB);
