@@ -120,8 +120,10 @@ void remap_bilinear(const std::uint8_t* rgba, const std::vector<RemapTap>& taps,
                     int step_y, float* rgb) {
   const std::size_t dx = 4 * static_cast<std::size_t>(step_x);
   const std::size_t dy = 4 * static_cast<std::size_t>(step_y);
-  for (std::size_t p = 0; p < taps.size(); ++p) {
-    const RemapTap t = taps[p];
+  const RemapTap* __restrict tap = taps.data();
+  const std::size_t n = taps.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    const RemapTap t = tap[p];
     float* o = rgb + 3 * p;
     if (t.src < 0) {
       o[0] = o[1] = o[2] = 0.f;
@@ -165,8 +167,11 @@ __attribute__((target("avx2"))) void remap_bilinear_avx2(const std::uint8_t* rgb
                                                          const std::vector<RemapTap>& taps,
                                                          int step_y, float* rgb) {
   const std::size_t dy = 4 * static_cast<std::size_t>(step_y);
-  for (std::size_t p = 0; p < taps.size(); ++p) {
-    const RemapTap t = taps[p];
+  // Locals, so that the float stores cannot alias the taps' vector.
+  const RemapTap* __restrict tap = taps.data();
+  const std::size_t n = taps.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    const RemapTap t = tap[p];
     float* o = rgb + 3 * p;
     if (t.src < 0) {
       o[0] = o[1] = o[2] = 0.f;
