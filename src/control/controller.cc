@@ -442,7 +442,14 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
     const double reach = std::min(p.def.chase_clearance_m, spot_B.norm());
     if (const auto dir = free_direction_toward(p, obs, heading_err, reach, friend_B);
         dir && std::abs(*dir - heading_err) > 1e-9) {
-      tspeed *= std::max(0.0, std::cos(*dir - heading_err));
+      // u's component along the free direction, scaled by how well the body faces u; but at
+      // least that component scaled by how well the body faces the free way, up to a floor:
+      // beside a wall whose end it must pass first, the free way is ahead while u points into
+      // the wall, and the first alone stalled it there.
+      const double along = u.norm() * std::max(0.0, std::cos(*dir - heading_err));
+      tspeed =
+          std::max(along * std::max(0.0, std::cos(heading_err)),
+                   std::min(along * std::max(0.0, std::cos(*dir)), p.def.detour_speed_floor_m_s));
       heading_err = *dir;
     }
   }

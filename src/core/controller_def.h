@@ -81,7 +81,15 @@ struct ControllerDef {
   double steer_min_command_m_s = 0.02;      // below: hold the friend's heading
   double backup_max_spot_distance_m = 0.6;  // a spot behind but this close: back up, don't turn
   double detour_min_spot_distance_m = 0.3;  // detours around obstacles only this far from the spot
-  double free_path_side_margin_m = 0.05;    // a free direction is half the width + this wide
+  // A detour's speed: the correction's component along the free direction, scaled by how well
+  // the body faces the correction, but at least that component scaled by how well it faces the
+  // free direction, up to this. (Beside a wall whose end it had to pass first, a follower whose
+  // correction pointed into the wall crawled at 0.01 m/s for 16 s. 10 seeds: Pioneer 176 -> 178
+  // runs successful (the line at wall1 7 -> 9), 25 cm 173 -> 176 (the line at wall1 5 -> 6, the
+  // diamond 8 -> 10, its ft2(2) 14.4 -> 10.8 m); with no floor, up to chase_speed_m_s, the
+  // obstacle field and the 25 cm wedge lost runs.)
+  double detour_speed_floor_m_s = 0.15;
+  double free_path_side_margin_m = 0.05;  // a free direction is half the width + this wide
   double free_direction_step_rad = deg_to_rad(5.0);  // directions tried across the laser's view
   double in_place_tolerance_frac = 0.1;  // "in place": within this fraction of d of the spot
   bool dead_zone = false;     // hold still laterally near the correct spot (paper's remedy)

@@ -248,6 +248,7 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       number("steer_min_command_m_s", &S::steer_min_command_m_s, ge0),
       number("backup_max_spot_distance_m", &S::backup_max_spot_distance_m, ge0),
       number("detour_min_spot_distance_m", &S::detour_min_spot_distance_m, ge0),
+      number("detour_speed_floor_m_s", &S::detour_speed_floor_m_s, ge0),
       number("free_path_side_margin_m", &S::free_path_side_margin_m, ge0),
       degrees("free_direction_step_deg", &S::free_direction_step_rad, Range::open_closed(0, 90)),
       number("in_place_tolerance_frac", &S::in_place_tolerance_frac, gt0),

@@ -321,5 +321,31 @@ TEST(Controller, ALostFriendIsLookedForWhereItsVelocityCarriedIt) {
   }
 }
 
+// Beside a wall on its left that runs on ahead, with its spot beyond the wall (the spot's
+// direction points into it), the only free way is straight ahead: the follower drives that way
+// at its correction's component along it, up to controller.detour_speed_floor_m_s, rather than
+// crawling (its speed was scaled by the angle of the correction from the body as well: here
+// 0.105 m/s, and beside a wall's end in Table 5 0.01 m/s for 16 s). Its friend is seen over the
+// wall, at 80 deg.
+TEST(Controller, ADetourAlongAWallDoesNotCrawl) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, deg_to_rad(-90)};  // the spot is on the friend's left
+  s.know.n = 2;
+  Observation o = friend_ahead(p, 1, 1.75, 80.0);
+  o.pan_rad = deg_to_rad(80);
+  // The wall: 0.3 m to the left of the laser, to 1.2 m ahead of it.
+  for (int i = 0; i <= 180; ++i) {
+    const double phi = deg_to_rad(i - 90);
+    const double r = phi > 0.0 ? 0.3 / std::sin(phi) : 8.0;
+    o.laser_ranges_m[static_cast<std::size_t>(i)] = r * std::cos(phi) <= 1.2 ? r : 8.0;
+  }
+  o.t_s = 1.0;
+  const Command c = control_step(p, s, o);
+  ASSERT_TRUE(s.friend_seen);
+  EXPECT_NEAR(c.tspeed_m_s, p.def.detour_speed_floor_m_s, 1e-12);  // its component is more
+  EXPECT_LT(std::abs(c.rspeed_rad_s), 0.5);  // along the free way, not into the wall
+}
+
 }  // namespace
 }  // namespace formsim::control

@@ -49,13 +49,14 @@ TEST_P(Table5Row, Succeeds) {
 }
 
 // Known gaps, not asserted (each fails on seed 1 or 2 with the default controller): the line at
-// wall1 with either robot (10-seed paper battery, docs/results.md: Pioneer 7/10, seed 2 fails;
-// 25 cm 5/10, seed 1 fails). It is issue 13's item 6; a (row, robot) comes back here once both
-// seeds pass, never with one seed (the obstacle field with the Pioneer came back at 10/10).
+// wall1 with the 25 cm robot (10-seed paper battery, docs/results.md: 6/10, seeds 1, 2, 8 and 9
+// fail). It is issue 13's item 6; a (row, robot) comes back here once both seeds pass, never
+// with one seed (the obstacle field with the Pioneer came back at 10/10, the line at wall1 with
+// the Pioneer at 9/10, seed 6 failing).
 // Also: line at wall2 passes, but wall2 does not split the line yet (no second phase), so it
 // asserts only that the line forms and holds past the wall.
-bool known_gap(const std::string& world, [[maybe_unused]] const std::string& robot) {
-  return world == "t5-line-wall1-n4";  // both robots
+bool known_gap(const std::string& world, const std::string& robot) {
+  return world == "t5-line-wall1-n4" && robot == "paper-25cm";
 }
 
 // Every Table 5 row x both robots x seeds 1, 2, but for the known gaps.
