@@ -270,17 +270,44 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
         p_B = fix->near_p_B_m + f * seg;
       }
       const Vec2 q = odom.position() + rotate(p_B, odom.yaw_rad);
-      // A hidden friend's range is a guess: it says nothing of its speed, now or at the next fix.
-      if (tr.valid && obs.t_s > tr.last_update_s && !fix->occluded && !tr.occluded_fix) {
-        const double dt = obs.t_s - tr.last_update_s;
-        const Vec2 v_raw = (q - tr.p_odom_m) / dt;
-        // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm of
-        // fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
-        const double a = std::min(1.0, dt / p.def.velocity_filter_s);
-        tr.v_odom_m_s += a * (v_raw - tr.v_odom_m_s);
-        if (tr.v_odom_m_s.norm() > p.speed_max_m_s)
-          tr.v_odom_m_s *= p.speed_max_m_s / tr.v_odom_m_s.norm();
+      // The middle of a hidden friend's interval, unbiased by the track's prediction.
+      const Vec2 q_mid =
+          fix->occluded
+              ? Vec2(odom.position() + rotate(0.5 * (fix->p_B_m + fix->near_p_B_m), odom.yaw_rad))
+              : q;
+      // A hidden friend's range is a guess within an interval: one fix against the last says
+      // nothing of its speed. Hidden for longer, fixes a baseline apart do: else a friend seen
+      // only over a neighbour keeps the speed it had when it went behind it, and the follower
+      // holds a spot worked out from a stale heading.
+      const auto low_pass = [&](const Vec2& v_raw, double dt) {
+        const auto step = [&](Vec2& v, double tau_s) {
+          v += std::min(1.0, dt / tau_s) * (v_raw - v);
+          if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
+        };
+        step(tr.v_odom_m_s, p.def.velocity_filter_s);
+        // In place (at the last tick), the friend's swings about its own spot are not copied.
+        step(tr.v_feedforward_odom_m_s,
+             k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
         tr.has_velocity = true;
+      };
+      if (tr.valid && obs.t_s > tr.last_update_s) {
+        const double dt = obs.t_s - tr.last_update_s;
+        if (!fix->occluded && !tr.occluded_fix) {
+          // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm
+          // of fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
+          low_pass((q - tr.p_odom_m) / dt, dt);
+        } else if (fix->occluded && tr.occluded_anchor_s >= 0.0 &&
+                   obs.t_s - tr.occluded_anchor_s >= p.def.occluded_velocity_baseline_s) {
+          low_pass((q_mid - tr.occluded_anchor_odom_m) / (obs.t_s - tr.occluded_anchor_s), dt);
+          if (obs.t_s - tr.occluded_anchor_s >= 2.0 * p.def.occluded_velocity_baseline_s)
+            tr.occluded_anchor_odom_m = q_mid, tr.occluded_anchor_s = obs.t_s;
+        }
+      }
+      if (!fix->occluded) {
+        tr.occluded_anchor_s = -1.0;
+      } else if (tr.occluded_anchor_s < 0.0) {
+        tr.occluded_anchor_s = obs.t_s;
+        tr.occluded_anchor_odom_m = q_mid;
       }
       tr.p_odom_m = tr.last_seen_odom_m = q;
       tr.occluded_fix = fix->occluded;
@@ -424,8 +451,15 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   const Vec2 spot_B =
       friend_B - p.d_desired_m * heading_vector(friend_heading_B + k.slot.camangle_rad);
   const bool in_dead_zone = p.def.dead_zone && spot_B.norm() < p.def.dead_zone_m;
-  const Vec2 u = (friend_moving ? v_friend_B : Vec2::Zero()) +
-                 (in_dead_zone ? Vec2::Zero() : Vec2(p.def.k_distance * spot_B));
+  // The friend's velocity fed forward: the slow estimate while it is near the track's; a friend
+  // that turns or changes speed (the two part by more than feedforward_change) at the track's.
+  Vec2 v_feedforward_B = Vec2::Zero();
+  if (friend_moving) {
+    const Vec2& v_slow = tr.v_feedforward_odom_m_s;
+    const bool turns = (tr.v_odom_m_s - v_slow).norm() > p.def.feedforward_change_m_s;
+    v_feedforward_B = turns ? v_friend_B : rotate(v_slow, -odom.yaw_rad);
+  }
+  const Vec2 u = v_feedforward_B + (in_dead_zone ? Vec2::Zero() : Vec2(p.def.k_distance * spot_B));
 
   double heading_err =
       u.norm() > p.def.steer_min_command_m_s ? std::atan2(u.y(), u.x()) : friend_heading_B;

@@ -61,13 +61,19 @@ struct ControllerParams {
 // A friend estimate in the odometry frame.
 struct FriendTrack {
   bool valid = false;
-  Vec2 p_odom_m = Vec2::Zero();          // friend's B origin
-  Vec2 v_odom_m_s = Vec2::Zero();        // its velocity (low-pass filtered)
+  Vec2 p_odom_m = Vec2::Zero();    // friend's B origin
+  Vec2 v_odom_m_s = Vec2::Zero();  // its velocity (low-pass filtered)
+  // The same, for the feed-forward of the follower's correction: slower while it is in place.
+  Vec2 v_feedforward_odom_m_s = Vec2::Zero();
   Vec2 last_seen_odom_m = Vec2::Zero();  // where it was at the last fix
   double last_seen_s = -1e9;
   double last_update_s = -1e9;
   bool has_velocity = false;
   bool occluded_fix = false;  // the last fix was of a partly hidden friend (FriendFix::occluded)
+  // While the fixes are of a partly hidden friend, the one its velocity is measured from (the
+  // middle of its interval) and when (< 0: the last fix was not of a hidden friend).
+  double occluded_anchor_s = -1.0;
+  Vec2 occluded_anchor_odom_m = Vec2::Zero();
 };
 
 struct ControllerState {

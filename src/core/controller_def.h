@@ -45,7 +45,19 @@ struct ControllerDef {
   // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
   // swings the robots on the inside of the turn round behind the obstacle.
   double velocity_filter_s = 1.2;
+  // The follower's correction feeds the friend's velocity forward; while it holds its spot, from
+  // an estimate this slow. The friend's own corrections about its spot are then not copied down
+  // the chain, where each follower amplified them (the Pioneer's 6-line: the outer pair swung
+  // 0.56-0.96 m apart with a 4.5 s period, 78.5 % in formation after ft2). Out of place it is
+  // velocity_filter_s, so forming keeps pace.
+  double feedforward_filter_in_place_s = 3.0;
+  // ... but not while the friend turns or changes speed: when the slow estimate is this far off
+  // the friend-track's, the track's is fed forward (else the formation lags round obstacles).
+  double feedforward_change_m_s = 0.04;
   double friend_moving_min_m_s = 0.05;  // slower: the friend stands, take our own heading
+  // A friend seen only partly hidden has its velocity measured from fixes at least this far
+  // apart (each such fix is a guess within an interval).
+  double occluded_velocity_baseline_s = 1.0;
   // Laser points within the friend's chassis half-diagonal + this of its position are the friend.
   double friend_ignore_margin_m = 0.1;
   // ... but closer than this to our front and in our path the friend slows us, to nothing at the

@@ -57,6 +57,36 @@ TEST(Controller, APartlyHiddenFriendSaysNothingOfItsSpeed) {
   EXPECT_EQ(s.track.v_odom_m_s, v_before);
 }
 
+// ... but a friend seen only partly hidden for longer (over a neighbour, round an obstacle) has
+// its speed measured from fixes controller.occluded_velocity_baseline_s apart, from the middle of
+// each fix's interval: else it kept the speed it had when it went behind, and the follower held a
+// spot worked out from a stale heading (Table 5, a diamond's follower beside its neighbour for
+// 30 s). Here it moves away at 0.3 m/s behind something 0.6 m ahead.
+TEST(Controller, AFriendHiddenForLongHasItsSpeedMeasured) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, 0.0};
+  s.know.n = 2;
+  for (int i = 0; i <= 30; ++i) {
+    const double t_s = 1.0 + 0.1 * i;
+    Observation o = friend_ahead(p, 1, 1.5 + 0.3 * (t_s - 1.0), 80.0);
+    Blob& b = o.blobs[0];
+    b.left_px = b.right_px - static_cast<int>(std::lround(0.4 * (b.right_px - b.left_px)));
+    b.cx_px = 0.5 * (b.left_px + b.right_px);
+    for (int k = 80; k <= 100; ++k) o.laser_ranges_m[static_cast<std::size_t>(k)] = 0.6;
+    o.t_s = t_s;
+    control_step(p, s, o);
+    ASSERT_TRUE(s.track.occluded_fix) << t_s;
+    if (t_s < 1.0 + p.def.occluded_velocity_baseline_s - 1e-9) {
+      EXPECT_FALSE(s.track.has_velocity) << t_s;
+    }
+  }
+  ASSERT_TRUE(s.track.has_velocity);
+  EXPECT_GT(s.track.v_odom_m_s.x(), 0.1);
+  EXPECT_LT(s.track.v_odom_m_s.x(), 0.4);
+  EXPECT_LT(std::abs(s.track.v_odom_m_s.y()), 0.05);
+}
+
 TEST(Controller, FollowerTooFarSpeedsUpTooCloseBacksOff) {
   const ControllerParams p = pioneer_params();
   ControllerState s;
@@ -345,6 +375,43 @@ TEST(Controller, ADetourAlongAWallDoesNotCrawl) {
   ASSERT_TRUE(s.friend_seen);
   EXPECT_NEAR(c.tspeed_m_s, p.def.detour_speed_floor_m_s, 1e-12);  // its component is more
   EXPECT_LT(std::abs(c.rspeed_rad_s), 0.5);  // along the free way, not into the wall
+}
+
+// A follower's correction feeds its friend's velocity forward. While the follower holds its spot
+// that estimate is controller.feedforward_filter_in_place_s slow, so a friend swinging about its
+// own spot is not copied down the chain; out of place it is the friend-track's own (forming keeps
+// pace). Here the friend, moving ahead at 0.3 m/s, jumps sideways between two fixes.
+TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
+  const ControllerParams p = pioneer_params();
+  const Vec2 v0(0.3, 0.0);
+  Command cmd[2];
+  Vec2 swing[2];
+  for (const bool in_place : {false, true}) {
+    ControllerState s;
+    s.know.slot = {2, false, 1, 1, 0.0};
+    s.know.n = 2;
+    Observation o = friend_ahead(p, 1, 0.5, 80.0);
+    o.t_s = 1.0;
+    control_step(p, s, o);
+    ASSERT_TRUE(s.track.valid);
+    s.track.has_velocity = true;
+    s.track.v_odom_m_s = s.track.v_feedforward_odom_m_s = v0;
+    s.know.in_place = in_place;
+    o = friend_ahead(p, 1, 0.53, 92.0);  // 3 cm further on, and 5 cm to the right
+    o.t_s = 1.1;
+    cmd[in_place] = control_step(p, s, o);
+    const Vec2 fast = s.track.v_odom_m_s - v0;
+    swing[in_place] = s.track.v_feedforward_odom_m_s - v0;
+    ASSERT_LT(fast.y(), -0.02);
+    if (!in_place)
+      EXPECT_EQ(swing[0], fast);
+    else
+      EXPECT_LT((swing[1] - fast * (p.def.velocity_filter_s / p.def.feedforward_filter_in_place_s))
+                    .norm(),
+                1e-12);
+  }
+  // Out of place the follower turns after the friend's swing (right) by more.
+  EXPECT_LT(cmd[0].rspeed_rad_s, cmd[1].rspeed_rad_s - 0.05);
 }
 
 }  // namespace
