@@ -31,6 +31,18 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
   return best;
 }
 
+// Whether a sonar transducer within sonar_stop_half_angle of `yaw_rad` (B frame) has an echo
+// closer than sonar_stop_m.
+bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad) {
+  for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
+    if (std::abs(wrap_angle_rad(p.body.sonar_yaw_rad[i] - yaw_rad)) <=
+            p.def.sonar_stop_half_angle_rad &&
+        obs.sonar_ranges_m[i] < p.def.sonar_stop_m)
+      return true;
+  }
+  return false;
+}
+
 double heartbeat_period_s(const ControllerParams& p) { return 1.0 / p.radio.heartbeat_hz; }
 double conductor_msg_period_s(const ControllerParams& p) { return 1.0 / p.radio.conductor_msg_hz; }
 
@@ -591,11 +603,7 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
 
   // Last resort: no forward motion with something right in front (sonar, then laser).
   if (cmd.tspeed_m_s > 0.0) {
-    for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
-      if (std::abs(p.body.sonar_yaw_rad[i]) <= p.def.sonar_stop_half_angle_rad &&
-          obs.sonar_ranges_m[i] < p.def.sonar_stop_m)
-        cmd.tspeed_m_s = 0.0;
-    }
+    if (sonar_echo_within(p, obs, 0.0)) cmd.tspeed_m_s = 0.0;
     const double ahead_m = laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad);
     if (ahead_m < p.def.min_clearance_m) cmd.tspeed_m_s = 0.0;
     // ... and no faster than the drive's ramp can stop from before min_clearance_m, a control
@@ -606,6 +614,24 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
     const double free_m = ahead_m - p.def.min_clearance_m;
     if (a > 0.0 && free_m >= 0.0)
       cmd.tspeed_m_s = std::min(cmd.tspeed_m_s, a * (std::sqrt(t * t + 2.0 * free_m / a) - t));
+  }
+  // A follower out of place that has neither moved nor turned for long (two robots face to face,
+  // each turning back and forth between the free ways round the other, or held by the stops
+  // above) backs off for a while, so that one of them makes room.
+  if (!k.slot.conductor && p.def.stuck_after_s > 0.0) {
+    const Pose2& odom = obs.odometry;
+    if (!friend_B || k.in_place || s.stuck_since_s < 0.0 ||
+        (odom.position() - s.stuck_ref_odom_m).norm() > p.def.stuck_move_m ||
+        std::abs(wrap_angle_rad(odom.yaw_rad - s.stuck_ref_yaw_rad)) > p.def.stuck_turn_rad) {
+      s.stuck_ref_odom_m = odom.position();
+      s.stuck_ref_yaw_rad = odom.yaw_rad;
+      s.stuck_since_s = obs.t_s;
+    } else if (obs.t_s - s.stuck_since_s >= p.def.stuck_after_s) {
+      s.backing_off_until_s = obs.t_s + p.def.stuck_backoff_s;
+      s.stuck_since_s = obs.t_s + p.def.stuck_backoff_s;
+    }
+    if (obs.t_s < s.backing_off_until_s && !sonar_echo_within(p, obs, kPi))
+      cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
   }
   return cmd;
 }

@@ -104,6 +104,12 @@ struct ControllerState {
   // The friend's obstacle messages (radio.obstacle_broadcast): it evades until its last message
   // plus friend_obstacle_hold_s.
   double friend_evading_until_s = -1e9;
+  // Where a follower out of place was when it last moved or turned, since when (< 0: not yet
+  // known), and until when it backs off.
+  Vec2 stuck_ref_odom_m = Vec2::Zero();
+  double stuck_ref_yaw_rad = 0.0;
+  double stuck_since_s = -1.0;
+  double backing_off_until_s = -1e9;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)

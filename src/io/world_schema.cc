@@ -265,6 +265,10 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       number("min_clearance_m", &S::min_clearance_m, ge0),
       degrees("min_clearance_half_angle_deg", &S::min_clearance_half_angle_rad,
               Range::closed(0, 90)),
+      number("stuck_after_s", &S::stuck_after_s, ge0),
+      number("stuck_move_m", &S::stuck_move_m, ge0),
+      degrees("stuck_turn_deg", &S::stuck_turn_rad, Range::closed(0, 180)),
+      number("stuck_backoff_s", &S::stuck_backoff_s, ge0),
   };
   return f;
 }

@@ -414,5 +414,33 @@ TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
   EXPECT_LT(cmd[0].rspeed_rad_s, cmd[1].rspeed_rad_s - 0.05);
 }
 
+// Two robots face to face each wait for the other (here at the last-resort stop: a laser range
+// closer than min_clearance ahead). A follower out of place that has neither moved nor turned for
+// controller.stuck_after_s backs off for stuck_backoff_s, then tries again. Its friend is 1.5 m
+// away, 40 deg to the left; the odometry says it stands.
+TEST(Controller, AFollowerStuckFaceToFaceBacksOff) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, 0.0};
+  s.know.n = 2;
+  Observation o = friend_ahead(p, 1, 1.5, 80.0);
+  o.pan_rad = deg_to_rad(40);
+  for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 8.0;
+  for (int i = 125; i <= 135; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 1.5;
+  for (int i = 75; i <= 105; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.05;
+  const double t0 = 1.0, after = p.def.stuck_after_s, back = p.def.stuck_backoff_s;
+  for (int i = 0; i * 0.1 < after + back + 0.5; ++i) {
+    o.t_s = t0 + 0.1 * i;
+    const Command c = control_step(p, s, o);
+    ASSERT_TRUE(s.friend_seen);
+    const double held_s = o.t_s - t0;
+    if (held_s < after - 1e-9 || held_s > after + back + 1e-9) {
+      EXPECT_EQ(c.tspeed_m_s, 0.0) << held_s;
+    } else if (held_s < after + back - 1e-9) {
+      EXPECT_NEAR(c.tspeed_m_s, -p.def.chase_reverse_frac * p.def.chase_speed_m_s, 1e-12) << held_s;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace formsim::control

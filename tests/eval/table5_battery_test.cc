@@ -49,10 +49,10 @@ TEST_P(Table5Row, Succeeds) {
 }
 
 // Known gaps, not asserted (each fails on seed 1 or 2 with the default controller): the line at
-// wall1 with the 25 cm robot (10-seed paper battery, docs/results.md: 6/10, seeds 1, 2, 8 and 9
+// wall1 with the 25 cm robot (10-seed paper battery, docs/results.md: 7/10, seeds 2, 7 and 8
 // fail). It is issue 13's item 6; a (row, robot) comes back here once both seeds pass, never
 // with one seed (the obstacle field with the Pioneer came back at 10/10, the line at wall1 with
-// the Pioneer at 9/10, seed 6 failing).
+// the Pioneer at 9/10; it is now 10/10).
 // Also: line at wall2 passes, but wall2 does not split the line yet (no second phase), so it
 // asserts only that the line forms and holds past the wall.
 bool known_gap(const std::string& world, const std::string& robot) {
