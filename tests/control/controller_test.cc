@@ -10,6 +10,7 @@
 namespace formsim::control {
 namespace {
 
+using testing::follower_of_robot_1;
 using testing::friend_ahead;
 using testing::pioneer_params;
 
@@ -31,9 +32,7 @@ TEST(Controller, LoneRobotLeadsAndDrivesStraight) {
 // estimate nor, differenced against it, the next one's.
 TEST(Controller, APartlyHiddenFriendSaysNothingOfItsSpeed) {
   const ControllerParams p = pioneer_params();
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, 0.0};
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1();
   Observation clear = friend_ahead(p, 1, 1.5, 80.0);
   Observation hidden = clear;
   Blob& b = hidden.blobs[0];
@@ -64,9 +63,7 @@ TEST(Controller, APartlyHiddenFriendSaysNothingOfItsSpeed) {
 // 30 s). Here it moves away at 0.3 m/s behind something 0.6 m ahead.
 TEST(Controller, AFriendHiddenForLongHasItsSpeedMeasured) {
   const ControllerParams p = pioneer_params();
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, 0.0};
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1();
   for (int i = 0; i <= 30; ++i) {
     const double t_s = 1.0 + 0.1 * i;
     Observation o = friend_ahead(p, 1, 1.5 + 0.3 * (t_s - 1.0), 80.0);
@@ -195,9 +192,7 @@ TEST(Controller, ForwardSpeedIsWhatTheRampCanStopFrom) {
 TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   ControllerParams p = pioneer_params();
   p.regain.enabled = true;
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, 0.0};
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1();
   s.track.valid = true;
   s.track.p_odom_m = Vec2(2.0, 0.0);
   s.track.last_seen_odom_m = Vec2(2.0, 0.0);
@@ -225,9 +220,7 @@ TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
 TEST(Controller, SearchTurnsInPlaceOnlyForAWhile) {
   ControllerParams p = pioneer_params();
   p.regain.enabled = true;
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, 0.0};
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1();
   Observation o;
   o.camera_fresh = true;
   o.camera = {177.0, 80.0, 160};
@@ -282,9 +275,7 @@ TEST(Controller, AFollowerWhoseFriendEvadesLooksFarAheadAndHoldsBack) {
   p.radio.obstacle_broadcast = true;
   // The message is heard at 1.1 s; the command looked at comes `after_s` later.
   auto run = [&](int from_id, double after_s) {
-    ControllerState s;
-    s.know.slot = {2, false, 1, 1, 0.0};
-    s.know.n = 2;
+    ControllerState s = follower_of_robot_1();
     Observation o = friend_ahead(p, 1, 1.5, 80.0);
     o.t_s = 1.0;
     control_step(p, s, o);
@@ -320,9 +311,7 @@ TEST(Controller, ALostFriendIsLookedForWhereItsVelocityCarriedIt) {
   p.radio.obstacle_broadcast = true;
   for (const bool moving : {true, false}) {
     for (const bool evading : {true, false}) {
-      ControllerState s;
-      s.know.slot = {2, false, 1, 1, 0.0};
-      s.know.n = 2;
+      ControllerState s = follower_of_robot_1();
       s.track.valid = s.track.has_velocity = true;
       s.track.p_odom_m = s.track.last_seen_odom_m = Vec2(1.0, 0.0);
       s.track.v_odom_m_s = moving ? Vec2(0.0, 0.3) : Vec2::Zero();  // it went off to the left
@@ -359,9 +348,7 @@ TEST(Controller, ALostFriendIsLookedForWhereItsVelocityCarriedIt) {
 // wall, at 80 deg.
 TEST(Controller, ADetourAlongAWallDoesNotCrawl) {
   const ControllerParams p = pioneer_params();
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, deg_to_rad(-90)};  // the spot is on the friend's left
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1(deg_to_rad(-90));  // the spot: the friend's left
   Observation o = friend_ahead(p, 1, 1.75, 80.0);
   o.pan_rad = deg_to_rad(80);
   // The wall: 0.3 m to the left of the laser, to 1.2 m ahead of it.
@@ -387,9 +374,7 @@ TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
   Command cmd[2];
   Vec2 swing[2];
   for (const bool in_place : {false, true}) {
-    ControllerState s;
-    s.know.slot = {2, false, 1, 1, 0.0};
-    s.know.n = 2;
+    ControllerState s = follower_of_robot_1();
     Observation o = friend_ahead(p, 1, 0.5, 80.0);
     o.t_s = 1.0;
     control_step(p, s, o);
@@ -420,9 +405,7 @@ TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
 // away, 40 deg to the left; the odometry says it stands.
 TEST(Controller, AFollowerStuckFaceToFaceBacksOff) {
   const ControllerParams p = pioneer_params();
-  ControllerState s;
-  s.know.slot = {2, false, 1, 1, 0.0};
-  s.know.n = 2;
+  ControllerState s = follower_of_robot_1();
   Observation o = friend_ahead(p, 1, 1.5, 80.0);
   o.pan_rad = deg_to_rad(40);
   for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 8.0;

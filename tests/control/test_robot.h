@@ -1,6 +1,6 @@
 #pragma once
-// What the controller's tests share: the Pioneer's parameters and a camera/laser view of a
-// friend straight ahead.
+// What the controller's tests share: the Pioneer's parameters, a follower's state and a
+// camera/laser view of a friend straight ahead.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,6 +25,14 @@ inline ControllerParams pioneer_params() {
   ControllerParams p;
   if (robot) p.body = model::body_geometry(*robot);
   return p;
+}
+
+// A follower (id 2) of robot 1, in a team of two, at camangle_rad.
+inline ControllerState follower_of_robot_1(double camangle_rad = 0.0) {
+  ControllerState s;
+  s.know.slot = {2, false, 1, 1, camangle_rad};
+  s.know.n = 2;
+  return s;
 }
 
 // The image rows of the marker at range t_m straight ahead (camera to marker axis), its top and
