@@ -468,8 +468,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   Vec2 v_feedforward_B = Vec2::Zero();
   if (friend_moving) {
     const Vec2& v_slow = tr.v_feedforward_odom_m_s;
-    const bool turns = (tr.v_odom_m_s - v_slow).norm() > p.def.feedforward_change_m_s;
-    v_feedforward_B = turns ? v_friend_B : rotate(v_slow, -odom.yaw_rad);
+    const bool changes = (tr.v_odom_m_s - v_slow).norm() > p.def.feedforward_change_m_s;
+    v_feedforward_B = changes ? v_friend_B : rotate(v_slow, -odom.yaw_rad);
   }
   const Vec2 u = v_feedforward_B + (in_dead_zone ? Vec2::Zero() : Vec2(p.def.k_distance * spot_B));
 
@@ -628,7 +628,7 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
       s.stuck_since_s = obs.t_s;
     } else if (obs.t_s - s.stuck_since_s >= p.def.stuck_after_s) {
       s.backing_off_until_s = obs.t_s + p.def.stuck_backoff_s;
-      s.stuck_since_s = obs.t_s + p.def.stuck_backoff_s;
+      s.stuck_since_s = obs.t_s + p.def.stuck_backoff_s;  // counts again once it has backed off
     }
     if (obs.t_s < s.backing_off_until_s && !sonar_echo_within(p, obs, kPi))
       cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
