@@ -30,7 +30,8 @@ struct Scene {
   render::SceneState scene;
   std::vector<render::CameraView> views;
 
-  explicit Scene(int marker_bands = 1) : world(demo_world(marker_bands)) {
+  explicit Scene(int marker_bands = 1) : Scene(demo_world(marker_bands)) {}
+  explicit Scene(model::World w) : world(std::move(w)) {
     std::vector<sim::RobotInit> inits;
     for (const auto& r : world.robots) inits.push_back({r.id, r.pose_W});
     physics = std::make_unique<sim::PhysicsWorld>(world, inits);
@@ -52,6 +53,20 @@ struct Scene {
   }
   static Scene& two_band() {
     static Scene s(2);
+    return s;
+  }
+  // The 32-robot column as it starts (about half of the robots in a view are past the far
+  // body's distance), with the far body and with every robot drawn in full.
+  static Scene& column32() {
+    static Scene s(bench::load("worlds/scale/column-n32.yaml"));
+    return s;
+  }
+  static Scene& column32_full() {
+    static Scene s([] {
+      model::World w = bench::load("worlds/scale/column-n32.yaml");
+      w.robot.far_visual = {};
+      return w;
+    }());
     return s;
   }
 };
@@ -121,6 +136,20 @@ void BM_RenderCameras(benchmark::State& state) {
   for (auto _ : state) s.renderer.render_cameras(s.scene, s.views, images);
 }
 BENCHMARK(BM_RenderCameras)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void render_all(benchmark::State& state, Scene& s) {
+  std::vector<ImageRgba> images;
+  for (auto _ : state) s.renderer.render_cameras(s.scene, s.views, images);
+  state.counters["ms_per_view"] = benchmark::Counter(
+      static_cast<double>(s.views.size()) * 1e-3,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_RenderCamerasColumn32(benchmark::State& state) { render_all(state, Scene::column32()); }
+BENCHMARK(BM_RenderCamerasColumn32)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_RenderCamerasColumn32Full(benchmark::State& state) {
+  render_all(state, Scene::column32_full());
+}
+BENCHMARK(BM_RenderCamerasColumn32Full)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BlobDetect(benchmark::State& state) {
   Scene& s = Scene::get();

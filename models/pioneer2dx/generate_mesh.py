@@ -91,22 +91,24 @@ class Part:
                 raise RuntimeError(f"{self.name}: triangle wound inward")
 
 
-def add_box(part, lo, hi):
+def add_box(part, lo, hi, omit=()):
+    """Axis-aligned box; `omit` names faces ("+z", "-z", ...) that are never seen."""
     x0, y0, z0 = lo
     x1, y1, z1 = hi
-    faces = [
-        [(x1, y0, z0), (x1, y1, z0), (x1, y1, z1), (x1, y0, z1)],  # +x
-        [(x0, y1, z0), (x0, y0, z0), (x0, y0, z1), (x0, y1, z1)],  # -x
-        [(x1, y1, z0), (x0, y1, z0), (x0, y1, z1), (x1, y1, z1)],  # +y
-        [(x0, y0, z0), (x1, y0, z0), (x1, y0, z1), (x0, y0, z1)],  # -y
-        [(x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)],  # +z
-        [(x0, y1, z0), (x1, y1, z0), (x1, y0, z0), (x0, y0, z0)],  # -z
-    ]
-    for f in faces:
-        part.flat_polygon(f)
+    faces = {
+        "+x": [(x1, y0, z0), (x1, y1, z0), (x1, y1, z1), (x1, y0, z1)],
+        "-x": [(x0, y1, z0), (x0, y0, z0), (x0, y0, z1), (x0, y1, z1)],
+        "+y": [(x1, y1, z0), (x0, y1, z0), (x0, y1, z1), (x1, y1, z1)],
+        "-y": [(x0, y0, z0), (x1, y0, z0), (x1, y0, z1), (x0, y0, z1)],
+        "+z": [(x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)],
+        "-z": [(x0, y1, z0), (x1, y1, z0), (x1, y0, z0), (x0, y0, z0)],
+    }
+    for name, f in faces.items():
+        if name not in omit:
+            part.flat_polygon(f)
 
 
-def add_prism(part, outline_xy, z0, z1):
+def add_prism(part, outline_xy, z0, z1, bottom=True):
     """Vertical prism over a convex outline given counter-clockwise seen from above; flat sides."""
     n = len(outline_xy)
     for i in range(n):
@@ -114,7 +116,8 @@ def add_prism(part, outline_xy, z0, z1):
         bx, by = outline_xy[(i + 1) % n]
         part.flat_polygon([(ax, ay, z0), (bx, by, z0), (bx, by, z1), (ax, ay, z1)])
     part.flat_polygon([(x, y, z1) for x, y in outline_xy])
-    part.flat_polygon([(x, y, z0) for x, y in reversed(outline_xy)])
+    if bottom:
+        part.flat_polygon([(x, y, z0) for x, y in reversed(outline_xy)])
 
 
 def bevelled_rect(x0, x1, y0, y1, bevel):
@@ -251,16 +254,49 @@ def build():
     return parts
 
 
+def build_far():
+    """The far body (pioneer2dx-far.obj, pioneer2dx.yaml's far_visual): the body parts of build()
+    as boxes and prisms, for robots a few pixels tall in an image. Every vertex lies within
+    the full body's radius and height (the loader checks); faces that a camera above the deck
+    never sees (undersides resting on a part below, the chassis top under the deck) are left
+    out; the caster and its fork, under 1 px there, are left out."""
+    parts = []
+    chassis = Part("chassis", "pioneer_red")
+    add_box(chassis, (-0.25, -0.135, 0.06), (0.17, 0.135, 0.20), omit=("+z",))
+    parts.append(chassis)
+    deck = Part("deck", "pioneer_red")
+    add_prism(deck, bevelled_rect(-0.26, 0.18, -0.19, 0.19, 0.07), 0.20, 0.22, bottom=False)
+    parts.append(deck)
+    for side, y in (("left", 0.165), ("right", -0.165)):
+        wheel = Part(f"wheel_{side}", "tyre_black")
+        add_box(wheel, (-0.0825, y - 0.0235, 0.0), (0.0825, y + 0.0235, 0.165))
+        parts.append(wheel)
+    laser = Part("laser", "sick_bluegrey")
+    add_box(laser, (0.045, -0.078, 0.22), (0.200, 0.078, 0.32), omit=("-z",))
+    parts.append(laser)
+    window = Part("laser_window", "sick_window")
+    window.flat_polygon([(0.201, -0.06, 0.24), (0.201, 0.06, 0.24), (0.201, 0.06, 0.28),
+                         (0.201, -0.06, 0.28)])
+    parts.append(window)
+    base = Part("camera_base", "camera_grey")
+    add_box(base, (0.08, -0.06, 0.32), (0.18, 0.06, 0.33), omit=("-z",))
+    parts.append(base)
+    mast = Part("mast", "mast_grey")
+    add_box(mast, (-0.05, -0.01, 0.22), (-0.03, 0.01, 0.38), omit=("-z", "+z"))
+    parts.append(mast)
+    return parts
+
+
 def fmt(x):
     s = f"{x:.6f}".rstrip("0").rstrip(".")
     return "0" if s in ("-0", "") else s
 
 
-def write(parts, obj_path, mtl_path, label="Pioneer 2-DX", materials=None):
+def write(parts, obj_path, mtl_path, label="Pioneer 2-DX", materials=None, write_mtl=True):
     """The OBJ and its MTL; `label` names the model in their headers (other models' generators
     call this with their own label and materials)."""
     mtl_name = os.path.basename(mtl_path)
-    with open(mtl_path, "w", newline="\n") as f:
+    with open(mtl_path if write_mtl else os.devnull, "w", newline="\n") as f:
         f.write(f"# {label} materials, written by generate_mesh.py (linear RGB)\n")
         for name, (kd, ks, ns) in (materials or MATERIALS).items():
             f.write(f"\nnewmtl {name}\n")
@@ -297,6 +333,10 @@ def main():
     if total > 600:
         sys.exit(f"error: {total} triangles exceed the budget of 600")
     write(parts, os.path.join(HERE, "pioneer2dx.obj"), os.path.join(HERE, "pioneer2dx.mtl"))
+    far = build_far()
+    print(f"{'far body':14s} {sum(len(p.tris) for p in far):4d} triangles")
+    write(far, os.path.join(HERE, "pioneer2dx-far.obj"), os.path.join(HERE, "pioneer2dx.mtl"),
+          label="Pioneer 2-DX far body", write_mtl=False)
 
 
 if __name__ == "__main__":

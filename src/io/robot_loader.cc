@@ -1,6 +1,7 @@
 // load_robot_model (declared in world_loader.h): the robot description YAML.
 #include <algorithm>
 #include <limits>
+#include <string>
 #include <system_error>
 
 #include "io/mesh_loader.h"
@@ -34,6 +35,49 @@ bool derive_marker(model::RobotModel& m) {
   m.marker_radius_m = 0.5 * std::max(ext.x(), ext.y());
   m.marker_height_m = ext.z();
   return true;
+}
+
+// Whether every vertex of `far` lies within the radius about B's z axis and the height range of
+// the body parts of `full` (1 mm of slack for the files' rounding).
+bool within_body_bounds(const model::Mesh& far, const model::Mesh& full) {
+  double radius = 0.0, z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (const model::MeshPart& part : full.parts) {
+    if (part.role != model::PartRole::body) continue;
+    for (const Vec3f& p : part.positions_m) {
+      radius = std::max(radius, static_cast<double>(p.head<2>().norm()));
+      z_lo = std::min(z_lo, static_cast<double>(p.z()));
+      z_hi = std::max(z_hi, static_cast<double>(p.z()));
+    }
+  }
+  constexpr double kSlack_m = 1e-3;
+  for (const model::MeshPart& part : far.parts)
+    for (const Vec3f& p : part.positions_m)
+      if (p.head<2>().norm() > radius + kSlack_m || p.z() < z_lo - kSlack_m ||
+          p.z() > z_hi + kSlack_m)
+        return false;
+  return true;
+}
+
+// The mesh file named by `key` of `map` (its dotted name `label`, the file called `noun` in
+// messages), resolved beside the robot file; nullopt, with an error at the key, when the name
+// is empty or the file missing or unreadable. `file` is the name as written.
+std::optional<model::Mesh> read_mesh_file(const MapView& map, const char* key, const char* label,
+                                          const char* noun, const std::filesystem::path& path,
+                                          Diagnostics& d, const InputLimits& input_limits,
+                                          std::string& file) {
+  if (!map.string(key, file)) return std::nullopt;
+  const SourceLocation& at = map.loc_of(key);
+  const std::filesystem::path resolved = (path.parent_path() / file).lexically_normal();
+  std::error_code ec;
+  if (file.empty()) {
+    d.error(at, std::string("'") + label + "' must not be empty");
+  } else if (!std::filesystem::exists(resolved, ec)) {
+    d.error(at, std::string(noun) + " '" + file + "' not found (resolved to '" + resolved.string() +
+                    "')");
+  } else {
+    return load_mesh(resolved, d, input_limits);
+  }
+  return std::nullopt;
 }
 
 void read_robot(const yaml::Node& root, const std::filesystem::path& path, model::RobotModel& m,
@@ -84,21 +128,43 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
     }
   }
 
-  std::string mesh_file;
-  if (top.require("visual_mesh") && top.string("visual_mesh", mesh_file)) {
-    const SourceLocation& at = top.loc_of("visual_mesh");
-    const std::filesystem::path resolved = (path.parent_path() / mesh_file).lexically_normal();
-    std::error_code ec;
-    if (mesh_file.empty()) {
-      d.error(at, "'visual_mesh' must not be empty");
-    } else if (!std::filesystem::exists(resolved, ec)) {
-      d.error(at, "visual mesh '" + mesh_file + "' not found (resolved to '" + resolved.string() +
-                      "')");
-    } else if (auto mesh = load_mesh(resolved, d, input_limits)) {
+  std::string file;
+  if (top.require("visual_mesh")) {
+    if (auto mesh = read_mesh_file(top, "visual_mesh", "visual_mesh", "visual mesh", path, d,
+                                   input_limits, file)) {
       m.visual = std::move(*mesh);
       if (!derive_marker(m))
-        d.error(at, "visual mesh '" + mesh_file +
-                        "' has no part named 'marker*' (the colour marker's geometry)");
+        d.error(top.loc_of("visual_mesh"),
+                "visual mesh '" + file +
+                    "' has no part named 'marker*' (the colour marker's geometry)");
+    }
+  }
+
+  // Optional: absent means every robot is drawn in full.
+  const MapView far = top.map("far_visual", robot_keys_at("far_visual"));
+  if (far.valid()) {
+    const bool has_mesh = far.require("mesh");
+    const bool has_below = far.require("below_px");
+    read_fields(far, schema::robot_far_visual_fields(), m);
+    if (has_mesh && has_below) {
+      if (auto mesh = read_mesh_file(far, "mesh", "far_visual.mesh", "far visual mesh", path, d,
+                                     input_limits, file)) {
+        bool body_only = true;
+        for (const model::MeshPart& part : mesh->parts)
+          body_only &= part.role == model::PartRole::body;
+        if (!body_only)
+          d.error(far.loc_of("mesh"),
+                  "'far_visual.mesh' stands in for the body only: it must have no part named "
+                  "'marker*' or 'ptz*' (those are always drawn from 'visual_mesh')");
+        else if (mesh->parts.empty())
+          d.error(far.loc_of("mesh"), "'far_visual.mesh' has no triangles");
+        else if (!within_body_bounds(*mesh, m.visual))
+          d.error(far.loc_of("mesh"),
+                  "'far_visual.mesh' reaches outside the visual mesh's body (its radius about "
+                  "the z axis or its height): the renderer culls robots by the visual mesh");
+        else
+          m.far_visual = std::move(*mesh);
+      }
     }
   }
 }

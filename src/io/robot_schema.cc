@@ -71,6 +71,14 @@ const std::vector<Field<R>>& robot_sonar_fields() {
   return f;
 }
 
+const std::vector<Field<R>>& robot_far_visual_fields() {
+  static const std::vector<Field<R>> f = {
+      by_hand<R>("mesh"),  // required in a far_visual section
+      number("below_px", &R::far_visual_below_px, Range::gt(0)),
+  };
+  return f;
+}
+
 const std::vector<Field<R::Sonar>>& robot_sonar_ring_fields() {
   using S = R::Sonar;
   static const std::vector<Field<S>> f = {
@@ -84,7 +92,10 @@ namespace {
 
 const std::vector<Section>& robot_sections() {
   static const std::vector<Section> s = {
-      {"", {"name", "visual_mesh", "chassis", "wheels", "caster", "limits", "sensors", "sonar"}},
+      {"",
+       {"name", "visual_mesh", "far_visual", "chassis", "wheels", "caster", "limits", "sensors",
+        "sonar"}},
+      {"far_visual", keys_of(robot_far_visual_fields())},
       {"chassis", keys_of(robot_chassis_fields())},
       {"wheels", keys_of(robot_wheels_fields())},
       {"caster", keys_of(robot_caster_fields())},

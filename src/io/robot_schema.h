@@ -1,7 +1,7 @@
 #pragma once
 // The robot file's schema (internal to io), in the form of the world file's (io/world_schema.h):
 // every key of every map named once, the scalar settings as tables of fields into
-// model::RobotModel, the rest (`name`, `visual_mesh`, the sonar ring) read by hand.
+// model::RobotModel, the rest (`name`, the meshes, the sonar ring) read by hand.
 #include <string_view>
 #include <vector>
 
@@ -16,6 +16,7 @@ const std::vector<Field<model::RobotModel>>& robot_caster_fields();
 const std::vector<Field<model::RobotModel>>& robot_limits_fields();
 const std::vector<Field<model::RobotModel>>& robot_sensors_fields();
 const std::vector<Field<model::RobotModel>>& robot_sonar_fields();
+const std::vector<Field<model::RobotModel>>& robot_far_visual_fields();
 const std::vector<Field<model::RobotModel::Sonar>>& robot_sonar_ring_fields();
 
 // The keys of a robot-file map by its dotted path ("" for the top level, "sonar.ring[]" for the

@@ -55,6 +55,13 @@ struct RobotModel {
   double marker_height_m = 0.0;
 
   Mesh visual;  // low-poly visual mesh in B
+
+  // A coarse stand-in for visual's body parts (role body only), drawn for a robot whose bounding
+  // sphere is less than far_visual_below_px in radius in a camera image: at scale, far robots
+  // were most of a frame's triangles. The ptz and marker parts always come from `visual`.
+  // Empty: every robot is drawn in full.
+  Mesh far_visual;
+  double far_visual_below_px = 0.0;
 };
 
 inline constexpr double kGravity_m_s2 = 9.81;  // the simulation's gravity

@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "core/diagnostics.h"
@@ -47,9 +48,10 @@ namespace {
 
 constexpr int kFloatsPerInstance = 20;  // mat4 model (column-major) + vec4 albedo override
 constexpr GLsizei kInstanceStride = kFloatsPerInstance * sizeof(float);
-// Body, ptz, marker (its upper band with two bands) and, with two bands, the marker's lower band:
-// the instance buffer holds one block per role.
-constexpr int kMaxRoles = 4;
+// Body, ptz, marker (its upper band with two bands), with two bands the marker's lower band, and
+// with a far_visual the far body: the instance buffer holds one block per role. A robot has one
+// record per role but the far body's, which is its body's record.
+constexpr int kMaxRecordRoles = 4;
 
 }  // namespace
 
@@ -57,8 +59,10 @@ struct Renderer::Impl {
   RendererOptions options;
   Vec3 camera_mount_B_m;
   model::MarkerAppearance marker_appearance;
-  SceneGeometry geometry;     // index ranges and bounds; the arrays are freed after upload
-  int roles = kMaxRoles - 1;  // kMaxRoles with two-band markers
+  SceneGeometry geometry;  // index ranges and bounds; the arrays are freed after upload
+  int record_roles = kMaxRecordRoles - 1;  // kMaxRecordRoles with two-band markers
+  int roles = record_roles;                // + 1 with a far body, its block last
+  double far_below_px = 0.0;               // robot.far_visual_below_px; 0: no far body
 
   GLuint scene_program = 0, shadow_program = 0;
   GLint u_scene_clip = -1, u_eye = -1, u_two_sided = -1, u_shadow_from_W = -1;
@@ -71,11 +75,16 @@ struct Renderer::Impl {
   // slot 1 + v the robots whose bounding sphere meets camera view v's frustum. Each slot has
   // one block of robot_capacity instances per role, and one VAO per role.
   int robot_capacity = 0, slot_capacity = 0;
-  std::vector<GLuint> vao_robot;        // [slot * roles + role]
-  std::vector<GLsizei> slot_instances;  // instances per slot this frame
-  std::vector<float> instance_data;     // all slots, as uploaded
-  std::vector<float> robot_records;     // this frame's visible robots: roles records each
-  std::vector<Vec3> robot_centre_W;     // their bounding-sphere centres
+  std::vector<GLuint> vao_robot;  // [slot * roles + role]
+  struct SlotInstances {
+    GLsizei all = 0;   // ptz and marker instances: every robot of the slot
+    GLsizei near = 0;  // body instances (the full mesh)
+    GLsizei far = 0;   // far body instances
+  };
+  std::vector<SlotInstances> slot_instances;  // per slot, this frame
+  std::vector<float> instance_data;           // all slots, as uploaded
+  std::vector<float> robot_records;  // this frame's visible robots: record_roles records each
+  std::vector<Vec3> robot_centre_W;  // their bounding-sphere centres
   double robot_sphere_radius_m = 0.0;
 
   // Shadows: one depth-texture layer per shadowed light.
@@ -190,7 +199,12 @@ Renderer::Impl::Impl(const model::World& world, const RendererOptions& opt)
   // Static geometry, uploaded once.
   geometry = build_scene_geometry(
       world, options.floor_checker_m > 0.0 ? options.floor_checker_contrast : 0.0);
-  if (geometry.robot_marker_lower.count > 0) roles = kMaxRoles;
+  if (geometry.robot_marker_lower.count > 0) record_roles = kMaxRecordRoles;
+  roles = record_roles;
+  if (geometry.robot_body_far.count > 0) {
+    far_below_px = world.robot.far_visual_below_px;
+    ++roles;
+  }
   glGenBuffers(1, &vbo);
   glBindBuffer(GL_ARRAY_BUFFER, vbo);
   glBufferData(GL_ARRAY_BUFFER,
@@ -301,7 +315,7 @@ void Renderer::Impl::ensure_instance_capacity(int robots, int slots) {
   const std::size_t old = vao_robot.size();
   vao_robot.resize(vaos, 0);
   glGenVertexArrays(static_cast<GLsizei>(vaos - old), vao_robot.data() + old);
-  slot_instances.assign(static_cast<std::size_t>(slot_capacity), 0);
+  slot_instances.assign(static_cast<std::size_t>(slot_capacity), SlotInstances{});
   instance_data.assign(vaos * static_cast<std::size_t>(robot_capacity * kFloatsPerInstance), 0.0f);
   glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_data.size() * sizeof(float)),
@@ -350,7 +364,7 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
     // The head's mesh is modelled in B: take it to the mount, then along with the camera frame.
     record(model::X_W_C(r.X_W_B, camera_mount_B_m, r.pan_rad) * T_mount_inv, Vec3::Zero(), 0.0f);
     record(r.X_W_B, model::marker_albedo(marker_appearance, r.id), 1.0f);
-    if (roles == kMaxRoles)
+    if (record_roles == kMaxRecordRoles)
       record(r.X_W_B, model::marker_lower_albedo(marker_appearance, r.id), 1.0f);
     robot_centre_W.push_back(r.X_W_B * centre_B);
   }
@@ -359,27 +373,42 @@ void Renderer::Impl::prepare_frame(const SceneState& scene, const CameraView* vi
   ensure_instance_capacity(n, slots);
 
   constexpr std::size_t kRecord = kFloatsPerInstance;
+  // keep(i): whether robot i is drawn in the slot, and whether with its far body.
+  enum class Keep { no, near, far };
   auto fill_slot = [&](int slot, auto&& keep) {
-    GLsizei count = 0;
+    SlotInstances count;
+    auto copy = [&](int block, GLsizei at, int i, int role) {
+      const std::size_t dst =
+          (static_cast<std::size_t>((slot * roles + block) * robot_capacity) + at) * kRecord;
+      std::memcpy(
+          instance_data.data() + dst,
+          robot_records.data() + static_cast<std::size_t>(i * record_roles + role) * kRecord,
+          kRecord * sizeof(float));
+    };
     for (int i = 0; i < n; ++i) {
-      if (!keep(i)) continue;
-      for (int role = 0; role < roles; ++role) {
-        const std::size_t dst =
-            (static_cast<std::size_t>((slot * roles + role) * robot_capacity) + count) * kRecord;
-        std::memcpy(instance_data.data() + dst,
-                    robot_records.data() + static_cast<std::size_t>(i * roles + role) * kRecord,
-                    kRecord * sizeof(float));
-      }
-      ++count;
+      const Keep k = keep(i);
+      if (k == Keep::no) continue;
+      if (k == Keep::near)
+        copy(0, count.near++, i, 0);
+      else
+        copy(roles - 1, count.far++, i, 0);
+      for (int role = 1; role < record_roles; ++role) copy(role, count.all, i, role);
+      ++count.all;
     }
     slot_instances[static_cast<std::size_t>(slot)] = count;
   };
-  fill_slot(0, [](int) { return true; });
+  fill_slot(0, [](int) { return Keep::near; });
   for (std::size_t v = 0; v < n_views; ++v) {
     const Isometry3 X_C_W = views[v].X_W_C.inverse();
+    // A far robot: its bounding sphere's radius in the image below far_below_px.
+    const Intrinsics k = intrinsics_of(views[v]);
+    const double far_from_m =
+        far_below_px > 0.0 ? std::max(k.fx_px, k.fy_px) * robot_sphere_radius_m / far_below_px
+                           : std::numeric_limits<double>::infinity();
     fill_slot(static_cast<int>(v) + 1, [&](int i) {
-      return sphere_in_view(views[v], X_C_W * robot_centre_W[static_cast<std::size_t>(i)],
-                            robot_sphere_radius_m);
+      const Vec3 c_C = X_C_W * robot_centre_W[static_cast<std::size_t>(i)];
+      if (!sphere_in_view(views[v], c_C, robot_sphere_radius_m)) return Keep::no;
+      return c_C.norm() > far_from_m ? Keep::far : Keep::near;
     });
   }
   if (n > 0) {
@@ -509,13 +538,17 @@ void Renderer::Impl::begin_target(Target& t, int w, int h) {
 }
 
 void Renderer::Impl::draw_robots(int slot) {
-  const GLsizei n = slot_instances[static_cast<std::size_t>(slot)];
-  if (n == 0) return;
-  const IndexRange* ranges[kMaxRoles] = {&geometry.robot_body, &geometry.robot_ptz,
-                                         &geometry.robot_marker, &geometry.robot_marker_lower};
-  for (int role = 0; role < roles; ++role) {
-    glBindVertexArray(vao_robot[static_cast<std::size_t>(slot * roles + role)]);
-    draw_range(*ranges[role], n);
+  const SlotInstances& n = slot_instances[static_cast<std::size_t>(slot)];
+  if (n.all == 0) return;
+  const IndexRange* ranges[kMaxRecordRoles] = {&geometry.robot_body, &geometry.robot_ptz,
+                                               &geometry.robot_marker,
+                                               &geometry.robot_marker_lower};
+  for (int block = 0; block < roles; ++block) {
+    const bool far = block == record_roles;  // the far body's block, last
+    const GLsizei count = block == 0 ? n.near : far ? n.far : n.all;
+    if (count == 0) continue;
+    glBindVertexArray(vao_robot[static_cast<std::size_t>(slot * roles + block)]);
+    draw_range(far ? geometry.robot_body_far : *ranges[block], count);
   }
 }
 

@@ -237,10 +237,13 @@ SceneGeometry build_scene_geometry(const model::World& world, double floor_check
     model::PartRole role;
     IndexRange* range;
     Band band;
-  } groups[] = {{model::PartRole::body, &g.robot_body, Band::whole},
-                {model::PartRole::ptz, &g.robot_ptz, Band::whole},
-                {model::PartRole::marker, &g.robot_marker, two_bands ? Band::upper : Band::whole},
-                {model::PartRole::marker, &g.robot_marker_lower, Band::lower}};
+    const model::Mesh* mesh;
+  } groups[] = {{model::PartRole::body, &g.robot_body, Band::whole, &world.robot.visual},
+                {model::PartRole::ptz, &g.robot_ptz, Band::whole, &world.robot.visual},
+                {model::PartRole::marker, &g.robot_marker, two_bands ? Band::upper : Band::whole,
+                 &world.robot.visual},
+                {model::PartRole::marker, &g.robot_marker_lower, Band::lower, &world.robot.visual},
+                {model::PartRole::body, &g.robot_body_far, Band::whole, &world.robot.far_visual}};
   const Vec2 mount_xy = world.robot.camera_mount_B_m.head<2>();
   const Vec3& marker_centre = world.robot.marker_center_B_m;
   bool any_robot_vertex = false;
@@ -250,7 +253,7 @@ SceneGeometry build_scene_geometry(const model::World& world, double floor_check
       end(*grp.range);
       continue;
     }
-    for (const model::MeshPart& whole : world.robot.visual.parts) {
+    for (const model::MeshPart& whole : grp.mesh->parts) {
       if (whole.role != grp.role) continue;
       const model::MeshPart p = grp.band == Band::whole ? whole
                                                         : clip_at_height(whole, marker_centre.z(),
@@ -260,6 +263,9 @@ SceneGeometry build_scene_geometry(const model::World& world, double floor_check
       b.set_material(p.albedo, marker ? look.specular.value_or(p.specular) : p.specular,
                      marker ? look.shininess.value_or(p.shininess) : p.shininess, 0.0);
       b.part(Isometry3::Identity(), p, scale, marker_centre);
+      // The far body lies within the full mesh's bounds (the loader checks): the bounds, hence
+      // culling and shadow-map fits, are the full mesh's whether or not a world has one.
+      if (grp.range == &g.robot_body_far) continue;
       for (const Vec3f& pf : p.positions_m) {
         Vec3 q = pf.cast<double>();
         if (scale != 1.0) q = marker_centre + scale * (q - marker_centre);

@@ -36,6 +36,7 @@ struct SceneGeometry {
   IndexRange robot_ptz;            // PartRole::ptz, frame B
   IndexRange robot_marker;         // PartRole::marker, frame B (with two bands, the upper one)
   IndexRange robot_marker_lower;   // two-band markers: the lower band, frame B; else empty
+  IndexRange robot_body_far;       // the robot's far_visual (body parts), frame B; else empty
 
   // Bounds for shadow maps: obstacles in W (empty when there are none); the robot, at any yaw
   // and pan, lies within robot_radius_m of B's z axis and within [robot_z_min_m, robot_z_max_m].

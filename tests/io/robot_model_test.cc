@@ -113,6 +113,27 @@ TEST(RobotModel, MarkerGeometryComesFromTheMesh) {
   EXPECT_NEAR(m->marker_height_m, 0.08, kTol);
 }
 
+TEST(RobotModel, FarVisualIsItsOwnBodyMesh) {
+  Diagnostics diags;
+  const auto m = load_robot_model(data("robot/test_robot.yaml"), diags);
+  ASSERT_TRUE(m.has_value()) << diags.format_all();
+  ASSERT_EQ(m->far_visual.parts.size(), 1u);
+  EXPECT_EQ(m->far_visual.parts[0].role, model::PartRole::body);
+  EXPECT_EQ(m->far_visual.triangle_count(), 12u);
+  EXPECT_EQ(m->far_visual_below_px, 6.0);
+}
+
+// Both errors in one pass: the far body must not carry the marker or the camera head (they are
+// always drawn from visual_mesh), and its size threshold must be positive.
+TEST(RobotModel, FarVisualErrors) {
+  const std::string f = data("robot/bad_far.yaml");
+  EXPECT_EQ(robot_errors("robot/bad_far.yaml"),
+            f +
+                ":5:9: error: 'far_visual.mesh' stands in for the body only: it must have no part "
+                "named 'marker*' or 'ptz*' (those are always drawn from 'visual_mesh')\n" +
+                f + ":6:13: error: 'far_visual.below_px' must be > 0, got 0\n");
+}
+
 TEST(RobotModel, MissingMarkerPartIsAnError) {
   Diagnostics diags;
   const auto m = load_robot_model(data("robot/no_marker.yaml"), diags);

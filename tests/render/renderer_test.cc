@@ -132,6 +132,55 @@ TEST_F(RendererTest, RobotsOnTheImageBorderAreDrawn) {
   }
 }
 
+// A robot with a far body is drawn with it where its bounding sphere is under far_visual_below_px
+// in radius in the image, and in full nearer; its marker is drawn from the full mesh at both
+// distances, and a robot nearer than that is drawn exactly as without a far body. The test's far
+// body is green and its body red, so the pixels tell which was drawn.
+TEST_F(RendererTest, AFarRobotIsDrawnWithItsFarBody) {
+  model::World full = testing::basic_world();
+  full.robot.visual.parts = {
+      testing::box_part("body", model::PartRole::body, {-0.2, -0.2, 0.0}, {0.2, 0.2, 0.3},
+                        {0.8, 0.05, 0.05}),
+      testing::facing_square("marker", model::PartRole::marker, -0.05, kMarkerZ, kMarkerSide)};
+  model::World with_far = full;
+  with_far.robot.far_visual.parts = {testing::box_part(
+      "body", model::PartRole::body, {-0.2, -0.2, 0.0}, {0.2, 0.2, 0.3}, {0.05, 0.8, 0.05})};
+  with_far.robot.far_visual_below_px = 8.0;
+  Renderer plain(*ctx_, full), lod(*ctx_, with_far);
+  const CameraView view = camera_at(planar(0.0, 0.0, 0.0, 0.36));
+  const Intrinsics k = intrinsics_of(view);
+  auto red = [](int r, int g, int b) { return r > 2 * g + 20 && r > 2 * b + 20; };
+  auto green = [](int r, int g, int b) {
+    const double d = std::abs(testing::hue_deg(r, g, b) - 120.0);
+    return testing::saturated(r, g, b) && d < 15.0;
+  };
+  // A robot whose marker hue is far from the far body's green.
+  int id = 1;
+  for (int i = 1; i <= 10; ++i)
+    if (std::abs(model::marker_hue_deg(i) - 120.0) > std::abs(model::marker_hue_deg(id) - 120.0))
+      id = i;
+  // The robot's bounding sphere: radius (0.2 sqrt 2 about z, 0.24 m of half height) + 1 cm.
+  const double radius_m = std::hypot(0.2 * std::sqrt(2.0), 0.24) + 0.01;
+  const double far_from_m = std::max(k.fx_px, k.fy_px) * radius_m / 8.0;
+  for (const double depth :
+       {0.5 * far_from_m, 0.9 * far_from_m, 1.1 * far_from_m, 2.0 * far_from_m}) {
+    SceneState scene;
+    scene.robots = {{id, planar(depth, 0.0, 0.0), 0.0, true}};
+    ImageRgba a, b;
+    plain.render_camera(scene, view, a);
+    lod.render_camera(scene, view, b);
+    const bool far = depth > far_from_m;
+    EXPECT_GT(testing::select(a, red).count, 0) << depth;
+    EXPECT_EQ(testing::select(b, red).count > 0, !far) << depth;
+    EXPECT_EQ(testing::select(b, green).count > 0, far) << depth;
+    EXPECT_GT(marker_pixels(b, id).count, 0) << depth;
+    EXPECT_EQ(marker_pixels(b, id).count, marker_pixels(a, id).count) << depth;
+    if (!far) {
+      EXPECT_EQ(a.pixels, b.pixels) << depth;
+    }
+  }
+}
+
 // The marker part takes the id colour, whatever the mesh's albedo.
 TEST_F(RendererTest, MarkerAlbedoIsTheIdColour) {
   const model::World world = marker_square_world();

@@ -1,6 +1,9 @@
 # A small robot for the io tests; every key of the robot format, none at its default.
 name: test_bot
 visual_mesh: test_robot.obj
+far_visual:
+  mesh: test_robot_far.obj
+  below_px: 6
 chassis:
   size_m: [0.40, 0.30, 0.15]
   center_m: [-0.05, 0.0, 0.12]
