@@ -35,6 +35,8 @@ file(WRITE ${OUT}/world_loader_fuzz/follow-n2-faults.txt
 function(robot_seed out yaml obj mtl)
   file(READ ${yaml} y)
   string(REGEX REPLACE "visual_mesh: *[^ \n]+" "visual_mesh: mesh.obj" y "${y}")
+  # The input carries one mesh: the far body's section would name a file that is not there.
+  string(REGEX REPLACE "far_visual:[^\n]*\n(  [^\n]*\n)*" "" y "${y}")
   file(READ ${obj} o)
   string(REGEX REPLACE "mtllib [^\n]+" "mtllib mesh.mtl" o "${o}")
   set(m "")
