@@ -146,7 +146,8 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
     const bool has_mesh = far.require("mesh");
     const bool has_below = far.require("below_px");
     read_fields(far, schema::robot_far_visual_fields(), m);
-    if (has_mesh && has_below) {
+    // Without a visual mesh (its error is reported) there is no body to hold the far one to.
+    if (has_mesh && has_below && !m.visual.parts.empty()) {
       if (auto mesh = read_mesh_file(far, "mesh", "far_visual.mesh", "far visual mesh", path, d,
                                      input_limits, file)) {
         bool body_only = true;
@@ -156,8 +157,6 @@ void read_robot(const yaml::Node& root, const std::filesystem::path& path, model
           d.error(far.loc_of("mesh"),
                   "'far_visual.mesh' stands in for the body only: it must have no part named "
                   "'marker*' or 'ptz*' (those are always drawn from 'visual_mesh')");
-        else if (mesh->parts.empty())
-          d.error(far.loc_of("mesh"), "'far_visual.mesh' has no triangles");
         else if (!within_body_bounds(*mesh, m.visual))
           d.error(far.loc_of("mesh"),
                   "'far_visual.mesh' reaches outside the visual mesh's body (its radius about "

@@ -134,6 +134,14 @@ TEST(RobotModel, FarVisualErrors) {
                 f + ":6:13: error: 'far_visual.below_px' must be > 0, got 0\n");
 }
 
+// The renderer culls robots by the visual mesh's bounds, so a far body may not reach past them.
+TEST(RobotModel, AFarVisualLargerThanTheBodyIsAnError) {
+  const std::string f = data("robot/bad_far_big.yaml");
+  EXPECT_EQ(robot_errors("robot/bad_far_big.yaml"),
+            f + ":5:9: error: 'far_visual.mesh' reaches outside the visual mesh's body (its radius "
+                "about the z axis or its height): the renderer culls robots by the visual mesh\n");
+}
+
 TEST(RobotModel, MissingMarkerPartIsAnError) {
   Diagnostics diags;
   const auto m = load_robot_model(data("robot/no_marker.yaml"), diags);
