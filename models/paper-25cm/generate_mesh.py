@@ -19,6 +19,9 @@ axle, x forward, y left, z up. The figures match paper-25cm.yaml:
   mast      thin post at the chassis centre (x = -0.03), top to marker, carrying
   marker    the colour marker, as on the Pioneer: a 16-sided cylinder, r 0.05, z 0.38..0.50
 
+It also writes paper-25cm-far.obj, the body parts as boxes (build_far), drawn for a robot a few
+pixels tall in an image.
+
 The geometry helpers are the Pioneer generator's (models/pioneer2dx/generate_mesh.py).
 Run:  python3 models/paper-25cm/generate_mesh.py   (writes beside this script)
 """
@@ -94,6 +97,37 @@ def build():
     return parts
 
 
+def build_far():
+    """The far body (paper-25cm-far.obj, paper-25cm.yaml's far_visual): the body parts of build()
+    as boxes and a prism, for robots a few pixels tall in an image, as the Pioneer's
+    (build_far there). Faces a camera above the chassis never sees are left out (the chassis'
+    underside, the wheels' tops inside it, the laser's bottom on it). The wheels and caster keep
+    only what shows below the chassis (z < 0.05), their boxes' corners 2 cm outside the round
+    parts; the caster stays (5 cm, over 1 px at the far distance)."""
+    parts = []
+    body = g.Part("chassis", "body_red")
+    g.add_prism(body, g.bevelled_rect(-0.155, 0.095, -0.125, 0.125, 0.03), 0.05, 0.19,
+                bottom=False)
+    parts.append(body)
+    for side, y in (("left", 0.095), ("right", -0.095)):
+        wheel = g.Part(f"wheel_{side}", "tyre_black")
+        g.add_box(wheel, (-0.05, y - 0.015, 0.0), (0.05, y + 0.015, 0.05), omit=("+z", "-z"))
+        parts.append(wheel)
+    caster = g.Part("caster", "caster_grey")
+    g.add_box(caster, (-0.145, -0.025, 0.0), (-0.095, 0.025, 0.05), omit=("+z", "-z"))
+    parts.append(caster)
+    laser = g.Part("laser", "laser_grey")
+    g.add_box(laser, (0.035, -0.04, 0.19), (0.095, 0.04, 0.25), omit=("-z",))
+    parts.append(laser)
+    post = g.Part("camera_post", "camera_grey")
+    g.add_box(post, (0.04, -0.01, 0.25), (0.06, 0.01, 0.335), omit=("-z", "+z"))
+    parts.append(post)
+    mast = g.Part("mast", "mast_grey")
+    g.add_box(mast, (-0.04, -0.01, 0.19), (-0.02, 0.01, 0.38), omit=("-z", "+z"))
+    parts.append(mast)
+    return parts
+
+
 def main():
     parts = build()
     total = sum(len(p.tris) for p in parts)
@@ -104,6 +138,10 @@ def main():
         sys.exit(f"error: {total} triangles exceed the budget of 600")
     g.write(parts, os.path.join(HERE, "paper-25cm.obj"), os.path.join(HERE, "paper-25cm.mtl"),
             label="paper-25cm", materials=MATERIALS)
+    far = build_far()
+    print(f"{'far body':14s} {sum(len(p.tris) for p in far):4d} triangles")
+    g.write(far, os.path.join(HERE, "paper-25cm-far.obj"), os.path.join(HERE, "paper-25cm.mtl"),
+            label="paper-25cm far body", write_mtl=False)
 
 
 if __name__ == "__main__":

@@ -236,10 +236,32 @@ TEST(RobotModel, Paper25cmIsThePioneersSensorsOnThePapersFootprint) {
   EXPECT_LT(paper->laser_mount_B_m.z(), z1);
   // Wheels within the footprint's width.
   EXPECT_LE(0.5 * paper->track_m + 0.5 * paper->wheel_width_m, 0.5 * paper->chassis_size_m.y());
-  for (const auto& part : paper->visual.parts) {
-    if (part.role == model::PartRole::marker) continue;
-    for (const auto& p : part.positions_m)
-      EXPECT_TRUE(inside(p.cast<double>())) << part.name << " at " << p.transpose();
+  for (const model::Mesh* mesh : {&paper->visual, &paper->far_visual})
+    for (const auto& part : mesh->parts) {
+      if (part.role == model::PartRole::marker) continue;
+      for (const auto& p : part.positions_m)
+        EXPECT_TRUE(inside(p.cast<double>())) << part.name << " at " << p.transpose();
+    }
+}
+
+// Both shipped robots have a far body (drawn for a robot a few pixels tall in an image) that is
+// body parts only and well under half the triangles of the body it stands in for.
+TEST(RobotModel, ShippedRobotsHaveACheaperFarBody) {
+  for (const char* name : {"pioneer2dx", "paper-25cm"}) {
+    const std::string yaml =
+        std::string(FORMSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".yaml";
+    Diagnostics diags;
+    const auto m = load_robot_model(yaml, diags);
+    ASSERT_TRUE(m.has_value()) << diags.format_all();
+    std::size_t body_triangles = 0;
+    for (const auto& part : m->visual.parts)
+      if (part.role == model::PartRole::body) body_triangles += part.triangle_count();
+    ASSERT_FALSE(m->far_visual.parts.empty()) << name;
+    for (const auto& part : m->far_visual.parts)
+      EXPECT_EQ(part.role, model::PartRole::body) << name << " " << part.name;
+    EXPECT_GT(m->far_visual.triangle_count(), 0u) << name;
+    EXPECT_LT(2 * m->far_visual.triangle_count(), body_triangles) << name;
+    EXPECT_GT(m->far_visual_below_px, 0.0) << name;
   }
 }
 
@@ -253,23 +275,24 @@ TEST(RobotModel, NoBodyPartHasAMarkerHue) {
     Diagnostics diags;
     const auto m = load_robot_model(yaml, diags);
     ASSERT_TRUE(m.has_value()) << diags.format_all();
-    for (const auto& part : m->visual.parts) {
-      if (part.role == model::PartRole::marker) continue;
-      const Vec3& c = part.albedo;
-      const double hi = c.maxCoeff(), lo = c.minCoeff();
-      // Grey or dark enough (the detector wants saturation >= 140/255, value >= 50/255): no hue.
-      if (hi < 0.1 || (hi - lo) / hi < 0.3) continue;
-      double hue_deg;
-      if (hi == c.x())
-        hue_deg = 60.0 * (c.y() - c.z()) / (hi - lo);
-      else if (hi == c.y())
-        hue_deg = 60.0 * (2.0 + (c.z() - c.x()) / (hi - lo));
-      else
-        hue_deg = 60.0 * (4.0 + (c.x() - c.y()) / (hi - lo));
-      if (hue_deg < 0.0) hue_deg += 360.0;
-      EXPECT_TRUE(hue_deg < 30.0 || hue_deg > 330.0)
-          << name << " part " << part.name << " has hue " << hue_deg << " deg";
-    }
+    for (const model::Mesh* mesh : {&m->visual, &m->far_visual})
+      for (const auto& part : mesh->parts) {
+        if (part.role == model::PartRole::marker) continue;
+        const Vec3& c = part.albedo;
+        const double hi = c.maxCoeff(), lo = c.minCoeff();
+        // Grey or dark enough (the detector wants saturation >= 140/255, value >= 50/255): no hue.
+        if (hi < 0.1 || (hi - lo) / hi < 0.3) continue;
+        double hue_deg;
+        if (hi == c.x())
+          hue_deg = 60.0 * (c.y() - c.z()) / (hi - lo);
+        else if (hi == c.y())
+          hue_deg = 60.0 * (2.0 + (c.z() - c.x()) / (hi - lo));
+        else
+          hue_deg = 60.0 * (4.0 + (c.x() - c.y()) / (hi - lo));
+        if (hue_deg < 0.0) hue_deg += 360.0;
+        EXPECT_TRUE(hue_deg < 30.0 || hue_deg > 330.0)
+            << name << " part " << part.name << " has hue " << hue_deg << " deg";
+      }
   }
 }
 
