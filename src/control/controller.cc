@@ -31,6 +31,29 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
   return best;
 }
 
+// The nearest laser hit ahead of the laser within the chassis' width plus margin_m on each side,
+// as its distance ahead of the laser along B's x: what driving straight on runs into, the
+// corners' share included, which a cone about straight ahead misses close in (a neighbour
+// crossing 0.3 m ahead of a front corner is 45 deg off the heading).
+double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, double margin_m) {
+  const auto n = obs.laser_ranges_m.size();
+  if (n < 2) return std::numeric_limits<double>::infinity();
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  const double first = -obs.laser_fov_rad / 2;
+  const Vec2& laser = p.body.laser_mount_B_m;
+  const double half_width_m = p.body.chassis_half_size_m.y() + margin_m;
+  double best = obs.laser_range_max_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double range = obs.laser_ranges_m[i];
+    if (range >= obs.laser_range_max_m * 0.999) continue;  // no hit
+    const double beam = first + step * static_cast<double>(i);
+    const Vec2 hit = laser + range * Vec2(std::cos(beam), std::sin(beam));
+    if (hit.x() > laser.x() && std::abs(hit.y() - p.body.chassis_center_B_m.y()) <= half_width_m)
+      best = std::min(best, hit.x() - laser.x());
+  }
+  return best;
+}
+
 // Whether a sonar transducer within sonar_stop_half_angle of `yaw_rad` (B frame) has an echo
 // closer than sonar_stop_m.
 bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad) {
@@ -287,47 +310,67 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           fix->occluded
               ? Vec2(odom.position() + rotate(0.5 * (fix->p_B_m + fix->near_p_B_m), odom.yaw_rad))
               : q;
-      // A hidden friend's range is a guess within an interval: one fix against the last says
-      // nothing of its speed. Hidden for longer, fixes a baseline apart do: else a friend seen
-      // only over a neighbour keeps the speed it had when it went behind it, and the follower
-      // holds a spot worked out from a stale heading.
-      const auto low_pass = [&](const Vec2& v_raw, double dt) {
-        const auto step = [&](Vec2& v, double tau_s) {
-          v += std::min(1.0, dt / tau_s) * (v_raw - v);
-          if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
-        };
-        step(tr.v_odom_m_s, p.def.velocity_filter_s);
-        // In place (at the last tick), the friend's swings about its own spot are not copied.
-        step(tr.v_feedforward_odom_m_s,
-             k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
-        tr.has_velocity = true;
-      };
-      if (tr.valid && obs.t_s > tr.last_update_s) {
-        const double dt = obs.t_s - tr.last_update_s;
-        if (!fix->occluded && !tr.occluded_fix) {
-          // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm
-          // of fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
-          low_pass((q - tr.p_odom_m) / dt, dt);
-        } else if (fix->occluded && tr.occluded_anchor_s >= 0.0 &&
-                   obs.t_s - tr.occluded_anchor_s >= p.def.occluded_velocity_baseline_s) {
-          low_pass((q_mid - tr.occluded_anchor_odom_m) / (obs.t_s - tr.occluded_anchor_s), dt);
-          if (obs.t_s - tr.occluded_anchor_s >= 2.0 * p.def.occluded_velocity_baseline_s)
-            tr.occluded_anchor_odom_m = q_mid, tr.occluded_anchor_s = obs.t_s;
+      // A laser fit far from where the track predicts the friend (further than it can have
+      // moved since its last fix, plus the fit's own error) fitted something else: in the
+      // obstacle field, a box beside the friend read as the friend 0.4 and 1.2 m off, and the
+      // jumps went into its velocity. Not taken, for up to friend_gate_s since the last fix
+      // taken. Fixes ranged by the marker alone are not gated (gating them slowed forming: a
+      // friend beyond the pan range, a sliver at the image's border, read far off, turned its
+      // follower toward it sooner than a search).
+      bool accept = true;
+      if (tr.valid && fix->from_laser) {
+        const double since_s = obs.t_s - tr.last_seen_s;
+        if (since_s <= p.def.friend_gate_s) {
+          const Vec2 predicted = tr.p_odom_m + tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
+          const double tol_m =
+              p.speed_max_m_s * since_s +
+              std::max(p.def.friend_gate_m, p.def.friend_gate_range_frac * p_B.norm());
+          accept = (q - predicted).norm() <= tol_m;
         }
       }
-      if (!fix->occluded) {
-        tr.occluded_anchor_s = -1.0;
-      } else if (tr.occluded_anchor_s < 0.0) {
-        tr.occluded_anchor_s = obs.t_s;
-        tr.occluded_anchor_odom_m = q_mid;
+      if (accept) {
+        // A hidden friend's range is a guess within an interval: one fix against the last says
+        // nothing of its speed. Hidden for longer, fixes a baseline apart do: else a friend seen
+        // only over a neighbour keeps the speed it had when it went behind it, and the follower
+        // holds a spot worked out from a stale heading.
+        const auto low_pass = [&](const Vec2& v_raw, double dt) {
+          const auto step = [&](Vec2& v, double tau_s) {
+            v += std::min(1.0, dt / tau_s) * (v_raw - v);
+            if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
+          };
+          step(tr.v_odom_m_s, p.def.velocity_filter_s);
+          // In place (at the last tick), the friend's swings about its own spot are not copied.
+          step(tr.v_feedforward_odom_m_s,
+               k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
+          tr.has_velocity = true;
+        };
+        if (tr.valid && obs.t_s > tr.last_update_s) {
+          const double dt = obs.t_s - tr.last_update_s;
+          if (!fix->occluded && !tr.occluded_fix) {
+            // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm
+            // of fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
+            low_pass((q - tr.p_odom_m) / dt, dt);
+          } else if (fix->occluded && tr.occluded_anchor_s >= 0.0 &&
+                     obs.t_s - tr.occluded_anchor_s >= p.def.occluded_velocity_baseline_s) {
+            low_pass((q_mid - tr.occluded_anchor_odom_m) / (obs.t_s - tr.occluded_anchor_s), dt);
+            if (obs.t_s - tr.occluded_anchor_s >= 2.0 * p.def.occluded_velocity_baseline_s)
+              tr.occluded_anchor_odom_m = q_mid, tr.occluded_anchor_s = obs.t_s;
+          }
+        }
+        if (!fix->occluded) {
+          tr.occluded_anchor_s = -1.0;
+        } else if (tr.occluded_anchor_s < 0.0) {
+          tr.occluded_anchor_s = obs.t_s;
+          tr.occluded_anchor_odom_m = q_mid;
+        }
+        tr.p_odom_m = tr.last_seen_odom_m = q;
+        tr.occluded_fix = fix->occluded;
+        tr.valid = true;
+        tr.last_seen_s = tr.last_update_s = obs.t_s;
+        s.friend_seen = true;
+        s.friend_range_m = p_B.norm();
+        s.friend_bearing_rad = std::atan2(p_B.y(), p_B.x());
       }
-      tr.p_odom_m = tr.last_seen_odom_m = q;
-      tr.occluded_fix = fix->occluded;
-      tr.valid = true;
-      tr.last_seen_s = tr.last_update_s = obs.t_s;
-      s.friend_seen = true;
-      s.friend_range_m = p_B.norm();
-      s.friend_bearing_rad = std::atan2(p_B.y(), p_B.x());
     }
   }
   if (tr.valid && !s.friend_seen) {
@@ -604,7 +647,9 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   // Last resort: no forward motion with something right in front (sonar, then laser).
   if (cmd.tspeed_m_s > 0.0) {
     if (sonar_echo_within(p, obs, 0.0)) cmd.tspeed_m_s = 0.0;
-    const double ahead_m = laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad);
+    const double ahead_m =
+        std::min(laser_min_in(obs, 0.0, p.def.min_clearance_half_angle_rad),
+                 laser_min_in_corridor(p, obs, p.def.min_clearance_side_margin_m));
     if (ahead_m < p.def.min_clearance_m) cmd.tspeed_m_s = 0.0;
     // ... and no faster than the drive's ramp can stop from before min_clearance_m, a control
     // period late: v t + v^2 / (2 a) <= the free range ahead. Else a follower closing on its

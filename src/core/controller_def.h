@@ -40,6 +40,12 @@ struct ControllerDef {
   // range is then the marker's width's (0: always the laser's).
   double friend_occluded_width_frac = 0.6;
   // Friend track.
+  // A laser fit of the friend farther than max(friend_gate_m, friend_gate_range_frac x range),
+  // plus its top speed times the time since the last fix taken, from the track's prediction is
+  // not taken, for up to friend_gate_s since the last fix taken (0: every fix taken).
+  double friend_gate_m = 0.15;
+  double friend_gate_range_frac = 0.15;
+  double friend_gate_s = 0.5;
   double lost_timeout_s = 4.0;  // keep predicting (and following) a friend not seen for this long
   // Time constant of the friend velocity estimate, whose direction is the formation's heading at
   // the friend. Slow on purpose: when a conductor swerves round an obstacle, a fast estimate
@@ -129,11 +135,13 @@ struct ControllerDef {
 
   // Last resorts: no forward motion with a sonar echo closer than sonar_stop_m among the
   // transducers within +-sonar_stop_half_angle, or a laser range below min_clearance_m within
-  // +-min_clearance_half_angle.
+  // +-min_clearance_half_angle, or a laser hit closer than that ahead of the laser (along the
+  // heading) within the chassis' width plus min_clearance_side_margin on each side.
   double sonar_stop_m = 0.15;
   double sonar_stop_half_angle_rad = deg_to_rad(35.0);
   double min_clearance_m = 0.12;
   double min_clearance_half_angle_rad = deg_to_rad(20.0);
+  double min_clearance_side_margin_m = 0.03;
   // A follower out of place with its friend in view that has moved less than stuck_move_m and
   // turned less than stuck_turn in stuck_after_s (two robots face to face, each turning back and
   // forth between the ways round the other) backs off for stuck_backoff_s at chase_reverse_frac *

@@ -159,23 +159,37 @@ TEST(Controller, SearchForAFriendExpectedBesideTurnsTowardItsSide) {
   EXPECT_LT(on.rspeed_rad_s, 0.0);
 }
 
-// Something 0.15 m ahead on the laser (the look-ahead's own slowing and turning off here): the
+// A face 0.15 m ahead of the laser (the look-ahead's own slowing and turning off here): the
 // robot drives no faster than its drive's ramp can stop from before min_clearance_m, a control
 // period late; nothing ahead, it drives at its speed.
-TEST(Controller, ForwardSpeedIsWhatTheRampCanStopFrom) {
+// The conductor of a 7-robot line, the look-ahead's own slowing and turning off, its laser
+// seeing nothing, after its first tick: the last resort alone limits its forward speed.
+struct LastResortConductor {
   ControllerParams p = pioneer_params();
-  p.def.lookahead_slowdown = 0.0;
-  p.def.k_avoid = 0.0;
-  ASSERT_GT(p.body.drive_accel_limit_m_s2, 0.0);
-  ControllerState s = initial_controller_state(p, 7, "line", 0.0);
+  ControllerState s;
   Observation o;
-  o.laser_fov_rad = kPi;
-  o.laser_range_max_m = 8.0;
-  o.laser_ranges_m.assign(181, 8.0);
-  control_step(p, s, o);
+  LastResortConductor() {
+    p.def.lookahead_slowdown = 0.0;
+    p.def.k_avoid = 0.0;
+    s = initial_controller_state(p, 7, "line", 0.0);
+    o.laser_fov_rad = kPi;
+    o.laser_range_max_m = 8.0;
+    o.laser_ranges_m.assign(181, 8.0);
+    control_step(p, s, o);
+  }
+};
+
+TEST(Controller, ForwardSpeedIsWhatTheRampCanStopFrom) {
+  LastResortConductor c;
+  const ControllerParams& p = c.p;
+  ControllerState& s = c.s;
+  Observation& o = c.o;
+  ASSERT_GT(p.body.drive_accel_limit_m_s2, 0.0);
   o.t_s = 1.0;
   EXPECT_DOUBLE_EQ(control_step(p, s, o).tspeed_m_s, p.def.conductor_speed_m_s);
-  for (int i = 85; i <= 95; ++i) o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.15;
+  // A flat face 0.15 m ahead of the laser, across the heading.
+  for (int i = 85; i <= 95; ++i)
+    o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.15 / std::cos(deg_to_rad(i - 90));
   o.t_s = 1.1;
   const double a = p.body.drive_accel_limit_m_s2, t = 1.0 / p.def.rate_hz;
   const double v = a * (std::sqrt(t * t + 2.0 * (0.15 - p.def.min_clearance_m) / a) - t);
@@ -183,6 +197,77 @@ TEST(Controller, ForwardSpeedIsWhatTheRampCanStopFrom) {
   EXPECT_NEAR(control_step(p, s, o).tspeed_m_s, v, 1e-12);
   // Stopping from v: a control period at v, then the ramp's braking distance.
   EXPECT_NEAR(v * t + v * v / (2.0 * a), 0.15 - p.def.min_clearance_m, 1e-12);
+}
+
+// Something 0.15 m ahead of the laser but 49 deg to the right, in front of the right front corner
+// (outside the +-20 deg cone): the same ramp limit as straight ahead. At 60 deg, as far ahead
+// but beside the chassis' width plus the side margin, nothing limits the speed.
+TEST(Controller, ForwardSpeedCountsWhatTheFrontCornersMeet) {
+  LastResortConductor c;
+  const ControllerParams& p = c.p;
+  ControllerState& s = c.s;
+  const Observation& o = c.o;
+  const double ahead_m = 0.15;
+  const auto hit_ahead = [&](int beam_deg) {
+    Observation h = o;
+    h.laser_ranges_m.assign(181, 8.0);
+    h.laser_ranges_m[static_cast<std::size_t>(90 + beam_deg)] =
+        ahead_m / std::cos(deg_to_rad(beam_deg));
+    return h;
+  };
+  const double side_49_m = ahead_m * std::tan(deg_to_rad(49.0));
+  const double side_60_m = ahead_m * std::tan(deg_to_rad(60.0));
+  const double corridor_m = p.body.chassis_half_size_m.y() + p.def.min_clearance_side_margin_m;
+  ASSERT_LT(side_49_m, corridor_m);
+  ASSERT_GT(side_60_m, corridor_m);
+  ASSERT_GT(deg_to_rad(49.0), p.def.min_clearance_half_angle_rad);
+  const double a = p.body.drive_accel_limit_m_s2, t = 1.0 / p.def.rate_hz;
+  const double v = a * (std::sqrt(t * t + 2.0 * (ahead_m - p.def.min_clearance_m) / a) - t);
+  Observation corner = hit_ahead(-49);
+  corner.t_s = 1.0;
+  EXPECT_NEAR(control_step(p, s, corner).tspeed_m_s, v, 1e-9);
+  Observation beside = hit_ahead(-60);
+  beside.t_s = 1.1;
+  EXPECT_DOUBLE_EQ(control_step(p, s, beside).tspeed_m_s, p.def.conductor_speed_m_s);
+  // Closer than min_clearance_m ahead of the corner: no forward motion.
+  Observation close = hit_ahead(-49);
+  close.laser_ranges_m[41] = 0.5 * p.def.min_clearance_m / std::cos(deg_to_rad(49.0));
+  close.t_s = 1.2;
+  EXPECT_DOUBLE_EQ(control_step(p, s, close).tspeed_m_s, 0.0);
+}
+
+// A laser fit of the friend 0.6 m from where the track has it, a tenth of a second after the
+// last fix, fitted something else: not taken (the track keeps its position). The same fit
+// friend_gate_s after the last fix taken is taken. A fix ranged by the marker alone is not gated.
+TEST(Controller, ALaserFitFarFromTheTrackIsNotTaken) {
+  const ControllerParams p = pioneer_params();
+  ControllerState s = follower_of_robot_1();
+  Observation o = friend_ahead(p, 1, 1.0, 80.0);
+  o.t_s = 1.0;
+  control_step(p, s, o);
+  ASSERT_TRUE(s.track.valid);
+  const Vec2 first = s.track.p_odom_m;
+  EXPECT_NEAR(first.x(), 0.16 + 1.0 + 0.22 + 0.04, p.def.friend_refine_step_m);
+
+  Observation jump = friend_ahead(p, 1, 1.6, 80.0);
+  jump.t_s = 1.1;
+  control_step(p, s, jump);
+  EXPECT_FALSE(s.friend_seen);
+  EXPECT_EQ(s.track.last_seen_s, 1.0);
+  EXPECT_LT((s.track.p_odom_m - first).norm(), 0.1);
+
+  jump.t_s = 1.0 + p.def.friend_gate_s + 0.1;
+  control_step(p, s, jump);
+  EXPECT_TRUE(s.friend_seen);
+  EXPECT_NEAR(s.track.p_odom_m.x(), 0.16 + 1.6 + 0.22 + 0.04, p.def.friend_refine_step_m);
+
+  // Ranged by the marker's width (nothing on the laser near it), 0.6 m nearer: taken.
+  Observation marker_only = friend_ahead(p, 1, 1.0, 80.0);
+  marker_only.laser_ranges_m.assign(181, 8.0);
+  marker_only.t_s = jump.t_s + 0.1;
+  control_step(p, s, marker_only);
+  EXPECT_TRUE(s.friend_seen);
+  EXPECT_LT(s.track.p_odom_m.x(), 0.16 + 1.6 + 0.22 + 0.04 - 0.3);
 }
 
 // A friend tracked 2 m ahead, unseen for 1 s, with an occluder 1 m ahead on the line of sight
