@@ -2,14 +2,72 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "eval/trial_params.h"
 #include "scoring/definition1.h"
 
 namespace formsim::eval {
 
+namespace {
+
+// Whether the segment a-b (in the footprint's frame) meets the rectangle [lo, hi] (slab test).
+bool segment_meets_rect(const Vec2& a, const Vec2& b, const Vec2& lo, const Vec2& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec2 d = b - a;
+  for (int k = 0; k < 2; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double s0 = (lo[k] - a[k]) / d[k], s1 = (hi[k] - a[k]) / d[k];
+    if (s0 > s1) std::swap(s0, s1);
+    t0 = std::max(t0, s0);
+    t1 = std::min(t1, s1);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Whether the segment a-b meets the disc of radius r about the origin.
+bool segment_meets_disc(const Vec2& a, const Vec2& b, double r) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp(-a.dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d).norm() <= r;
+}
+
+}  // namespace
+
 FormationScoring::FormationScoring(const model::World& world)
-    : world_(world), phase_ft2_{std::nullopt} {}
+    : world_(world), phase_ft2_{std::nullopt} {
+  for (const model::Obstacle& o : world.obstacles) {
+    Footprint f;
+    switch (o.shape) {
+      case model::ObstacleShape::box:
+        f.hi = 0.5 * o.box_size_m.head<2>();
+        f.lo = -f.hi;
+        break;
+      case model::ObstacleShape::cylinder:
+        f.round = true;
+        f.lo.x() = o.cylinder_radius_m;
+        break;
+      case model::ObstacleShape::mesh: {
+        f.lo = Vec2::Constant(std::numeric_limits<double>::infinity());
+        f.hi = -f.lo;
+        for (const model::MeshPart& part : o.mesh.parts)
+          for (const Vec3f& p : part.positions_m) {
+            f.lo = f.lo.cwiseMin(p.head<2>().cast<double>());
+            f.hi = f.hi.cwiseMax(p.head<2>().cast<double>());
+          }
+        if (!(f.lo.x() <= f.hi.x())) f.lo = f.hi = Vec2::Zero();  // no vertices
+        break;
+      }
+    }
+    footprints_.push_back(f);
+  }
+}
 
 void FormationScoring::start_event_phase() {
   phase_ft2_.push_back(std::nullopt);
@@ -17,6 +75,8 @@ void FormationScoring::start_event_phase() {
 }
 
 void FormationScoring::start_obstacle_phase(double travel_m) {
+  if (obstacle_phase_started_) return;
+  obstacle_phase_started_ = true;
   phase_ft2_.push_back(std::nullopt);
   phase_waits_for_break_ = true;
   phase_start_travel_m_ = travel_m;
@@ -76,6 +136,26 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
                               static_cast<int>(chain.size()), in_formation, links_in_place, max_de,
                               max_be, def1.dispersion.margin_m, def1.shape.distance_margin_m,
                               def1.shape.angle_margin_rad, def1.orientation.margin_rad});
+  // An obstacle between a follower and its friend has met the formation, whether or not the
+  // conductor had it ahead.
+  if (!obstacle_phase_started_) {
+    for (const auto& slot : chain) {
+      if (slot.conductor) continue;
+      const Vec2 a_W = truth.pose_W(slot.id).position();
+      const Vec2 b_W = truth.pose_W(slot.friend_id).position();
+      for (std::size_t i = 0; i < footprints_.size() && !obstacle_phase_started_; ++i) {
+        const Pose2& pose = world_.obstacles[i].pose_W;
+        const Footprint& f = footprints_[i];
+        const Vec2 a = pose.to_local(a_W), b = pose.to_local(b_W);
+        if (f.round ? segment_meets_disc(a, b, f.lo.x()) : segment_meets_rect(a, b, f.lo, f.hi)) {
+          record.summary.events.push_back({-1, t, conductor_travel_m,
+                                           "an obstacle cuts the link " + std::to_string(slot.id) +
+                                               " -> " + std::to_string(slot.friend_id)});
+          start_obstacle_phase(conductor_travel_m);
+        }
+      }
+    }
+  }
   if (phase_waits_for_break_ && !in_formation) phase_waits_for_break_ = false;
   if (!phase_ft2_.back() && in_formation && !phase_waits_for_break_)
     phase_ft2_.back() = conductor_travel_m;

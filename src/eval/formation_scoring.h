@@ -33,10 +33,13 @@ class FormationScoring {
 
   // A formation-changing event (switch, removal, addition) starts a new phase.
   void start_event_phase();
-  // The conductor first sighted an obstacle, its travel then being travel_m: a new phase that only
-  // counts the re-forming (ft2 is taken once the formation has broken, or is travel_m if it never
-  // breaks).
+  // The formation meets its first obstacle, the conductor's travel then being travel_m: a new
+  // phase that only counts the re-forming (ft2 is taken once the formation has broken, or is
+  // travel_m if it never breaks). Called when the conductor's look-ahead first sights one; score()
+  // starts it itself when an obstacle first cuts a link of the true chain (a wall between the
+  // line's robots, parallel to their way, which the conductor never has ahead). Once per trial.
   void start_obstacle_phase(double travel_m);
+  bool obstacle_phase_started() const { return obstacle_phase_started_; }
   // Scores one control tick: appends its io::FormationRow and updates the summary's metrics.
   void score(const TruthTick& truth, io::TrialRecord& record);
   // Writes ft2 per phase, % in formation and the per-robot errors into `summary`; true when every
@@ -47,6 +50,14 @@ class FormationScoring {
   const model::World& world_;
   std::vector<std::optional<double>> phase_ft2_;
   bool phase_waits_for_break_ = false;
+  bool obstacle_phase_started_ = false;
+  // Each obstacle's footprint in its own frame: a box's or mesh's extents about the frame's
+  // origin (lo, hi), or a cylinder's radius (in lo.x()).
+  struct Footprint {
+    bool round = false;
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+  };
+  std::vector<Footprint> footprints_;  // as world_.obstacles
   double phase_start_travel_m_ = 0.0;
   int ticks_after_ft2_ = 0;
   int in_formation_after_ft2_ = 0;

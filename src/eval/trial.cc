@@ -40,10 +40,9 @@ void Trial::Impl::command_all(const std::vector<std::optional<control::Command>>
     config.tap.tick(t, controls);
   }
   // An obstacle is an event too (the paper's Table 5 reports ft2(2) after it): a new phase starts
-  // when the conductor's look-ahead first sights one.
-  if (!obstacle_sighted && conductor_index >= 0 &&
+  // when the conductor's look-ahead first sights one (or, in scoring, when one first cuts a link).
+  if (!scoring.obstacle_phase_started() && conductor_index >= 0 &&
       robots[static_cast<std::size_t>(conductor_index)].telemetry.obstacle_ahead) {
-    obstacle_sighted = true;
     record.summary.events.push_back({-1, t, conductor_travel_m, "conductor sights an obstacle"});
     scoring.start_obstacle_phase(conductor_travel_m);
   }

@@ -49,7 +49,6 @@ struct Trial::Impl {
   Vec2 conductor_last_W = Vec2::Zero();
   EventSchedule events;
   Faults faults;  // the faults that hold now (started by events, ended by their time)
-  bool obstacle_sighted = false;
   control::OperatorOrders pending_orders;          // heard by every robot at the next control tick
   bool at_control_point = false;                   // begin_tick() ran, end_tick() not yet
   std::vector<control::Observation> observations;  // robot index order
