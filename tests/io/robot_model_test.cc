@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "io/world_loader.h"
@@ -244,15 +245,22 @@ TEST(RobotModel, Paper25cmIsThePioneersSensorsOnThePapersFootprint) {
     }
 }
 
+// A robot of models/ (models/<name>/<name>.yaml); nullopt, with the loader's errors reported as
+// a test failure, when it does not load.
+std::optional<model::RobotModel> load_shipped_robot(const std::string& name) {
+  Diagnostics diags;
+  auto m = load_robot_model(
+      std::string(FORMSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".yaml", diags);
+  if (!m) ADD_FAILURE() << diags.format_all();
+  return m;
+}
+
 // Both shipped robots have a far body (drawn for a robot a few pixels tall in an image) that is
 // body parts only and well under half the triangles of the body it stands in for.
 TEST(RobotModel, ShippedRobotsHaveACheaperFarBody) {
   for (const char* name : {"pioneer2dx", "paper-25cm"}) {
-    const std::string yaml =
-        std::string(FORMSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".yaml";
-    Diagnostics diags;
-    const auto m = load_robot_model(yaml, diags);
-    ASSERT_TRUE(m.has_value()) << diags.format_all();
+    const auto m = load_shipped_robot(name);
+    ASSERT_TRUE(m.has_value()) << name;
     std::size_t body_triangles = 0;
     for (const auto& part : m->visual.parts)
       if (part.role == model::PartRole::body) body_triangles += part.triangle_count();
@@ -270,11 +278,8 @@ TEST(RobotModel, ShippedRobotsHaveACheaperFarBody) {
 // blue body (an early paper-25cm) was read as robot 3's marker and sent followers chasing it.
 TEST(RobotModel, NoBodyPartHasAMarkerHue) {
   for (const char* name : {"pioneer2dx", "paper-25cm"}) {
-    const std::string yaml =
-        std::string(FORMSIM_SOURCE_DIR) + "/models/" + name + "/" + name + ".yaml";
-    Diagnostics diags;
-    const auto m = load_robot_model(yaml, diags);
-    ASSERT_TRUE(m.has_value()) << diags.format_all();
+    const auto m = load_shipped_robot(name);
+    ASSERT_TRUE(m.has_value()) << name;
     for (const model::Mesh* mesh : {&m->visual, &m->far_visual})
       for (const auto& part : mesh->parts) {
         if (part.role == model::PartRole::marker) continue;

@@ -1,0 +1,83 @@
+#include "control/range_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace formsim::control {
+
+double laser_min_in(const Observation& obs, double a, double half_width) {
+  const auto n = obs.laser_ranges_m.size();
+  if (n < 2) return std::numeric_limits<double>::infinity();  // no laser: nothing seen
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  const double first = -obs.laser_fov_rad / 2;
+  double best = obs.laser_range_max_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double beam = first + step * static_cast<double>(i);
+    if (std::abs(wrap_angle_rad(beam - a)) <= half_width)
+      best = std::min(best, obs.laser_ranges_m[i]);
+  }
+  return best;
+}
+
+double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, double margin_m) {
+  const auto n = obs.laser_ranges_m.size();
+  if (n < 2) return std::numeric_limits<double>::infinity();
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  const double first = -obs.laser_fov_rad / 2;
+  const Vec2& laser = p.body.laser_mount_B_m;
+  const double half_width_m = p.body.chassis_half_size_m.y() + margin_m;
+  double best = obs.laser_range_max_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double range = obs.laser_ranges_m[i];
+    if (range >= obs.laser_range_max_m * 0.999) continue;  // no hit
+    const double beam = first + step * static_cast<double>(i);
+    const Vec2 hit = laser + range * Vec2(std::cos(beam), std::sin(beam));
+    if (hit.x() > laser.x() && std::abs(hit.y() - p.body.chassis_center_B_m.y()) <= half_width_m)
+      best = std::min(best, hit.x() - laser.x());
+  }
+  return best;
+}
+
+bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad) {
+  for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
+    if (std::abs(wrap_angle_rad(p.body.sonar_yaw_rad[i] - yaw_rad)) <=
+            p.def.sonar_stop_half_angle_rad &&
+        obs.sonar_ranges_m[i] < p.def.sonar_stop_m)
+      return true;
+  }
+  return false;
+}
+
+std::optional<double> free_direction_toward(const ControllerParams& p, const Observation& obs,
+                                            double want_rad, double reach_m,
+                                            const std::optional<Vec2>& ignore_B) {
+  const std::size_t n = obs.laser_ranges_m.size();
+  if (n < 2 || std::abs(want_rad) > obs.laser_fov_rad / 2) return want_rad;
+  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
+  std::vector<Vec2> points;  // laser hits in B
+  for (std::size_t i = 0; i < n; ++i) {
+    if (obs.laser_ranges_m[i] >= obs.laser_range_max_m * 0.999) continue;
+    const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
+    const Vec2 q = p.body.laser_mount_B_m + obs.laser_ranges_m[i] * heading_vector(a);
+    if (ignore_B &&
+        (q - *ignore_B).norm() < p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m)
+      continue;
+    points.push_back(q);
+  }
+  const double half_width = p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m;
+  std::optional<double> best;
+  for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9;
+       a += p.def.free_direction_step_rad) {
+    const Vec2 u = heading_vector(a);
+    const bool free = std::none_of(points.begin(), points.end(), [&](const Vec2& q) {
+      const double along = q.dot(u);
+      return along > 0.0 && along < reach_m && std::abs(u.x() * q.y() - u.y() * q.x()) < half_width;
+    });
+    if (free && (!best || std::abs(a - want_rad) < std::abs(*best - want_rad))) best = a;
+  }
+  return best;
+}
+
+}  // namespace formsim::control

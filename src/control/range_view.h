@@ -1,0 +1,34 @@
+#pragma once
+// What the laser and the sonar show around the body, as the controller's rules ask it: the
+// nearest range in a cone, the nearest hit in the corridor the body drives into, an echo in a
+// direction, and the free heading nearest a wanted one. All in the body frame B.
+#include <optional>
+
+#include "control/controller.h"
+
+namespace formsim::control {
+
+// Minimum laser range over the beams within [a - half_width, a + half_width] (rad in B);
+// infinity without a laser.
+double laser_min_in(const Observation& obs, double a, double half_width);
+
+// The nearest laser hit ahead of the laser within the chassis' width plus margin_m on each side,
+// as its distance ahead of the laser along B's x: what driving straight on runs into, the
+// corners' share included, which a cone about straight ahead misses close in (a neighbour
+// crossing 0.3 m ahead of a front corner is 45 deg off the heading). The laser's range when
+// nothing is there; infinity without a laser.
+double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, double margin_m);
+
+// Whether a sonar transducer within sonar_stop_half_angle of `yaw_rad` (B frame) has an echo
+// closer than sonar_stop_m.
+bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad);
+
+// The heading (rad in B, within the laser's field of view) nearest to want_rad along which the
+// robot's width is free of laser points (other than those of the robot at ignore_B) for reach_m;
+// nullopt when none is. A want_rad outside the field of view is returned as it is (turn toward
+// it first).
+std::optional<double> free_direction_toward(const ControllerParams& p, const Observation& obs,
+                                            double want_rad, double reach_m,
+                                            const std::optional<Vec2>& ignore_B = std::nullopt);
+
+}  // namespace formsim::control
