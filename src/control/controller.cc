@@ -200,6 +200,27 @@ bool regain_line_of_sight(const ControllerParams& p, ControllerState& s, const O
   return true;
 }
 
+// A laser fit far from where the track predicts the friend (further than it can have moved
+// since its last fix, plus the fit's own error) fitted something else: in the obstacle field, a
+// box beside the friend read as the friend 0.4 and 1.2 m off, and the jumps went into its
+// velocity. Such a fit is not taken, for up to friend_gate_s since the last fix taken. Fixes
+// ranged by the marker alone are not gated (gating them slowed forming: a friend beyond the pan
+// range, a sliver at the image's border, read far off, turned its follower toward it sooner than
+// a search).
+bool laser_fit_jumps(const ControllerParams& p, const FriendTrack& tr, const Observation& obs,
+                     const FriendFix& fix) {
+  if (!tr.valid || !fix.from_laser) return false;
+  const double since_s = obs.t_s - tr.last_seen_s;
+  if (since_s > p.def.friend_gate_s) return false;
+  const Pose2& odom = obs.odometry;
+  const Vec2 q = odom.position() + rotate(fix.p_B_m, odom.yaw_rad);
+  const Vec2 predicted = tr.p_odom_m + tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
+  const double tol_m =
+      p.speed_max_m_s * since_s +
+      std::max(p.def.friend_gate_m, p.def.friend_gate_range_frac * fix.p_B_m.norm());
+  return (q - predicted).norm() > tol_m;
+}
+
 // Follower's get-in-place. Returns the friend's position in B when it is tracked.
 std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
                                           const Observation& obs, Command& cmd) {
@@ -211,7 +232,9 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   // 1. Update the friend track from this frame (or predict it).
   s.friend_seen = false;
   if (obs.camera_fresh) {
-    if (auto fix = locate_friend(p.def, p.body, obs, k.slot.friend_id)) {
+    std::optional<FriendFix> fix = locate_friend(p.def, p.body, obs, k.slot.friend_id);
+    if (fix && laser_fit_jumps(p, tr, obs, *fix)) fix.reset();
+    if (fix) {
       Vec2 p_B = fix->p_B_m;
       if (fix->occluded && tr.valid) {
         // Partly hidden: where the track predicts it, as far as the camera ray allows.
@@ -227,67 +250,47 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           fix->occluded
               ? Vec2(odom.position() + rotate(0.5 * (fix->p_B_m + fix->near_p_B_m), odom.yaw_rad))
               : q;
-      // A laser fit far from where the track predicts the friend (further than it can have
-      // moved since its last fix, plus the fit's own error) fitted something else: in the
-      // obstacle field, a box beside the friend read as the friend 0.4 and 1.2 m off, and the
-      // jumps went into its velocity. Not taken, for up to friend_gate_s since the last fix
-      // taken. Fixes ranged by the marker alone are not gated (gating them slowed forming: a
-      // friend beyond the pan range, a sliver at the image's border, read far off, turned its
-      // follower toward it sooner than a search).
-      bool accept = true;
-      if (tr.valid && fix->from_laser) {
-        const double since_s = obs.t_s - tr.last_seen_s;
-        if (since_s <= p.def.friend_gate_s) {
-          const Vec2 predicted = tr.p_odom_m + tr.v_odom_m_s * (obs.t_s - tr.last_update_s);
-          const double tol_m =
-              p.speed_max_m_s * since_s +
-              std::max(p.def.friend_gate_m, p.def.friend_gate_range_frac * p_B.norm());
-          accept = (q - predicted).norm() <= tol_m;
-        }
-      }
-      if (accept) {
-        // A hidden friend's range is a guess within an interval: one fix against the last says
-        // nothing of its speed. Hidden for longer, fixes a baseline apart do: else a friend seen
-        // only over a neighbour keeps the speed it had when it went behind it, and the follower
-        // holds a spot worked out from a stale heading.
-        const auto low_pass = [&](const Vec2& v_raw, double dt) {
-          const auto step = [&](Vec2& v, double tau_s) {
-            v += std::min(1.0, dt / tau_s) * (v_raw - v);
-            if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
-          };
-          step(tr.v_odom_m_s, p.def.velocity_filter_s);
-          // In place (at the last tick), the friend's swings about its own spot are not copied.
-          step(tr.v_feedforward_odom_m_s,
-               k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
-          tr.has_velocity = true;
+      // A hidden friend's range is a guess within an interval: one fix against the last says
+      // nothing of its speed. Hidden for longer, fixes a baseline apart do: else a friend seen
+      // only over a neighbour keeps the speed it had when it went behind it, and the follower
+      // holds a spot worked out from a stale heading.
+      const auto low_pass = [&](const Vec2& v_raw, double dt) {
+        const auto step = [&](Vec2& v, double tau_s) {
+          v += std::min(1.0, dt / tau_s) * (v_raw - v);
+          if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
         };
-        if (tr.valid && obs.t_s > tr.last_update_s) {
-          const double dt = obs.t_s - tr.last_update_s;
-          if (!fix->occluded && !tr.occluded_fix) {
-            // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm
-            // of fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
-            low_pass((q - tr.p_odom_m) / dt, dt);
-          } else if (fix->occluded && tr.occluded_anchor_s >= 0.0 &&
-                     obs.t_s - tr.occluded_anchor_s >= p.def.occluded_velocity_baseline_s) {
-            low_pass((q_mid - tr.occluded_anchor_odom_m) / (obs.t_s - tr.occluded_anchor_s), dt);
-            if (obs.t_s - tr.occluded_anchor_s >= 2.0 * p.def.occluded_velocity_baseline_s)
-              tr.occluded_anchor_odom_m = q_mid, tr.occluded_anchor_s = obs.t_s;
-          }
+        step(tr.v_odom_m_s, p.def.velocity_filter_s);
+        // In place (at the last tick), the friend's swings about its own spot are not copied.
+        step(tr.v_feedforward_odom_m_s,
+             k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
+        tr.has_velocity = true;
+      };
+      if (tr.valid && obs.t_s > tr.last_update_s) {
+        const double dt = obs.t_s - tr.last_update_s;
+        if (!fix->occluded && !tr.occluded_fix) {
+          // Low-pass from rest: one differenced pair of fixes is too noisy to extrapolate (5 cm
+          // of fix error over 0.1 s reads as 0.5 m/s). No robot moves faster than speed_max.
+          low_pass((q - tr.p_odom_m) / dt, dt);
+        } else if (fix->occluded && tr.occluded_anchor_s >= 0.0 &&
+                   obs.t_s - tr.occluded_anchor_s >= p.def.occluded_velocity_baseline_s) {
+          low_pass((q_mid - tr.occluded_anchor_odom_m) / (obs.t_s - tr.occluded_anchor_s), dt);
+          if (obs.t_s - tr.occluded_anchor_s >= 2.0 * p.def.occluded_velocity_baseline_s)
+            tr.occluded_anchor_odom_m = q_mid, tr.occluded_anchor_s = obs.t_s;
         }
-        if (!fix->occluded) {
-          tr.occluded_anchor_s = -1.0;
-        } else if (tr.occluded_anchor_s < 0.0) {
-          tr.occluded_anchor_s = obs.t_s;
-          tr.occluded_anchor_odom_m = q_mid;
-        }
-        tr.p_odom_m = tr.last_seen_odom_m = q;
-        tr.occluded_fix = fix->occluded;
-        tr.valid = true;
-        tr.last_seen_s = tr.last_update_s = obs.t_s;
-        s.friend_seen = true;
-        s.friend_range_m = p_B.norm();
-        s.friend_bearing_rad = std::atan2(p_B.y(), p_B.x());
       }
+      if (!fix->occluded) {
+        tr.occluded_anchor_s = -1.0;
+      } else if (tr.occluded_anchor_s < 0.0) {
+        tr.occluded_anchor_s = obs.t_s;
+        tr.occluded_anchor_odom_m = q_mid;
+      }
+      tr.p_odom_m = tr.last_seen_odom_m = q;
+      tr.occluded_fix = fix->occluded;
+      tr.valid = true;
+      tr.last_seen_s = tr.last_update_s = obs.t_s;
+      s.friend_seen = true;
+      s.friend_range_m = p_B.norm();
+      s.friend_bearing_rad = std::atan2(p_B.y(), p_B.x());
     }
   }
   if (tr.valid && !s.friend_seen) {

@@ -51,7 +51,7 @@ FormationScoring::FormationScoring(const model::World& world)
         break;
       case model::ObstacleShape::cylinder:
         f.round = true;
-        f.lo.x() = o.cylinder_radius_m;
+        f.radius_m = o.cylinder_radius_m;
         break;
       case model::ObstacleShape::mesh: {
         f.lo = Vec2::Constant(std::numeric_limits<double>::infinity());
@@ -147,7 +147,7 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
         const Pose2& pose = world_.obstacles[i].pose_W;
         const Footprint& f = footprints_[i];
         const Vec2 a = pose.to_local(a_W), b = pose.to_local(b_W);
-        if (f.round ? segment_meets_disc(a, b, f.lo.x()) : segment_meets_rect(a, b, f.lo, f.hi)) {
+        if (f.round ? segment_meets_disc(a, b, f.radius_m) : segment_meets_rect(a, b, f.lo, f.hi)) {
           record.summary.events.push_back({-1, t, conductor_travel_m,
                                            "an obstacle cuts the link " + std::to_string(slot.id) +
                                                " -> " + std::to_string(slot.friend_id)});

@@ -51,10 +51,11 @@ class FormationScoring {
   std::vector<std::optional<double>> phase_ft2_;
   bool phase_waits_for_break_ = false;
   bool obstacle_phase_started_ = false;
-  // Each obstacle's footprint in its own frame: a box's or mesh's extents about the frame's
-  // origin (lo, hi), or a cylinder's radius (in lo.x()).
+  // Each obstacle's footprint in its own frame: a box's or mesh's extents (lo, hi), or a
+  // cylinder's disc about the frame's origin.
   struct Footprint {
     bool round = false;
+    double radius_m = 0.0;  // round
     Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
   };
   std::vector<Footprint> footprints_;  // as world_.obstacles

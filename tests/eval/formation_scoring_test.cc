@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,11 @@ namespace {
 // sideways, out of formation.
 class LineAlongTheWall {
  public:
-  explicit LineAlongTheWall(double conductor_y_m = 0.05)
+  // `obstacle`, when given, stands in for the wall.
+  explicit LineAlongTheWall(double conductor_y_m = 0.05,
+                            const std::optional<model::Obstacle>& obstacle = std::nullopt)
       : conductor_y_m_(conductor_y_m),
-        world_(testing::load_project_world("worlds/paper/t5-line-wall2-n4.yaml")),
+        world_(world_with(obstacle)),
         chain_(formation::assign_chain(formation_for(world_, "line", 4), {1, 2, 3, 4})),
         spots_(formation::desired_spots(chain_, world_.formation.d_desired_m)),
         scoring_(world_) {}
@@ -49,6 +52,12 @@ class LineAlongTheWall {
   io::TrialRecord& record() { return record_; }
 
  private:
+  static model::World world_with(const std::optional<model::Obstacle>& obstacle) {
+    model::World w = testing::load_project_world("worlds/paper/t5-line-wall2-n4.yaml");
+    if (obstacle) w.obstacles = {*obstacle};
+    return w;
+  }
+
   double conductor_y_m_;
   model::World world_;
   std::string formation_ = "line";
@@ -88,6 +97,22 @@ TEST(FormationScoring, ALinkCutWithoutABreakIsFormedAtTheCut) {
   EXPECT_TRUE(line.scoring().finish(s));
   ASSERT_EQ(s.ft2_m.size(), 2u);
   EXPECT_NEAR(*s.ft2_m[1], 6.6, 1e-9);
+}
+
+// A cylinder (r 0.2 m at x = -1, y = 0.4) cuts the link 2 -> 3 once the segment between them
+// (x fixed, y 0.05..0.75) passes within its radius of the axis.
+TEST(FormationScoring, ACylinderCutsALinkWithinItsRadius) {
+  model::Obstacle post;
+  post.shape = model::ObstacleShape::cylinder;
+  post.cylinder_radius_m = 0.2;
+  post.pose_W = Pose2{-1.0, 0.4, 0.0};
+  LineAlongTheWall line(0.05, post);
+  line.tick(-1.3);
+  EXPECT_FALSE(line.scoring().obstacle_phase_started());
+  line.tick(-1.1);
+  EXPECT_TRUE(line.scoring().obstacle_phase_started());
+  ASSERT_EQ(line.record().summary.events.size(), 1u);
+  EXPECT_EQ(line.record().summary.events[0].action, "an obstacle cuts the link 2 -> 3");
 }
 
 // A line that passes beside the wall, all four robots to its left, has no link cut: one phase.
