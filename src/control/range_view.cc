@@ -6,6 +6,18 @@
 #include <vector>
 
 namespace formsim::control {
+namespace {
+
+// Beam i's hit in B, the laser at laser_B; nullopt for a beam that hit nothing (it reads the
+// laser's range). The laser has at least two beams.
+std::optional<Vec2> laser_hit_B(const Observation& obs, const Vec2& laser_B, std::size_t i) {
+  const double range = obs.laser_ranges_m[i];
+  if (range >= obs.laser_range_max_m * 0.999) return std::nullopt;
+  const double step = obs.laser_fov_rad / static_cast<double>(obs.laser_ranges_m.size() - 1);
+  return laser_B + range * heading_vector(-obs.laser_fov_rad / 2 + step * static_cast<double>(i));
+}
+
+}  // namespace
 
 double laser_min_in(const Observation& obs, double a, double half_width) {
   const auto n = obs.laser_ranges_m.size();
@@ -24,18 +36,14 @@ double laser_min_in(const Observation& obs, double a, double half_width) {
 double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, double margin_m) {
   const auto n = obs.laser_ranges_m.size();
   if (n < 2) return std::numeric_limits<double>::infinity();
-  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
-  const double first = -obs.laser_fov_rad / 2;
   const Vec2& laser = p.body.laser_mount_B_m;
   const double half_width_m = p.body.chassis_half_size_m.y() + margin_m;
   double best = obs.laser_range_max_m;
   for (std::size_t i = 0; i < n; ++i) {
-    const double range = obs.laser_ranges_m[i];
-    if (range >= obs.laser_range_max_m * 0.999) continue;  // no hit
-    const double beam = first + step * static_cast<double>(i);
-    const Vec2 hit = laser + range * Vec2(std::cos(beam), std::sin(beam));
-    if (hit.x() > laser.x() && std::abs(hit.y() - p.body.chassis_center_B_m.y()) <= half_width_m)
-      best = std::min(best, hit.x() - laser.x());
+    const auto hit = laser_hit_B(obs, laser, i);
+    if (hit && hit->x() > laser.x() &&
+        std::abs(hit->y() - p.body.chassis_center_B_m.y()) <= half_width_m)
+      best = std::min(best, hit->x() - laser.x());
   }
   return best;
 }
@@ -55,16 +63,13 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
                                             const std::optional<Vec2>& ignore_B) {
   const std::size_t n = obs.laser_ranges_m.size();
   if (n < 2 || std::abs(want_rad) > obs.laser_fov_rad / 2) return want_rad;
-  const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   std::vector<Vec2> points;  // laser hits in B
   for (std::size_t i = 0; i < n; ++i) {
-    if (obs.laser_ranges_m[i] >= obs.laser_range_max_m * 0.999) continue;
-    const double a = -obs.laser_fov_rad / 2 + step * static_cast<double>(i);
-    const Vec2 q = p.body.laser_mount_B_m + obs.laser_ranges_m[i] * heading_vector(a);
-    if (ignore_B &&
-        (q - *ignore_B).norm() < p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m)
+    const auto q = laser_hit_B(obs, p.body.laser_mount_B_m, i);
+    if (!q || (ignore_B && (*q - *ignore_B).norm() <
+                               p.body.chassis_half_size_m.norm() + p.def.friend_ignore_margin_m))
       continue;
-    points.push_back(q);
+    points.push_back(*q);
   }
   const double half_width = p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m;
   std::optional<double> best;

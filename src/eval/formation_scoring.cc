@@ -140,7 +140,7 @@ void FormationScoring::score(const TruthTick& truth, io::TrialRecord& record) {
   // conductor had it ahead.
   if (!obstacle_phase_started_) {
     for (const auto& slot : chain) {
-      if (slot.conductor) continue;
+      if (slot.conductor || obstacle_phase_started_) continue;
       const Vec2 a_W = truth.pose_W(slot.id).position();
       const Vec2 b_W = truth.pose_W(slot.friend_id).position();
       for (std::size_t i = 0; i < footprints_.size() && !obstacle_phase_started_; ++i) {
