@@ -77,7 +77,8 @@ struct Scene {
 struct PhysicsScene {
   model::World world;
   std::unique_ptr<sim::PhysicsWorld> physics;
-  explicit PhysicsScene(const std::string& rel) : world(bench::load(rel)) {
+  explicit PhysicsScene(const std::string& rel, const std::vector<std::string>& sets = {})
+      : world(bench::load(rel, sets)) {
     std::vector<sim::RobotInit> inits;
     for (const auto& r : world.robots) inits.push_back({r.id, r.pose_W});
     physics = std::make_unique<sim::PhysicsWorld>(world, inits);
@@ -91,6 +92,15 @@ struct PhysicsScene {
   }
   static PhysicsScene& column32() {
     static PhysicsScene s("worlds/scale/column-n32.yaml");
+    return s;
+  }
+  // The same with physics.trim_roller_contacts.
+  static PhysicsScene& circle6_trimmed() {
+    static PhysicsScene s("worlds/paper/t2-circle-n6.yaml", {"physics.trim_roller_contacts=true"});
+    return s;
+  }
+  static PhysicsScene& column32_trimmed() {
+    static PhysicsScene s("worlds/scale/column-n32.yaml", {"physics.trim_roller_contacts=true"});
     return s;
   }
   // Never stepped after the settling second: the scan benchmarks see the same scene every run.
@@ -246,6 +256,14 @@ void BM_PhysicsStepColumn32(benchmark::State& state) {
   physics_step(state, PhysicsScene::column32());
 }
 BENCHMARK(BM_PhysicsStepColumn32)->Unit(benchmark::kMicrosecond);
+void BM_PhysicsStepCircle6Trimmed(benchmark::State& state) {
+  physics_step(state, PhysicsScene::circle6_trimmed());
+}
+BENCHMARK(BM_PhysicsStepCircle6Trimmed)->Unit(benchmark::kMicrosecond);
+void BM_PhysicsStepColumn32Trimmed(benchmark::State& state) {
+  physics_step(state, PhysicsScene::column32_trimmed());
+}
+BENCHMARK(BM_PhysicsStepColumn32Trimmed)->Unit(benchmark::kMicrosecond);
 
 // Every robot's laser and sonar once (what one 10 Hz sensor tick costs), filtered or Bullet's.
 void range_scans(benchmark::State& state, PhysicsScene& s, sim::PhysicsWorld::RayQuery q) {

@@ -21,6 +21,7 @@ const std::vector<Field<model::PhysicsSpec>>& physics_fields() {
       degrees("tip_limit_deg", &S::tip_limit_rad, Range::open_closed(0, 180)),
       number("speed_limit_factor", &S::speed_limit_factor, Range::ge(1)),
       boolean("exact_rays", &S::exact_rays),
+      boolean("trim_roller_contacts", &S::trim_roller_contacts),
   };
   return f;
 }

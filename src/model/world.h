@@ -36,6 +36,9 @@ struct PhysicsSpec {
   // Laser and sonar rays hit boxes, spheres, cylinders and planes by their exact geometry rather
   // than by Bullet's convex cast (sim::PhysicsWorld::RayQuery).
   bool exact_rays = false;
+  // A wheel keeps two of its floor contact points and a caster one after each narrowphase
+  // (sim/roller_contacts.h): cheaper steps, slightly different rolling.
+  bool trim_roller_contacts = false;
 };
 
 struct DurationSpec {

@@ -3,6 +3,7 @@ add_library(formsim_sim STATIC
   physics_sensing.cc
   ptz_unit.cc
   ray_filter.cc
+  roller_contacts.cc
   roofline_probe.cc
 )
 target_include_directories(formsim_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)

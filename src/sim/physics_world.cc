@@ -18,7 +18,9 @@ void PhysicsWorld::Impl::build_static() {
   // Floor: an infinite static plane at z = 0. Convex-vs-plane contacts are exact and robust,
   // unlike GJK against a 40 m box in single precision; floor.size_m is what the renderer draws.
   auto* floor_shape = make_shape<btStaticPlaneShape>(btVector3(0, 0, 1), btScalar(0));
-  add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction, kTagFloor, 0);
+  btRigidBody* floor =
+      add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction, kTagFloor, 0);
+  if (world.physics.trim_roller_contacts) dispatcher->set_floor(floor);
 
   for (std::size_t oi = 0; oi < world.obstacles.size(); ++oi) {
     const model::Obstacle& ob = world.obstacles[oi];
@@ -83,6 +85,10 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
 
   for (btRigidBody* b : {r.chassis, r.wheel_left, r.wheel_right, r.caster})
     b->setActivationState(DISABLE_DEACTIVATION);
+  // What the floor-contact trim looks for (roller_contacts.h; on with trim_roller_contacts).
+  r.wheel_left->setUserIndex3(kRollerWheel);
+  r.wheel_right->setUserIndex3(kRollerWheel);
+  r.caster->setUserIndex3(kRollerCaster);
   // Parts of one robot never collide with each other (the wheels sit in the chassis box's wheel
   // wells); joined pairs are handled by addConstraint below, these are the unjoined ones.
   r.wheel_left->setIgnoreCollisionCheck(r.wheel_right, true);
@@ -127,7 +133,7 @@ PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotIni
   I.contact_hold_steps = std::max(1LL, std::llround(kContactHold_s * world.physics.step_hz));
 
   I.config = std::make_unique<btDefaultCollisionConfiguration>();
-  I.dispatcher = std::make_unique<btCollisionDispatcher>(I.config.get());
+  I.dispatcher = std::make_unique<RollerContactDispatcher>(I.config.get());
   I.broadphase = std::make_unique<btDbvtBroadphase>();
   I.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   I.dyn = std::make_unique<btDiscreteDynamicsWorld>(I.dispatcher.get(), I.broadphase.get(),

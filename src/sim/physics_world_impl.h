@@ -14,6 +14,7 @@
 #include "sim/physics_world.h"
 #include "sim/ptz_unit.h"
 #include "sim/ray_filter.h"
+#include "sim/roller_contacts.h"
 
 namespace formsim::sim {
 
@@ -152,7 +153,7 @@ struct PhysicsWorld::Impl {
   double accel_limit_m_s2 = 0.0;  // 0: no ramp
 
   std::unique_ptr<btDefaultCollisionConfiguration> config;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<RollerContactDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> dyn;

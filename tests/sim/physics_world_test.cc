@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace formsim::sim {
@@ -150,6 +151,26 @@ TEST(PhysicsWorld, DrivesAnArc) {
   EXPECT_NEAR((p.position() - Vec2(0.0, 1.0)).norm(), 1.0, 0.05);
   EXPECT_GT(p.y_m, 0.5);  // turned left, about 1.5 rad round the circle
   EXPECT_NEAR(p.yaw_rad, 1.5, 0.15);
+}
+
+// physics.trim_roller_contacts changes the rolling a little, not how the robot drives: an arc and
+// a turn in place end within 2 cm and 0.05 rad of the untrimmed run (which they do not equal, so
+// the key is live).
+TEST(PhysicsWorld, TrimmedRollerContactsDriveAsTheUntrimmed) {
+  model::World trimmed = make_world();
+  trimmed.physics.trim_roller_contacts = true;
+  for (const auto& [v_m_s, w_rad_s] : {std::pair{0.3, 0.3}, std::pair{0.0, 0.5}}) {
+    PhysicsWorld a(make_world(), {{1, {0, 0, 0}}});
+    PhysicsWorld b(trimmed, {{1, {0, 0, 0}}});
+    a.set_drive(0, v_m_s, w_rad_s);
+    b.set_drive(0, v_m_s, w_rad_s);
+    run(a, 4.0);
+    run(b, 4.0);
+    const Pose2 pa = a.robot_pose_W(0), pb = b.robot_pose_W(0);
+    EXPECT_LT((pa.position() - pb.position()).norm(), 0.02) << v_m_s;
+    EXPECT_NEAR(wrap_angle_rad(pa.yaw_rad - pb.yaw_rad), 0.0, 0.05) << v_m_s;
+    EXPECT_FALSE(pa.x_m == pb.x_m && pa.y_m == pb.y_m && pa.yaw_rad == pb.yaw_rad) << v_m_s;
+  }
 }
 
 TEST(PhysicsWorld, OdometryCountsWheelTurns) {
