@@ -229,6 +229,17 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   FriendTrack& tr = s.track;
   const Pose2& odom = obs.odometry;
 
+  // 0. The formation's velocity: this follower's own while it held its spot (at the last tick)
+  //    with its friend tracked.
+  if (p.def.chase_formation_filter_s > 0.0 && obs.t_s > s.last_odom_s) {
+    const double dt = obs.t_s - s.last_odom_s;
+    if (k.in_place && tr.valid && dt < 1.0)
+      s.formation_v_odom_m_s += std::min(1.0, dt / p.def.chase_formation_filter_s) *
+                                ((odom.position() - s.last_odom_m) / dt - s.formation_v_odom_m_s);
+  }
+  s.last_odom_m = odom.position();
+  s.last_odom_s = obs.t_s;
+
   // 1. Update the friend track from this frame (or predict it).
   s.friend_seen = false;
   if (obs.camera_fresh) {
@@ -299,6 +310,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       s.lost_friend_odom_m = tr.last_seen_odom_m;
       s.lost_at_s = obs.t_s;
       s.lost_friend_v_odom_m_s = tr.v_odom_m_s;
+      if (tr.v_odom_m_s.dot(s.formation_v_odom_m_s) < 0.0)  // going back: it will come forward
+        s.lost_friend_v_odom_m_s = s.formation_v_odom_m_s;
       s.lost_seen_s = tr.last_seen_s;
       tr = FriendTrack{};
     } else {
@@ -349,7 +362,14 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       const Vec2 target_B = odom.to_local(target_odom);
       if (target_B.norm() > p.def.chase_arrival_frac * p.d_desired_m) {
         const double want = std::atan2(target_B.y(), target_B.x());
-        const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m);
+        // Round what is in the way, the formation's way when the ways round are about as near.
+        std::optional<double> formation_B;
+        if (s.formation_v_odom_m_s.norm() > 0.05) {
+          const Vec2 f = rotate(s.formation_v_odom_m_s, -odom.yaw_rad);
+          formation_B = std::atan2(f.y(), f.x());
+        }
+        const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m, std::nullopt,
+                                               formation_B, p.def.chase_tie_rad);
         // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
         if (dir &&
             laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {

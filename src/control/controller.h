@@ -96,11 +96,16 @@ struct ControllerState {
   double lost_at_s = -1e9;
   Vec2 lost_friend_v_odom_m_s = Vec2::Zero();  // its velocity estimate then
   double lost_seen_s = -1e9;                   // when it was last seen
-  double regain_side = 0.0;                    // +1: round the occluder's left edge, -1 right
-  double search_turn_since_s = -1.0;           // the search's turn in place began (< 0: none)
-  bool search_translating = false;             // ... then it moves on along search_heading
-  double search_drive_since_s = -1.0;          // it drives since (< 0: still turning back)
-  double search_heading_rad = 0.0;             // odometry heading when the search first turned
+  // The formation's velocity as this follower lived it (ControllerDef::chase_formation_filter_s)
+  // and its odometry position at the last tick.
+  Vec2 formation_v_odom_m_s = Vec2::Zero();
+  Vec2 last_odom_m = Vec2::Zero();
+  double last_odom_s = -1e9;
+  double regain_side = 0.0;            // +1: round the occluder's left edge, -1 right
+  double search_turn_since_s = -1.0;   // the search's turn in place began (< 0: none)
+  bool search_translating = false;     // ... then it moves on along search_heading
+  double search_drive_since_s = -1.0;  // it drives since (< 0: still turning back)
+  double search_heading_rad = 0.0;     // odometry heading when the search first turned
   // The friend's obstacle messages (radio.obstacle_broadcast): it evades until its last message
   // plus friend_obstacle_hold_s.
   double friend_evading_until_s = -1e9;

@@ -60,7 +60,8 @@ bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double
 
 std::optional<double> free_direction_toward(const ControllerParams& p, const Observation& obs,
                                             double want_rad, double reach_m,
-                                            const std::optional<Vec2>& ignore_B) {
+                                            const std::optional<Vec2>& ignore_B,
+                                            std::optional<double> prefer_rad, double tie_rad) {
   const std::size_t n = obs.laser_ranges_m.size();
   if (n < 2 || std::abs(want_rad) > obs.laser_fov_rad / 2) return want_rad;
   std::vector<Vec2> points;  // laser hits in B
@@ -73,6 +74,7 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
   }
   const double half_width = p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m;
   std::optional<double> best;
+  std::vector<double> frees;
   for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9;
        a += p.def.free_direction_step_rad) {
     const Vec2 u = heading_vector(a);
@@ -80,7 +82,16 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
       const double along = q.dot(u);
       return along > 0.0 && along < reach_m && std::abs(u.x() * q.y() - u.y() * q.x()) < half_width;
     });
-    if (free && (!best || std::abs(a - want_rad) < std::abs(*best - want_rad))) best = a;
+    if (!free) continue;
+    frees.push_back(a);
+    if (!best || std::abs(a - want_rad) < std::abs(*best - want_rad)) best = a;
+  }
+  if (best && prefer_rad) {
+    const double near = std::abs(*best - want_rad) + tie_rad;
+    for (double a : frees)
+      if (std::abs(a - want_rad) <= near &&
+          std::abs(a - *prefer_rad) < std::abs(*best - *prefer_rad))
+        best = a;
   }
   return best;
 }

@@ -26,9 +26,12 @@ bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double
 // The heading (rad in B, within the laser's field of view) nearest to want_rad along which the
 // robot's width is free of laser points (other than those of the robot at ignore_B) for reach_m;
 // nullopt when none is. A want_rad outside the field of view is returned as it is (turn toward
-// it first).
+// it first). With prefer_rad, of the free headings within tie_rad as near to want_rad as the
+// nearest, the one nearest prefer_rad.
 std::optional<double> free_direction_toward(const ControllerParams& p, const Observation& obs,
                                             double want_rad, double reach_m,
-                                            const std::optional<Vec2>& ignore_B = std::nullopt);
+                                            const std::optional<Vec2>& ignore_B = std::nullopt,
+                                            std::optional<double> prefer_rad = std::nullopt,
+                                            double tie_rad = 0.0);
 
 }  // namespace formsim::control

@@ -85,6 +85,18 @@ struct ControllerDef {
   // line at wall2 went back to the wall's start and spun there for 13 s; 10 seeds, Pioneer: 170
   // -> 173 runs successful, the obstacle field 7 -> 10 of 10.)
   double chase_lost_friend_s = 20.0;
+  // ... unless that velocity points back against the formation's (the follower's own, low-pass
+  // filtered over this time constant while it held its spot): then along the formation's. A
+  // friend going back round an obstacle's end comes forward again; chasing it backward for 20 s
+  // lost the line at wall2 (0: always the friend's velocity). Table 5, Pioneer, seeds 1-30 and
+  // 31-60: 163 -> 166 and 154 -> 158 of 180; 25 cm robot, seeds 1-30: 169 -> 169.
+  double chase_formation_filter_s = 3.0;
+  // Of the ways round what blocks the chase, those within this of the nearest to the target's
+  // direction count as near, and the one nearest the formation's velocity is taken. (Behind
+  // wall2, facing the wall with the friend's estimate beyond it, the two ways along the wall are
+  // equally near and the follower took the one back; with this, seeds 1-30 and 31-60: 166 -> 165
+  // and 158 -> 169, the line at wall2 36 -> 46 of 60; 25 cm robot 169 -> 169.)
+  double chase_tie_rad = deg_to_rad(30.0);
   double chase_speed_m_s = 0.3;
   double chase_clearance_m = 1.0;
   double chase_arrival_frac = 0.5;                       // of d_desired: got there

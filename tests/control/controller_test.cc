@@ -425,6 +425,47 @@ TEST(Controller, ALostFriendIsLookedForWhereItsVelocityCarriedIt) {
   }
 }
 
+// A follower that holds its spot learns the formation's velocity from its own odometry; a friend
+// lost while going back against it (round an obstacle's end, which it comes forward from again)
+// is looked for along the formation's velocity, not chased backward. With
+// controller.chase_formation_filter_s 0, it is chased along its own.
+TEST(Controller, ALostFriendGoingBackIsLookedForAlongTheFormation) {
+  ControllerParams p = pioneer_params();
+  for (const double filter_s : {p.def.chase_formation_filter_s, 0.0}) {
+    p.def.chase_formation_filter_s = filter_s;
+    ControllerState s = follower_of_robot_1();
+    Observation o = friend_ahead(p, 1, 1.5, 80.0);
+    for (int i = 0; i <= 100; ++i) {  // 10 s holding its spot, both driving +x at 0.3 m/s
+      o.t_s = 1.0 + 0.1 * i;
+      o.odometry = {0.03 * i, 0.0, 0.0};
+      s.know.in_place = true;  // as the last tick found it
+      control_step(p, s, o);
+      ASSERT_TRUE(s.friend_seen) << i;
+    }
+    if (filter_s > 0.0) {
+      EXPECT_NEAR(s.formation_v_odom_m_s.x(), 0.3, 0.03);
+      EXPECT_NEAR(s.formation_v_odom_m_s.y(), 0.0, 1e-9);
+    } else {
+      EXPECT_EQ(s.formation_v_odom_m_s, Vec2::Zero());
+    }
+    s.track.v_odom_m_s = Vec2(-0.3, 0.3);  // it turned back left round something, and vanished
+    o.blobs.clear();
+    o.laser_ranges_m.assign(181, 8.0);
+    const double last_seen_s = o.t_s;
+    for (o.t_s = last_seen_s + 0.1; o.t_s < last_seen_s + p.def.lost_timeout_s + 1.0; o.t_s += 0.1)
+      control_step(p, s, o);
+    const Command c = control_step(p, s, o);
+    ASSERT_FALSE(s.track.valid);
+    ASSERT_TRUE(s.lost_friend_odom_m.has_value());
+    if (filter_s > 0.0) {  // along the formation: straight on
+      EXPECT_NEAR(c.rspeed_rad_s, 0.0, 0.05);
+      EXPECT_GT(c.tspeed_m_s, 0.0);
+    } else {  // back to the left
+      EXPECT_GT(c.rspeed_rad_s, 0.5);
+    }
+  }
+}
+
 // Beside a wall on its left that runs on ahead, with its spot beyond the wall (the spot's
 // direction points into it), the only free way is straight ahead: the follower drives that way
 // at its correction's component along it, up to controller.detour_speed_floor_m_s, rather than

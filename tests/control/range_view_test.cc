@@ -65,5 +65,24 @@ TEST(RangeView, TheFreeHeadingNearestTheWantedOne) {
   EXPECT_FALSE(free_direction_toward(p, o, 0.0, 2.0).has_value());
 }
 
+// The same wall with gaps far left and far right: the left one is nearer straight ahead, but
+// with a preference for the right and a tie angle that takes the right gap in, the right one's
+// heading nearest the preference is taken; with no tie angle the nearest still is.
+TEST(RangeView, AFreeHeadingAboutAsNearGoesTheWayPreferred) {
+  const ControllerParams p = pioneer_params();
+  Observation o = one_hit(0, 1.0);
+  for (int deg = -90; deg <= 90; ++deg)
+    o.laser_ranges_m[static_cast<std::size_t>(90 + deg)] = (deg >= 60 || deg <= -70) ? 8.0 : 1.0;
+  const auto nearest = free_direction_toward(p, o, 0.0, 2.0);
+  ASSERT_TRUE(nearest.has_value());
+  EXPECT_GT(*nearest, 0.0);
+  const auto untied = free_direction_toward(p, o, 0.0, 2.0, std::nullopt, deg_to_rad(-85.0), 0.0);
+  EXPECT_EQ(untied, nearest);
+  const auto tied =
+      free_direction_toward(p, o, 0.0, 2.0, std::nullopt, deg_to_rad(-85.0), deg_to_rad(40.0));
+  ASSERT_TRUE(tied.has_value());
+  EXPECT_NEAR(*tied, deg_to_rad(-85.0), 1e-9);
+}
+
 }  // namespace
 }  // namespace formsim::control
