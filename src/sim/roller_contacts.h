@@ -10,7 +10,7 @@
 // physics.trim_roller_contacts, RollerContactDispatcher keeps after each narrowphase a caster's
 // deepest point (a sphere touches a plane at one point; the real caster swivels freely) and a
 // wheel's deepest point with the one farthest from it in the wheel's frame (a single point lets
-// the wheel pivot about it freely: turning in place then drifted 6 cm in 2 s in
+// the wheel pivot about it freely: turning in place then drifted 6 cm in 4 s in
 // tests/sim/physics_world_test.cc). The kept points keep their warm-started impulses. Off by
 // default: the rolling changes slightly, and docs/world-format.md says what that costs.
 #include <btBulletDynamicsCommon.h>
