@@ -233,7 +233,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   //    with its friend tracked.
   if (p.def.chase_formation_filter_s > 0.0 && obs.t_s > s.last_odom_s) {
     const double dt = obs.t_s - s.last_odom_s;
-    if (k.in_place && tr.valid && dt < 1.0)
+    if (k.in_place && tr.valid && dt < 1.0)  // a longer gap (listening again) is no velocity
       s.formation_v_odom_m_s += std::min(1.0, dt / p.def.chase_formation_filter_s) *
                                 ((odom.position() - s.last_odom_m) / dt - s.formation_v_odom_m_s);
   }

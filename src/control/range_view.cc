@@ -74,7 +74,7 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
   }
   const double half_width = p.body.chassis_half_size_m.y() + p.def.free_path_side_margin_m;
   std::optional<double> best;
-  std::vector<double> frees;
+  std::vector<double> frees;  // only with a preference: the tie-break's candidates
   for (double a = -obs.laser_fov_rad / 2; a <= obs.laser_fov_rad / 2 + 1e-9;
        a += p.def.free_direction_step_rad) {
     const Vec2 u = heading_vector(a);
@@ -83,7 +83,7 @@ std::optional<double> free_direction_toward(const ControllerParams& p, const Obs
       return along > 0.0 && along < reach_m && std::abs(u.x() * q.y() - u.y() * q.x()) < half_width;
     });
     if (!free) continue;
-    frees.push_back(a);
+    if (prefer_rad) frees.push_back(a);
     if (!best || std::abs(a - want_rad) < std::abs(*best - want_rad)) best = a;
   }
   if (best && prefer_rad) {
