@@ -222,6 +222,18 @@ bool laser_fit_jumps(const ControllerParams& p, const FriendTrack& tr, const Obs
 }
 
 // Follower's get-in-place. Returns the friend's position in B when it is tracked.
+// The time constant of the friend's velocity as it is fed forward. In place (at the last tick),
+// a friend abeam (a line's +-90 deg) has its swings about its own spot filtered out, else each
+// follower copies them and a line swings. A friend ahead (a column) has its velocity fed forward
+// as fast as it is tracked: a slower copy lags, and the lag grows down a long chain (32 robots
+// in a column snaked 10 deg at the tail with any slower copy). Between, by sin^2 of camangle.
+double feedforward_filter_s(const ControllerParams& p, const WhatDoIKnow& k) {
+  if (!k.in_place) return p.def.velocity_filter_s;
+  const double abeam = std::sin(k.slot.camangle_rad);
+  return p.def.velocity_filter_s +
+         abeam * abeam * (p.def.feedforward_filter_in_place_s - p.def.velocity_filter_s);
+}
+
 std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
                                           const Observation& obs, Command& cmd) {
   WhatDoIKnow& k = s.know;
@@ -271,9 +283,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           if (v.norm() > p.speed_max_m_s) v *= p.speed_max_m_s / v.norm();
         };
         step(tr.v_odom_m_s, p.def.velocity_filter_s);
-        // In place (at the last tick), the friend's swings about its own spot are not copied.
-        step(tr.v_feedforward_odom_m_s,
-             k.in_place ? p.def.feedforward_filter_in_place_s : p.def.velocity_filter_s);
+        step(tr.v_feedforward_odom_m_s, feedforward_filter_s(p, k));
         tr.has_velocity = true;
       };
       if (tr.valid && obs.t_s > tr.last_update_s) {

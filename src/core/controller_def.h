@@ -55,7 +55,10 @@ struct ControllerDef {
   // an estimate this slow. The friend's own corrections about its spot are then not copied down
   // the chain, where each follower amplified them (the Pioneer's 6-line: the outer pair swung
   // 0.56-0.96 m apart with a 4.5 s period, 78.5 % in formation after ft2). Out of place it is
-  // velocity_filter_s, so forming keeps pace.
+  // velocity_filter_s, so forming keeps pace. This is for a friend abeam (camangle +-90 deg); a
+  // friend ahead (a column's) is fed forward at velocity_filter_s in place too, and camangles
+  // between by sin^2(camangle): a slower copy of a friend ahead lags, and the lag grows down a
+  // chain (a 32-robot column snaked 10 deg at the tail and never formed).
   double feedforward_filter_in_place_s = 3.0;
   // ... but not while the friend turns or changes speed: when the slow estimate is this far off
   // the friend-track's, the track's is fed forward (else the formation lags round obstacles).

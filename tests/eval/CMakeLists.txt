@@ -12,5 +12,7 @@ formsim_add_test(eval_radio_test SOURCES radio_test.cc LIBS formsim_eval)
 # The Table 5 mini-battery (2 seeds, both robots; ctest -R eval_table5_battery_test): 18
 # closed-loop trials, run by CI with the rest (scripts/test).
 formsim_add_test(eval_table5_battery_test SOURCES table5_battery_test.cc LIBS formsim_eval LABELS gl)
+# The 32-robot column forms (worlds/scale/column-n32.yaml, seeds 1 and 2; about 20 s each).
+formsim_add_test(eval_scale_test SOURCES scale_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_regain_test SOURCES regain_test.cc LIBS formsim_eval LABELS gl)
 formsim_add_test(eval_rolling_shutter_test SOURCES rolling_shutter_test.cc LIBS formsim_eval LABELS gl)
