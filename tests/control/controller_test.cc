@@ -490,35 +490,43 @@ TEST(Controller, ADetourAlongAWallDoesNotCrawl) {
   EXPECT_LT(std::abs(c.rspeed_rad_s), 0.5);  // along the free way, not into the wall
 }
 
-// A follower's correction feeds its friend's velocity forward. While a follower beside its friend
-// (a line's) holds its spot that estimate is controller.feedforward_filter_in_place_s slow, so a
-// friend swinging about its own spot is not copied down the chain; out of place it is the
-// friend-track's own (forming keeps pace). Here the friend, moving ahead at 0.3 m/s, jumps
-// sideways between two fixes.
+// A follower's correction feeds its friend's velocity forward. Here the friend, moving ahead at
+// 0.3 m/s, jumps sideways between two fixes (3 cm further on, 5 cm to the right): how much the
+// friend-track's velocity and the fed-forward one change, for a follower at camangle_rad.
+struct Swing {
+  Vec2 track, feedforward;
+};
+Swing swing_after_a_jump(const ControllerParams& p, double camangle_rad, bool in_place) {
+  const Vec2 v0(0.3, 0.0);
+  ControllerState s = follower_of_robot_1(camangle_rad);
+  Observation o = friend_ahead(p, 1, 0.5, 80.0);
+  o.t_s = 1.0;
+  control_step(p, s, o);
+  EXPECT_TRUE(s.track.valid);
+  s.track.has_velocity = true;
+  s.track.v_odom_m_s = s.track.v_feedforward_odom_m_s = v0;
+  s.know.in_place = in_place;
+  o = friend_ahead(p, 1, 0.53, 92.0);
+  o.t_s = 1.1;
+  control_step(p, s, o);
+  return {s.track.v_odom_m_s - v0, s.track.v_feedforward_odom_m_s - v0};
+}
+
+// While a follower beside its friend (a line's) holds its spot the fed-forward estimate is
+// controller.feedforward_filter_in_place_s slow, so a friend swinging about its own spot is not
+// copied down the chain; out of place it is the friend-track's own (forming keeps pace).
 TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
   const ControllerParams p = pioneer_params();
-  const Vec2 v0(0.3, 0.0);
   for (const bool in_place : {false, true}) {
-    ControllerState s = follower_of_robot_1(kPi / 2);
-    Observation o = friend_ahead(p, 1, 0.5, 80.0);
-    o.t_s = 1.0;
-    control_step(p, s, o);
-    ASSERT_TRUE(s.track.valid);
-    s.track.has_velocity = true;
-    s.track.v_odom_m_s = s.track.v_feedforward_odom_m_s = v0;
-    s.know.in_place = in_place;
-    o = friend_ahead(p, 1, 0.53, 92.0);  // 3 cm further on, and 5 cm to the right
-    o.t_s = 1.1;
-    control_step(p, s, o);
-    const Vec2 fast = s.track.v_odom_m_s - v0;
-    const Vec2 swing = s.track.v_feedforward_odom_m_s - v0;
-    ASSERT_LT(fast.y(), -0.02);
+    const Swing w = swing_after_a_jump(p, kPi / 2, in_place);
+    ASSERT_LT(w.track.y(), -0.02);
     if (!in_place)
-      EXPECT_EQ(swing, fast);
+      EXPECT_EQ(w.feedforward, w.track);
     else
-      EXPECT_LT(
-          (swing - fast * (p.def.velocity_filter_s / p.def.feedforward_filter_in_place_s)).norm(),
-          1e-12);
+      EXPECT_LT((w.feedforward -
+                 w.track * (p.def.velocity_filter_s / p.def.feedforward_filter_in_place_s))
+                    .norm(),
+                1e-12);
   }
 }
 
@@ -527,26 +535,14 @@ TEST(Controller, InPlaceTheFeedForwardDoesNotCopyTheFriendsSwings) {
 // (a diamond's) the halfway filter, by sin^2 of its camangle.
 TEST(Controller, InPlaceTheFeedForwardOfAFriendAheadIsTheTracks) {
   const ControllerParams p = pioneer_params();
-  const Vec2 v0(0.3, 0.0);
   for (const double camangle_deg : {0.0, 45.0}) {
-    ControllerState s = follower_of_robot_1(deg_to_rad(camangle_deg));
-    Observation o = friend_ahead(p, 1, 0.5, 80.0);
-    o.t_s = 1.0;
-    control_step(p, s, o);
-    ASSERT_TRUE(s.track.valid);
-    s.track.has_velocity = true;
-    s.track.v_odom_m_s = s.track.v_feedforward_odom_m_s = v0;
-    s.know.in_place = true;
-    o = friend_ahead(p, 1, 0.53, 92.0);
-    o.t_s = 1.1;
-    control_step(p, s, o);
-    const Vec2 fast = s.track.v_odom_m_s - v0;
-    const Vec2 swing = s.track.v_feedforward_odom_m_s - v0;
-    ASSERT_LT(fast.y(), -0.02) << camangle_deg;
+    const Swing w = swing_after_a_jump(p, deg_to_rad(camangle_deg), true);
+    ASSERT_LT(w.track.y(), -0.02) << camangle_deg;
     const double filter_s =
         camangle_deg == 0.0 ? p.def.velocity_filter_s
                             : 0.5 * (p.def.velocity_filter_s + p.def.feedforward_filter_in_place_s);
-    EXPECT_LT((swing - fast * (p.def.velocity_filter_s / filter_s)).norm(), 1e-12) << camangle_deg;
+    EXPECT_LT((w.feedforward - w.track * (p.def.velocity_filter_s / filter_s)).norm(), 1e-12)
+        << camangle_deg;
   }
 }
 
