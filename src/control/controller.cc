@@ -221,7 +221,6 @@ bool laser_fit_jumps(const ControllerParams& p, const FriendTrack& tr, const Obs
   return (q - predicted).norm() > tol_m;
 }
 
-// Follower's get-in-place. Returns the friend's position in B when it is tracked.
 // The time constant of the friend's velocity as it is fed forward. In place (at the last tick),
 // a friend abeam (a line's +-90 deg) has its swings about its own spot filtered out, else each
 // follower copies them and a line swings. A friend ahead (a column) has its velocity fed forward
@@ -234,6 +233,7 @@ double feedforward_filter_s(const ControllerParams& p, const WhatDoIKnow& k) {
          abeam * abeam * (p.def.feedforward_filter_in_place_s - p.def.velocity_filter_s);
 }
 
+// Follower's get-in-place. Returns the friend's position in B when it is tracked.
 std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerState& s,
                                           const Observation& obs, Command& cmd) {
   WhatDoIKnow& k = s.know;

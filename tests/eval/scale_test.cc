@@ -5,6 +5,7 @@
 // Success only: its speed is benchmarks/trial_bench's business, never asserted here.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "eval/trial.h"
