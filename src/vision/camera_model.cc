@@ -1,5 +1,6 @@
 #include "vision/camera_model.h"
 
+#include "vision/gaussian_blur.h"
 #include "vision/jpeg_artifacts.h"
 
 #include <opencv2/core.hpp>
@@ -287,7 +288,8 @@ struct CameraModel::Impl {
   mutable std::array<cv::Mat, 3> planes;
   mutable std::vector<float> mosaic;
   mutable std::vector<float> noise;
-  mutable std::optional<JpegArtifacts> jpeg;  // quality > 0
+  mutable std::optional<GaussianBlur3> defocus;  // defocus_sigma_px > 0
+  mutable std::optional<JpegArtifacts> jpeg;     // quality > 0
 
   // Auto exposure: this frame's gain 2^ev from `st`, which then holds the next frame's offset.
   float auto_exposure(CameraState& st, double frame_period_s) const;
@@ -416,6 +418,7 @@ CameraModel::CameraModel(const CameraEffects& effects, const Intrinsics& k, int 
   }
 
   m.defocus_on = effects.defocus_sigma_px > 0.0;
+  if (m.defocus_on) m.defocus.emplace(effects.defocus_sigma_px);
 
   if (effects.bayer != BayerPattern::none) {
     m.bayer_on = true;
@@ -568,8 +571,8 @@ void CameraModel::apply(ImageRgba& image, double yaw_rate_rad_s, RngStream& rng,
       cv::merge(m.planes.data(), 3, m.fa);
     }
     if (m.defocus_on) {
-      cv::GaussianBlur(m.fa, m.fb, cv::Size(), m.fx.defocus_sigma_px, m.fx.defocus_sigma_px,
-                       cv::BORDER_REPLICATE);
+      m.fb.create(m.h, m.w, CV_32FC3);
+      m.defocus->apply(m.fa.ptr<float>(), m.fb.ptr<float>(), m.w, m.h);
       std::swap(m.fa, m.fb);
     }
     if (motion_on) {

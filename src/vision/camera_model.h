@@ -53,10 +53,12 @@ struct CameraState {
 // Determinism: all randomness comes from the RngStream passed in (never cv::randn), drawn in a
 // fixed order: the noise of every value in row-major order (r, g, b per pixel, or one per
 // photosite with a Bayer pattern; four normals per 64-bit word), then one salt-and-pepper word per
-// pixel (two when the pixel is hit). Arithmetic is float, rounded to 8 bits once. OpenCV's
-// float remap/blur kernels pick SIMD paths by CPU, which could change the last float bit and so, at
-// an exact rounding tie, one DN; the same machine type gives identical bytes, whatever
-// cv::setNumThreads says.
+// pixel (two when the pixel is hit). Arithmetic is float, rounded to 8 bits once. The lens remap,
+// the defocus blur (gaussian_blur.h) and the per-value stage give the same bits on every x86-64
+// (their AVX2 and baseline paths do the same operations); OpenCV's float kernels for chromatic
+// aberration and motion blur pick SIMD paths by CPU, which could change the last float bit and so,
+// at an exact rounding tie, one DN: with those on, the same machine type gives identical bytes,
+// whatever cv::setNumThreads says.
 class CameraModel {
  public:
   // Throws std::invalid_argument for a non-positive size or focal length.

@@ -14,7 +14,18 @@ namespace {
 // All arithmetic is integer, so every instruction set gives the same bytes.
 using v8 = std::int32_t __attribute__((vector_size(32)));
 using v8u = std::uint32_t __attribute__((vector_size(32)));
-using v8b = std::uint8_t __attribute__((vector_size(8)));
+using v32b = std::uint8_t __attribute__((vector_size(32)));
+
+// src[0, 8) zero-extended into the eight lanes: each half's four bytes broadcast, then shifted
+// into place (convertvector from eight bytes goes lane by lane).
+[[gnu::always_inline]] inline void load_bytes(const std::uint8_t* src, v8& out) {
+  std::uint32_t lo = 0, hi = 0;
+  std::memcpy(&lo, src, 4);
+  std::memcpy(&hi, src + 4, 4);
+  const v8u words = {lo, lo, lo, lo, hi, hi, hi, hi};
+  const v8u shift = {0, 8, 16, 24, 0, 8, 16, 24};
+  out = (v8)((words >> shift) & 0xffu);
+}
 
 // The islow DCT's rotations in 13-bit fixed point (the Loeffler-Ligtenberg-Moschytz factors
 // libjpeg uses); its first pass keeps 2 more bits than the samples, the second drops them.
@@ -113,9 +124,8 @@ template <bool kFirstPass>
                                                     const JpegArtifacts::Quantiser& q) {
   v8 d[8];
   for (std::size_t y = 0; y < 8; ++y) {
-    v8b b;
-    std::memcpy(&b, p + y * stride, sizeof b);
-    d[y] = __builtin_convertvector(b, v8) - 128;
+    load_bytes(p + y * stride, d[y]);
+    d[y] -= 128;
   }
   transpose(d);  // d[x]: one lane per row
   fdct_1d<true>(d);
@@ -163,7 +173,18 @@ struct Frame {
   std::int32_t *up_cb, *up_cr;    // one upsampled chroma row each
 };
 
-// One RGBA row to Y, Cb and Cr (jccolor.c's arithmetic), replicated to w16 columns.
+// The low byte of each lane, to dst[0, 8).
+[[gnu::always_inline]] inline void store_bytes(std::uint8_t* dst, const v8& v) {
+  // A byte shuffle of the whole vector (convertvector to 8 bytes goes lane by lane).
+  const v32b b = (v32b)v;
+  const v32b low =
+      __builtin_shufflevector(b, b, 0, 4, 8, 12, 16, 20, 24, 28, 0, 4, 8, 12, 16, 20, 24, 28, 0, 4,
+                              8, 12, 16, 20, 24, 28, 0, 4, 8, 12, 16, 20, 24, 28);
+  std::memcpy(dst, &low, 8);
+}
+
+// One RGBA row to Y, Cb and Cr (jccolor.c's arithmetic), replicated to w16 columns; eight pixels
+// at a time, the same integer operations per pixel as the scalar tail.
 [[gnu::always_inline]] inline void to_ycc(const std::uint8_t* __restrict src, int w, int w16,
                                           std::uint8_t* __restrict y, std::uint8_t* __restrict cb,
                                           std::uint8_t* __restrict cr) {
@@ -171,7 +192,16 @@ struct Frame {
   constexpr std::int32_t rcb = fix16(0.16874), gcb = fix16(0.33126), half = fix16(0.5);
   constexpr std::int32_t gcr = fix16(0.41869), bcr = fix16(0.08131);
   constexpr std::int32_t offset = (128 << 16) + kHalf16 - 1;
-  for (int x = 0; x < w; ++x) {
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    v8 px;  // one pixel per lane, little-endian RGBA
+    std::memcpy(&px, src + 4 * x, sizeof px);
+    const v8 r = px & 0xff, g = (px >> 8) & 0xff, b = (px >> 16) & 0xff;
+    store_bytes(y + x, (ry * r + gy * g + by * b + kHalf16) >> 16);
+    store_bytes(cb + x, (-rcb * r - gcb * g + half * b + offset) >> 16);
+    store_bytes(cr + x, (half * r - gcr * g - bcr * b + offset) >> 16);
+  }
+  for (; x < w; ++x) {
     const std::int32_t r = src[4 * x], g = src[4 * x + 1], b = src[4 * x + 2];
     y[x] = static_cast<std::uint8_t>((ry * r + gy * g + by * b + kHalf16) >> 16);
     cb[x] = static_cast<std::uint8_t>((-rcb * r - gcb * g + half * b + offset) >> 16);
@@ -193,7 +223,8 @@ struct Frame {
 }
 
 // One output row of chroma from its nearer and farther rows (jdsample.c's h2v2 fancy
-// upsampling: 3/4 and 1/4 vertically, then horizontally, the end columns replicated).
+// upsampling: 3/4 and 1/4 vertically, then horizontally, the end columns replicated); the
+// horizontal step eight samples (sixteen outputs) at a time.
 [[gnu::always_inline]] inline void upsample_row(const std::uint8_t* __restrict near,
                                                 const std::uint8_t* __restrict far, int n,
                                                 std::int32_t* __restrict colsum,
@@ -202,13 +233,26 @@ struct Frame {
   colsum[0] = colsum[1];
   colsum[n + 1] = colsum[n];
   const std::int32_t* cs = colsum + 1;
-  for (int j = 0; j < n; ++j) {
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {  // reads cs[j - 1, j + 9): within the guard columns
+    v8 left, mid, right;
+    std::memcpy(&left, cs + j - 1, sizeof left);
+    std::memcpy(&mid, cs + j, sizeof mid);
+    std::memcpy(&right, cs + j + 1, sizeof right);
+    const v8 even = (3 * mid + left + 8) >> 4, odd = (3 * mid + right + 7) >> 4;
+    const v8 lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
+    const v8 hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
+    std::memcpy(out + 2 * j, &lo, sizeof lo);
+    std::memcpy(out + 2 * j + 8, &hi, sizeof hi);
+  }
+  for (; j < n; ++j) {
     out[2 * j] = (3 * cs[j] + cs[j - 1] + 8) >> 4;
     out[2 * j + 1] = (3 * cs[j] + cs[j + 1] + 7) >> 4;
   }
 }
 
-// One row back to RGBA (jdcolor.c's arithmetic); alpha 255.
+// One row back to RGBA (jdcolor.c's arithmetic); alpha 255. Eight pixels at a time, the same
+// integer operations per pixel as the scalar tail.
 [[gnu::always_inline]] inline void to_rgba(const std::uint8_t* __restrict y,
                                            const std::int32_t* __restrict cb,
                                            const std::int32_t* __restrict cr, int w,
@@ -218,7 +262,25 @@ struct Frame {
   const auto clamp = [](std::int32_t v) {
     return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
   };
-  for (int x = 0; x < w; ++x) {
+  const auto clamp_lanes = [](v8& v) { v = v < 0 ? 0 : (v > 255 ? 255 : v); };
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    v8 l, b, r;
+    load_bytes(y + x, l);
+    std::memcpy(&b, cb + x, sizeof b);
+    std::memcpy(&r, cr + x, sizeof r);
+    b -= 128;
+    r -= 128;
+    v8 red = l + ((crr * r + kHalf16) >> 16);
+    v8 green = l + ((-cbg * b + kHalf16 - crg * r) >> 16);
+    v8 blue = l + ((cbb * b + kHalf16) >> 16);
+    clamp_lanes(red);
+    clamp_lanes(green);
+    clamp_lanes(blue);
+    const v8u px = (v8u)red | (v8u)green << 8 | (v8u)blue << 16 | 0xff000000u;
+    std::memcpy(out + 4 * x, &px, sizeof px);
+  }
+  for (; x < w; ++x) {
     const std::int32_t b = cb[x] - 128, r = cr[x] - 128, l = y[x];
     out[4 * x] = clamp(l + ((crr * r + kHalf16) >> 16));
     out[4 * x + 1] = clamp(l + ((-cbg * b + kHalf16 - crg * r) >> 16));
