@@ -13,7 +13,7 @@ lights:
     - {direction: [-0.3, 0.2, -1.0], color: [1, 0.97, 0.9], intensity: 0.9, shadows: false}
 obstacles: []
 robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
-# In chain order, abreast: ids 1..4 from left (+y) to right, 0.8 m apart. The conductor
+# In chain order, abreast: ids 1..4 from left (+y) to right, 1.0 m apart. The conductor
 # (id 3, the middle robot) starts at (-9.5, 0) heading +x, so the 19 m course ends at
 # (+9.5, 0); the runner keeps its heading, the seed draws the others' in +-60 deg.
 robots:

@@ -24,7 +24,7 @@ obstacles:
   - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: 1.5, y: -0.6, yaw_deg: 10}, albedo: [0.8, 0.8, 0.75]}
   - box: {size_m: [0.4, 0.4, 0.5], footprint_robot_sizes: [0.9090909090909092, 0.9090909090909092], pose: {x: 2.6, y: 0.8, yaw_deg: 35}, albedo: [0.8, 0.8, 0.75]}
 robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
-# In chain order, abreast: ids 1..4 from left (+y) to right, 0.8 m apart. The conductor
+# In chain order, abreast: ids 1..4 from left (+y) to right, 1.0 m apart. The conductor
 # (id 3, the middle robot) starts at (-9.5, 0) heading +x, so the 19 m course ends at
 # (+9.5, 0); the runner keeps its heading, the seed draws the others' in +-60 deg.
 robots:

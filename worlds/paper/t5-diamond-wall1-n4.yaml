@@ -14,7 +14,7 @@ obstacles:
   # wall1: orthogonal to the heading, centred on the conductor's path 7.5 m ahead of its start
   - box: {size_m: [0.1, 1.6, 0.5], pose: {x: -2.0, y: 0.0, yaw_deg: 0}, albedo: [0.8, 0.8, 0.75]}
 robot_model: ../../models/pioneer2dx/pioneer2dx.yaml
-# In chain order, abreast: ids 1..4 from left (+y) to right, 0.8 m apart. The conductor
+# In chain order, abreast: ids 1..4 from left (+y) to right, 1.0 m apart. The conductor
 # (id 3, the middle robot) starts at (-9.5, 0) heading +x, so the 19 m course ends at
 # (+9.5, 0); the runner keeps its heading, the seed draws the others' in +-60 deg.
 robots:
