@@ -103,6 +103,15 @@ struct PhysicsScene {
     static PhysicsScene s("worlds/scale/column-n32.yaml", {"physics.trim_roller_contacts=true"});
     return s;
   }
+  // The same with physics.lumped_caster.
+  static PhysicsScene& circle6_lumped() {
+    static PhysicsScene s("worlds/paper/t2-circle-n6.yaml", {"physics.lumped_caster=true"});
+    return s;
+  }
+  static PhysicsScene& column32_lumped() {
+    static PhysicsScene s("worlds/scale/column-n32.yaml", {"physics.lumped_caster=true"});
+    return s;
+  }
   // Never stepped after the settling second: the scan benchmarks see the same scene every run.
   static PhysicsScene& circle6_frozen() {
     static PhysicsScene s("worlds/paper/t2-circle-n6.yaml");
@@ -264,6 +273,14 @@ void BM_PhysicsStepColumn32Trimmed(benchmark::State& state) {
   physics_step(state, PhysicsScene::column32_trimmed());
 }
 BENCHMARK(BM_PhysicsStepColumn32Trimmed)->Unit(benchmark::kMicrosecond);
+void BM_PhysicsStepCircle6Lumped(benchmark::State& state) {
+  physics_step(state, PhysicsScene::circle6_lumped());
+}
+BENCHMARK(BM_PhysicsStepCircle6Lumped)->Unit(benchmark::kMicrosecond);
+void BM_PhysicsStepColumn32Lumped(benchmark::State& state) {
+  physics_step(state, PhysicsScene::column32_lumped());
+}
+BENCHMARK(BM_PhysicsStepColumn32Lumped)->Unit(benchmark::kMicrosecond);
 
 // Every robot's laser and sonar once (what one 10 Hz sensor tick costs), filtered or Bullet's.
 void range_scans(benchmark::State& state, PhysicsScene& s, sim::PhysicsWorld::RayQuery q) {

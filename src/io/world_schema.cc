@@ -22,6 +22,7 @@ const std::vector<Field<model::PhysicsSpec>>& physics_fields() {
       number("speed_limit_factor", &S::speed_limit_factor, Range::ge(1)),
       boolean("exact_rays", &S::exact_rays),
       boolean("trim_roller_contacts", &S::trim_roller_contacts),
+      boolean("lumped_caster", &S::lumped_caster),
   };
   return f;
 }

@@ -39,6 +39,9 @@ struct PhysicsSpec {
   // A wheel keeps two of its floor contact points and a caster one after each narrowphase
   // (sim/roller_contacts.h): cheaper steps, slightly different rolling.
   bool trim_roller_contacts = false;
+  // The caster ball is a child shape of the chassis body with a rolling resistance as its
+  // friction, not a body of its own on a ball joint (sim/roller_contacts.h): cheaper steps.
+  bool lumped_caster = false;
 };
 
 struct DurationSpec {

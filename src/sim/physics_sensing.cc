@@ -12,8 +12,7 @@ namespace {
 // A closest-hit ray that passes through a given robot's own bodies (the laser sits inside the
 // chassis box).
 struct IgnoringRayCallback : btCollisionWorld::ClosestRayResultCallback {
-  IgnoringRayCallback(const btVector3& from, const btVector3& to,
-                      const std::array<const btCollisionObject*, 4>& ignore)
+  IgnoringRayCallback(const btVector3& from, const btVector3& to, const RobotBodies& ignore)
       : ClosestRayResultCallback(from, to), ignore_(ignore) {}
   bool needsCollision(btBroadphaseProxy* proxy) const override {
     const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
@@ -21,7 +20,7 @@ struct IgnoringRayCallback : btCollisionWorld::ClosestRayResultCallback {
       if (o == obj) return false;
     return ClosestRayResultCallback::needsCollision(proxy);
   }
-  std::array<const btCollisionObject*, 4> ignore_;
+  RobotBodies ignore_;
 };
 
 // Any hit on the segment, skipping every part of the listed robots (by the robot index in the

@@ -69,9 +69,11 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
   const int index = static_cast<int>(robots.size());
 
   // The chassis body's frame is the centre of its box (its COM), so B is recovered exactly as
-  // X_W_chassis * translation(-chassis_center_B_m).
-  r.chassis = add_body(chassis_shape, m.chassis_mass_kg, X_W_B0 * translation(m.chassis_center_B_m),
-                       kChassisFriction, kTagRobot, index);
+  // X_W_chassis * translation(-chassis_center_B_m). A lumped caster is part of it.
+  const bool lumped = world.physics.lumped_caster;
+  r.chassis = add_body(chassis_shape, m.chassis_mass_kg + (lumped ? m.caster_mass_kg : 0.0),
+                       X_W_B0 * translation(m.chassis_center_B_m), kChassisFriction, kTagRobot,
+                       index, chassis_inertia);
 
   const double half_track = 0.5 * m.track_m;
   const Vec3 p_left_B(0.0, half_track, m.wheel_radius_m);
@@ -80,23 +82,30 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
                           m.wheel_friction, kTagRobot, index);
   r.wheel_right = add_body(wheel_shape, m.wheel_mass_kg, X_W_B0 * translation(p_right_B),
                            m.wheel_friction, kTagRobot, index);
-  r.caster = add_body(caster_shape, m.caster_mass_kg, X_W_B0 * translation(m.caster_center_B_m),
-                      kCasterFriction, kTagRobot, index);
+  if (!lumped)
+    r.caster = add_body(caster_shape, m.caster_mass_kg, X_W_B0 * translation(m.caster_center_B_m),
+                        kCasterFriction, kTagRobot, index);
 
   for (btRigidBody* b : {r.chassis, r.wheel_left, r.wheel_right, r.caster})
-    b->setActivationState(DISABLE_DEACTIVATION);
-  // What the floor-contact trim looks for (roller_contacts.h; on with trim_roller_contacts).
+    if (b) b->setActivationState(DISABLE_DEACTIVATION);
+  // What the contact pass looks for (roller_contacts.h): a lumped caster always, the rollers
+  // with trim_roller_contacts.
   r.wheel_left->setUserIndex3(kRollerWheel);
   r.wheel_right->setUserIndex3(kRollerWheel);
-  r.caster->setUserIndex3(kRollerCaster);
+  if (lumped)
+    r.chassis->setUserIndex3(kCasterCarrier);
+  else
+    r.caster->setUserIndex3(kRollerCaster);
   // Parts of one robot never collide with each other (the wheels sit in the chassis box's wheel
   // wells); joined pairs are handled by addConstraint below, these are the unjoined ones.
   r.wheel_left->setIgnoreCollisionCheck(r.wheel_right, true);
   r.wheel_right->setIgnoreCollisionCheck(r.wheel_left, true);
-  r.wheel_left->setIgnoreCollisionCheck(r.caster, true);
-  r.caster->setIgnoreCollisionCheck(r.wheel_left, true);
-  r.wheel_right->setIgnoreCollisionCheck(r.caster, true);
-  r.caster->setIgnoreCollisionCheck(r.wheel_right, true);
+  if (r.caster) {
+    r.wheel_left->setIgnoreCollisionCheck(r.caster, true);
+    r.caster->setIgnoreCollisionCheck(r.wheel_left, true);
+    r.wheel_right->setIgnoreCollisionCheck(r.caster, true);
+    r.caster->setIgnoreCollisionCheck(r.wheel_right, true);
+  }
 
   const Vec3& c = m.chassis_center_B_m;
   const btVector3 axis(0, 1, 0);
@@ -112,11 +121,13 @@ void PhysicsWorld::Impl::add_robot(const RobotInit& init) {
   r.hinge_left = hinge(r.wheel_left, p_left_B);
   r.hinge_right = hinge(r.wheel_right, p_right_B);
 
-  auto p2p = std::make_unique<btPoint2PointConstraint>(
-      *r.chassis, *r.caster, to_bt(Vec3(m.caster_center_B_m - c)), btVector3(0, 0, 0));
-  dyn->addConstraint(p2p.get(), true);
-  r.caster_joint = p2p.get();
-  constraints.push_back(std::move(p2p));
+  if (r.caster) {
+    auto p2p = std::make_unique<btPoint2PointConstraint>(
+        *r.chassis, *r.caster, to_bt(Vec3(m.caster_center_B_m - c)), btVector3(0, 0, 0));
+    dyn->addConstraint(p2p.get(), true);
+    r.caster_joint = p2p.get();
+    constraints.push_back(std::move(p2p));
+  }
 
   r.last_hinge_left_rad = static_cast<double>(r.hinge_left->getHingeAngle());
   r.last_hinge_right_rad = static_cast<double>(r.hinge_right->getHingeAngle());
@@ -146,11 +157,31 @@ PhysicsWorld::PhysicsWorld(const model::World& world, const std::vector<RobotIni
 
   const model::RobotModel& m = world.robot;
   I.accel_limit_m_s2 = model::drive_accel_limit_m_s2(m);  // the firmware's ramp (robot_model.h)
-  I.chassis_shape = I.make_shape<btBoxShape>(to_bt(Vec3(0.5 * m.chassis_size_m)));
-  I.chassis_shape->setMargin(bt(kBoxMargin));
+  auto* box = I.make_shape<btBoxShape>(to_bt(Vec3(0.5 * m.chassis_size_m)));
+  box->setMargin(bt(kBoxMargin));
+  if (world.physics.lumped_caster) {
+    // The box and the caster ball as the second child (kCasterChild).
+    const Vec3 caster_C = m.caster_center_B_m - m.chassis_center_B_m;  // in the box's frame
+    auto* compound = I.make_shape<btCompoundShape>(/*enableDynamicAabbTree=*/false, 2);
+    compound->addChildShape(to_bt(Isometry3::Identity()), box);
+    compound->addChildShape(to_bt(translation(caster_C)),
+                            I.make_shape<btSphereShape>(bt(m.caster_radius_m)));
+    I.chassis_shape = compound;
+    // The box's principal moments for its mass, plus the ball's about the box's centre (its
+    // own and the parallel-axis terms; roller_contacts.h says what is left out).
+    btVector3 inertia;
+    box->calculateLocalInertia(bt(m.chassis_mass_kg), inertia);
+    const double ball = 0.4 * m.caster_mass_kg * m.caster_radius_m * m.caster_radius_m;
+    for (int k = 0; k < 3; ++k)
+      inertia[k] +=
+          bt(ball + m.caster_mass_kg * (caster_C.squaredNorm() - caster_C[k] * caster_C[k]));
+    I.chassis_inertia = inertia;
+  } else {
+    I.chassis_shape = box;
+    I.caster_shape = I.make_shape<btSphereShape>(bt(m.caster_radius_m));
+  }
   I.wheel_shape = I.make_shape<btCylinderShape>(
       btVector3(bt(m.wheel_radius_m), bt(0.5 * m.wheel_width_m), bt(m.wheel_radius_m)));
-  I.caster_shape = I.make_shape<btSphereShape>(bt(m.caster_radius_m));
 
   I.build_static();
   for (const auto& r : robots) I.add_robot(r);

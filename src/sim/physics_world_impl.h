@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -65,7 +66,7 @@ using model::kGravity_m_s2;
 constexpr double kFloorFriction = 1.0;
 constexpr double kObstacleFriction = 0.5;
 constexpr double kChassisFriction = 0.5;
-constexpr double kCasterFriction = 0.5;
+constexpr double kCasterFriction = 0.5;  // the ball body's (a lumped caster: roller_contacts.h)
 
 // Bullet's default convex margin (4 cm) rounds box corners and shifts ray hits on boxes; 5 mm
 // keeps contacts stable while making chassis and walls as sharp as the laser needs.
@@ -113,6 +114,8 @@ struct Robot {
   btRigidBody* chassis = nullptr;
   btRigidBody* wheel_left = nullptr;
   btRigidBody* wheel_right = nullptr;
+  // The caster ball and its joint; null with physics.lumped_caster, where the ball is the
+  // chassis body's second child shape (kCasterChild).
   btRigidBody* caster = nullptr;
   btHingeConstraint* hinge_left = nullptr;
   btHingeConstraint* hinge_right = nullptr;
@@ -141,9 +144,7 @@ struct Robot {
   bool motor_failed_right = false;
   bool pan_stuck = false;
 
-  std::array<const btCollisionObject*, 4> bodies() const {
-    return {chassis, wheel_left, wheel_right, caster};
-  }
+  RobotBodies bodies() const { return {chassis, wheel_left, wheel_right, caster}; }
 };
 
 struct PhysicsWorld::Impl {
@@ -182,9 +183,12 @@ struct PhysicsWorld::Impl {
   mutable RayFilter ray_filter;            // scratch of the filtered ray query, refilled per scan
   mutable std::vector<Vec3> laser_dirs_B;  // the laser's beam directions, computed once
 
+  // The chassis box, or with lumped_caster a compound of the box and the caster ball
+  // (kCasterChild) with the inertia of both about the box's centre.
   btCollisionShape* chassis_shape = nullptr;
+  std::optional<btVector3> chassis_inertia;
   btCollisionShape* wheel_shape = nullptr;
-  btCollisionShape* caster_shape = nullptr;
+  btCollisionShape* caster_shape = nullptr;  // the ball body's (not with lumped_caster)
 
   template <class S, class... A>
   S* make_shape(A&&... args) {
@@ -194,10 +198,15 @@ struct PhysicsWorld::Impl {
     return raw;
   }
 
+  // inertia: the body's principal moments; by default the shape's for mass_kg.
   btRigidBody* add_body(btCollisionShape* shape, double mass_kg, const Isometry3& X_W,
-                        double friction, BodyTag tag, int index) {
+                        double friction, BodyTag tag, int index,
+                        std::optional<btVector3> inertia_kg_m2 = std::nullopt) {
     btVector3 inertia(0, 0, 0);
-    if (mass_kg > 0.0) shape->calculateLocalInertia(bt(mass_kg), inertia);
+    if (inertia_kg_m2)
+      inertia = *inertia_kg_m2;
+    else if (mass_kg > 0.0)
+      shape->calculateLocalInertia(bt(mass_kg), inertia);
     btRigidBody::btRigidBodyConstructionInfo info(bt(mass_kg), nullptr, shape, inertia);
     info.m_startWorldTransform = to_bt(X_W);
     info.m_friction = bt(friction);

@@ -55,21 +55,21 @@ double closest_sq_2d(double ax, double ay, double bx, double by, double s0, doub
 
 // Whether the segment P + s D, s in [0, 1], comes within kClear_m of the solid (a conservative
 // "maybe": true whenever the exact distance is below kClear_m).
-bool maybe_hits(const RayTarget& g, const Vec3& P_W, const Vec3& D_W) {
+bool maybe_hits(const RaySolid& g, const Vec3& P_W, const Vec3& D_W) {
   const Vec3 p = g.R_W_O.transpose() * (P_W - g.p_W_O);
   const Vec3 d = g.R_W_O.transpose() * D_W;
-  switch (g.solid) {
-    case RayTarget::Solid::box: {
+  switch (g.kind) {
+    case RaySolid::Kind::box: {
       const double len = d.norm();
       return len > 0.0 && crosses_box(p, d / len, -g.half_m, g.half_m, len, kClear_m);
     }
-    case RayTarget::Solid::sphere: {
+    case RaySolid::Kind::sphere: {
       const double dd = d.squaredNorm();
       const double s = dd > 0.0 ? std::clamp(-p.dot(d) / dd, 0.0, 1.0) : 0.0;
       const double r = g.half_m.x() + kClear_m;
       return (p + s * d).squaredNorm() <= r * r;
     }
-    case RayTarget::Solid::cylinder: {
+    case RaySolid::Kind::cylinder: {
       // Clip to the slab along the axis, then the closest approach to the axis in the other two.
       const int a = g.axis, i = (a + 1) % 3, j = (a + 2) % 3;
       const double h = g.half_m.y() + kClear_m;
@@ -86,16 +86,23 @@ bool maybe_hits(const RayTarget& g, const Vec3& P_W, const Vec3& D_W) {
       const double r = g.half_m.x() + kClear_m;
       return closest_sq_2d(p[i], p[j], d[i], d[j], s0, s1) <= r * r;
     }
-    case RayTarget::Solid::none:
-      break;
   }
   return true;
+}
+
+// Whether the segment may come within kClear_m of the target's shape: always for a shape
+// without solids.
+bool maybe_hits(const RayTarget& g, const Vec3& P_W, const Vec3& D_W) {
+  if (g.solid_count == 0) return true;
+  for (int k = 0; k < g.solid_count; ++k)
+    if (maybe_hits(g.solids[static_cast<std::size_t>(k)], P_W, D_W)) return true;
+  return false;
 }
 
 // Where the segment P + s D, s in [0, 1], enters the solid (s = 0 from inside); false when it
 // misses. Exact geometry in double precision: the box's faces, the sphere, the sharp cylinder
 // (its side and its caps).
-bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s_out) {
+bool exact_entry(const RaySolid& g, const Vec3& P_W, const Vec3& D_W, double& s_out) {
   const Vec3 p = g.R_W_O.transpose() * (P_W - g.p_W_O);
   const Vec3 d = g.R_W_O.transpose() * D_W;
   double s0 = 0.0, s1 = 1.0;
@@ -118,16 +125,16 @@ bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s
     s1 = std::min(s1, (-B + root) / A);
     return s0 <= s1;
   };
-  switch (g.solid) {
-    case RayTarget::Solid::box:
+  switch (g.kind) {
+    case RaySolid::Kind::box:
       if (!slab(0, g.half_m.x()) || !slab(1, g.half_m.y()) || !slab(2, g.half_m.z())) return false;
       break;
-    case RayTarget::Solid::sphere: {
+    case RaySolid::Kind::sphere: {
       const double r = g.half_m.x();
       if (!round(d.squaredNorm(), p.dot(d), p.squaredNorm() - r * r)) return false;
       break;
     }
-    case RayTarget::Solid::cylinder: {
+    case RaySolid::Kind::cylinder: {
       const int a = g.axis, i = (a + 1) % 3, j = (a + 2) % 3;
       const double r = g.half_m.x();
       if (!slab(a, g.half_m.y())) return false;
@@ -136,11 +143,22 @@ bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s
         return false;
       break;
     }
-    case RayTarget::Solid::none:
-      return false;
   }
   s_out = s0;
   return true;
+}
+
+// The smallest entry over the target's solids; false when the segment misses them all.
+bool exact_entry(const RayTarget& g, const Vec3& P_W, const Vec3& D_W, double& s_out) {
+  bool hit = false;
+  for (int k = 0; k < g.solid_count; ++k) {
+    double s = 0.0;
+    if (exact_entry(g.solids[static_cast<std::size_t>(k)], P_W, D_W, s) && (!hit || s < s_out)) {
+      s_out = s;
+      hit = true;
+    }
+  }
+  return hit;
 }
 
 // A ray's segment from -> to in double precision: P + s D, s in [0, 1], or P + t U, t in
@@ -164,7 +182,9 @@ bool reaches_box(const RayTarget& g, const Vec3& P, const Vec3& U, double length
   return crosses_box(P, U, g.box_min_W, g.box_max_W, length, kBoxSlack_m, entry);
 }
 
-// Bullet's own ray test of one object into cb (built on the first call).
+// Bullet's own ray test of one object into cb (built on the first call). A compound's children
+// are asked one by one, as Bullet asks them (it has no tree of children here:
+// enableDynamicAabbTree is off), except those the ray passes clear of.
 void bullet_ray_test(const RayTarget& g, const btVector3& from, const btVector3& to,
                      std::optional<btCollisionWorld::ClosestRayResultCallback>& cb) {
   if (!cb) cb.emplace(from, to);
@@ -174,26 +194,36 @@ void bullet_ray_test(const RayTarget& g, const btVector3& from, const btVector3&
   to_T.setIdentity();
   to_T.setOrigin(to);
   auto* o = const_cast<btCollisionObject*>(g.object);
-  btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(), o->getWorldTransform(),
-                                  *cb);
+  if (!g.compound) {
+    btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(), o->getWorldTransform(),
+                                    *cb);
+    return;
+  }
+  const Segment seg(from, to);
+  for (int k = 0; k < g.solid_count; ++k) {
+    const RaySolid& c = g.solids[static_cast<std::size_t>(k)];
+    if (maybe_hits(c, seg.P, seg.D))
+      btCollisionWorld::rayTestSingle(from_T, to_T, o, c.shape, c.T_W_S, *cb);
+  }
 }
 
-// The solid a shape is at most (its full extents, margin included), for the exact miss test.
-void read_solid(const btCollisionShape* shape, const btTransform& T, RayTarget& g) {
+// The solid a convex shape is at most (its full extents, margin included), at T; false for a
+// shape that is not an unscaled box, sphere or cylinder.
+bool read_solid(const btCollisionShape* shape, const btTransform& T, RaySolid& g) {
   const btVector3 one(1, 1, 1);
-  if (!(shape->getLocalScaling() == one)) return;
+  if (!(shape->getLocalScaling() == one)) return false;
   switch (shape->getShapeType()) {
     case BOX_SHAPE_PROXYTYPE: {
       // btBoxShape's support point is the corner at (implicit + margin): a sharp box.
       const auto* b = static_cast<const btBoxShape*>(shape);
-      g.solid = RayTarget::Solid::box;
+      g.kind = RaySolid::Kind::box;
       g.half_m = widen(b->getHalfExtentsWithoutMargin()).cwiseAbs() +
                  Vec3::Constant(static_cast<double>(b->getMargin()));
       break;
     }
     case SPHERE_SHAPE_PROXYTYPE: {
       const auto* sp = static_cast<const btSphereShape*>(shape);
-      g.solid = RayTarget::Solid::sphere;
+      g.kind = RaySolid::Kind::sphere;
       g.half_m.x() = std::max(std::abs(static_cast<double>(sp->getRadius())),
                               static_cast<double>(sp->getMargin()));
       break;
@@ -205,25 +235,46 @@ void read_solid(const btCollisionShape* shape, const btTransform& T, RayTarget& 
       const int a = c->getUpAxis();
       const Vec3 implicit = widen(c->getHalfExtentsWithoutMargin()).cwiseAbs();
       const double m = static_cast<double>(c->getMargin());
-      g.solid = RayTarget::Solid::cylinder;
+      g.kind = RaySolid::Kind::cylinder;
       g.axis = a;
       g.half_m.x() = std::max(implicit[(a + 1) % 3], implicit[(a + 2) % 3]) + m;
       g.half_m.y() = implicit[a] + m;
       break;
     }
     default:
-      return;
+      return false;
   }
   const btMatrix3x3& B = T.getBasis();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) g.R_W_O(r, c) = static_cast<double>(B[r][c]);
   g.p_W_O = widen(T.getOrigin());
+  return true;
+}
+
+// The target's solids: the shape's, or a compound's children's (none if any child has none).
+void read_solids(const btCollisionShape* shape, const btTransform& T, RayTarget& g) {
+  g.solid_count = 0;
+  if (shape->getShapeType() != COMPOUND_SHAPE_PROXYTYPE) {
+    if (read_solid(shape, T, g.solids[0])) g.solid_count = 1;
+    return;
+  }
+  const auto* c = static_cast<const btCompoundShape*>(shape);
+  const int n = c->getNumChildShapes();
+  if (n > RayTarget::kMaxSolids || !(c->getLocalScaling() == btVector3(1, 1, 1))) return;
+  for (int k = 0; k < n; ++k) {
+    RaySolid& solid = g.solids[static_cast<std::size_t>(k)];
+    // The child's pose as Bullet's compound ray test computes it.
+    solid.T_W_S = T * c->getChildTransform(k);
+    solid.shape = c->getChildShape(k);
+    if (!read_solid(solid.shape, solid.T_W_S, solid)) return;
+  }
+  g.solid_count = n;
+  g.compound = true;
 }
 
 }  // namespace
 
-void RayFilter::collect(const btCollisionWorld& world,
-                        const std::array<const btCollisionObject*, 4>& ignore) {
+void RayFilter::collect(const btCollisionWorld& world, const RobotBodies& ignore) {
   targets_.clear();
   const btCollisionObjectArray& objects = world.getCollisionObjectArray();
   for (int k = 0; k < objects.size(); ++k) {
@@ -247,7 +298,7 @@ void RayFilter::collect(const btCollisionWorld& world,
       g.box_max_W = widen(proxy->leaf->volume.Maxs());
       g.centre_W = 0.5 * (g.box_min_W + g.box_max_W);
       g.radius_m = 0.5 * (g.box_max_W - g.box_min_W).norm() + kBoxSlack_m;
-      read_solid(shape, o->getWorldTransform(), g);
+      read_solids(shape, o->getWorldTransform(), g);
     }
     targets_.push_back(g);
   }
@@ -276,7 +327,7 @@ bool RayFilter::cast_exact(const btVector3& from, const btVector3& to,
     double entry_m = 0.0;
     if (!reaches_box(g, P, U, length, &entry_m)) continue;
     if (entry_m > best * length) continue;  // the shape lies inside its box: no nearer hit here
-    if (g.solid != RayTarget::Solid::none) {
+    if (g.solid_count > 0) {
       double s = 0.0;
       if (exact_entry(g, P, D, s)) best = std::min(best, s);
       continue;

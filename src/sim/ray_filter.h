@@ -16,7 +16,7 @@
 // triangle test returns at once then), and runs Bullet's own rayTestSingle on the rest, except a
 // box, sphere or cylinder that the ray passes more than kClear_m clear of (an exact test on the
 // shape's full extents, margin included). That spares most convex casts, which were most of a
-// scan (a beam crosses the boxes of robots' wheels and casters far more often than the shapes).
+// scan (a beam crosses the boxes of robots' wheels far more often than the shapes).
 //
 // What it changes: Bullet's convex cast stops once the ray is within 1 cm of the shape
 // (btSubsimplexConvexCast's tolerance, a squared distance of 1e-4 m^2), so grazing rays report
@@ -37,15 +37,31 @@ namespace formsim::sim {
 // earnest is still computed by Bullet.
 inline constexpr double kClear_m = 0.011;
 
-struct RayTarget {
-  const btCollisionObject* object = nullptr;
-  bool plane = false;  // a btStaticPlaneShape: n . x = offset
-  // The exact miss test: the shape in its own frame O (unscaled boxes, spheres, cylinders).
-  enum class Solid { none, box, sphere, cylinder } solid = Solid::none;
+// A robot's own parts, which its rays pass through: the chassis, the wheels, the caster ball
+// (null when it is a child shape of the chassis).
+using RobotBodies = std::array<const btCollisionObject*, 4>;
+
+// One convex solid of a target in its own frame O, for the exact miss test (unscaled boxes,
+// spheres, cylinders, their full extents).
+struct RaySolid {
+  enum class Kind { box, sphere, cylinder } kind = Kind::box;
+  const btCollisionShape* shape = nullptr;  // a compound's child: the child and its world pose
+  btTransform T_W_S = btTransform::getIdentity();
   Mat3 R_W_O = Mat3::Identity();
   Vec3 p_W_O = Vec3::Zero();
   Vec3 half_m = Vec3::Zero();  // box: half extents; sphere: x radius; cylinder: x radius, y half
   int axis = 2;                // cylinder: its axis in O
+};
+
+struct RayTarget {
+  const btCollisionObject* object = nullptr;
+  bool plane = false;  // a btStaticPlaneShape: n . x = offset
+  // The shape as solids: one for a box, sphere or cylinder, one per child for a compound of
+  // those (a robot's chassis and caster); none for other shapes, which only Bullet tests.
+  static constexpr int kMaxSolids = 2;
+  std::array<RaySolid, kMaxSolids> solids{};
+  int solid_count = 0;
+  bool compound = false;  // the solids are a compound's children
   Vec3 plane_normal_W = Vec3::UnitZ();
   double plane_offset_m = 0.0;
   Vec3 box_min_W, box_max_W;  // the broadphase leaf's box (contains the proxy's AABB)
@@ -56,8 +72,7 @@ struct RayTarget {
 class RayFilter {
  public:
   // Reads every collision object of the world except `ignore` (a robot's own parts).
-  void collect(const btCollisionWorld& world,
-               const std::array<const btCollisionObject*, 4>& ignore);
+  void collect(const btCollisionWorld& world, const RobotBodies& ignore);
 
   const std::vector<RayTarget>& targets() const { return targets_; }
 

@@ -35,22 +35,38 @@ void trim_roller_manifold(btPersistentManifold& m, RollerKind kind, bool roller_
   }
 }
 
+void set_caster_friction(btPersistentManifold& m) {
+  const bool on0 = m.getBody0()->getUserIndex3() == kCasterCarrier;
+  const bool on1 = m.getBody1()->getUserIndex3() == kCasterCarrier;
+  for (int k = 0; k < m.getNumContacts(); ++k) {
+    btManifoldPoint& p = m.getContactPoint(k);
+    // m_index0 and m_index1 are the child shapes of body 0 and body 1 (Bullet's compound
+    // algorithm sets them; -1 for a shape that is not a compound).
+    if ((on0 && p.m_index0 == kCasterChild) || (on1 && p.m_index1 == kCasterChild)) {
+      p.m_combinedFriction = kLumpedCasterFriction;  // in place of body x body
+      p.m_combinedRollingFriction = 0;
+      p.m_combinedSpinningFriction = 0;
+    }
+  }
+}
+
 void RollerContactDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* pairs,
                                                         const btDispatcherInfo& info,
                                                         btDispatcher* dispatcher) {
   btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
-  if (!floor_) return;  // trimming off
   for (int i = 0; i < getNumManifolds(); ++i) {
     btPersistentManifold* m = getManifoldByIndexInternal(i);
-    if (m->getNumContacts() < 2) continue;
-    const btCollisionObject* roller = m->getBody0();
-    if (m->getBody1() != floor_) {
-      if (roller != floor_) continue;
-      roller = m->getBody1();
-    }
+    if (m->getNumContacts() == 0) continue;
+    const btCollisionObject* b0 = m->getBody0();
+    const btCollisionObject* b1 = m->getBody1();
+    if (b0->getUserIndex3() == kCasterCarrier || b1->getUserIndex3() == kCasterCarrier)
+      set_caster_friction(*m);
+    if (!floor_ || m->getNumContacts() < 2) continue;  // trimming off, or nothing to trim
+    const btCollisionObject* roller = b1 == floor_ ? b0 : b0 == floor_ ? b1 : nullptr;
+    if (!roller) continue;
     const int kind = roller->getUserIndex3();
-    if (kind != kRollerWheel && kind != kRollerCaster) continue;
-    trim_roller_manifold(*m, static_cast<RollerKind>(kind), roller == m->getBody0());
+    if (kind == kRollerWheel || kind == kRollerCaster)
+      trim_roller_manifold(*m, static_cast<RollerKind>(kind), roller == b0);
   }
 }
 

@@ -153,15 +153,14 @@ TEST(PhysicsWorld, DrivesAnArc) {
   EXPECT_NEAR(p.yaw_rad, 1.5, 0.15);
 }
 
-// physics.trim_roller_contacts changes the rolling a little, not how the robot drives: an arc and
-// a turn in place end within 2 cm and 0.05 rad of the untrimmed run (which they do not equal, so
-// the key is live).
-TEST(PhysicsWorld, TrimmedRollerContactsDriveAsTheUntrimmed) {
-  model::World trimmed = make_world();
-  trimmed.physics.trim_roller_contacts = true;
+// A physics variant drives as the default model does: an arc and a turn in place end within 2 cm
+// and 0.05 rad of the default's (which they do not equal, so the variant is live). Calls
+// after_drive(variant world) after each.
+template <class AfterDrive>
+void expect_drives_as_the_default(const model::World& variant, const AfterDrive& after_drive) {
   for (const auto& [v_m_s, w_rad_s] : {std::pair{0.3, 0.3}, std::pair{0.0, 0.5}}) {
     PhysicsWorld a(make_world(), {{1, {0, 0, 0}}});
-    PhysicsWorld b(trimmed, {{1, {0, 0, 0}}});
+    PhysicsWorld b(variant, {{1, {0, 0, 0}}});
     a.set_drive(0, v_m_s, w_rad_s);
     b.set_drive(0, v_m_s, w_rad_s);
     run(a, 4.0);
@@ -170,7 +169,39 @@ TEST(PhysicsWorld, TrimmedRollerContactsDriveAsTheUntrimmed) {
     EXPECT_LT((pa.position() - pb.position()).norm(), 0.02) << v_m_s;
     EXPECT_NEAR(wrap_angle_rad(pa.yaw_rad - pb.yaw_rad), 0.0, 0.05) << v_m_s;
     EXPECT_FALSE(pa.x_m == pb.x_m && pa.y_m == pb.y_m && pa.yaw_rad == pb.yaw_rad) << v_m_s;
+    after_drive(b);
   }
+}
+
+// physics.trim_roller_contacts changes the rolling a little, not how the robot drives.
+TEST(PhysicsWorld, TrimmedRollerContactsDriveAsTheUntrimmed) {
+  model::World trimmed = make_world();
+  trimmed.physics.trim_roller_contacts = true;
+  expect_drives_as_the_default(trimmed, [](PhysicsWorld&) {});
+}
+
+// physics.lumped_caster: the robot rests level on its wheels and the caster shape, drives as with
+// the jointed ball, and braked it stays put.
+TEST(PhysicsWorld, LumpedCasterDrivesAsTheJointedBall) {
+  model::World lumped = make_world();
+  lumped.physics.lumped_caster = true;
+  {
+    PhysicsWorld pw(lumped, {{1, {2.0, 1.0, 0.3}}});
+    run(pw, 2.0);
+    const Isometry3 X = pw.X_W_B(0);
+    EXPECT_NEAR(X.translation().z(), 0.0, 0.005);
+    EXPECT_LT(std::abs(pitch_rad(X)), deg_to_rad(1.0));
+    EXPECT_LT(std::abs(roll_rad(X)), deg_to_rad(1.0));
+    EXPECT_LT(pw.robot_velocity_W_m_s(0).norm(), 1e-3);
+  }
+  expect_drives_as_the_default(lumped, [](PhysicsWorld& pw) {
+    // Braked (inert), it creeps well under a millimetre a second.
+    pw.make_inert(0);
+    run(pw, 1.0);
+    const Pose2 stopped = pw.robot_pose_W(0);
+    run(pw, 2.0);
+    EXPECT_LT((pw.robot_pose_W(0).position() - stopped.position()).norm(), 2e-3);
+  });
 }
 
 TEST(PhysicsWorld, OdometryCountsWheelTurns) {

@@ -1,6 +1,6 @@
-// The floor-contact trim of sim/roller_contacts.h: on a hand-made manifold (which points stay),
-// and in a real Bullet world where a wheel and a ball roll over the floor plane and a box slides
-// beside them.
+// The contact pass of sim/roller_contacts.h: the floor-contact trim on a hand-made manifold
+// (which points stay) and in a real Bullet world where a wheel and a ball roll over the floor
+// plane and a box slides beside them; a lumped caster's friction in a real world.
 #include "sim/roller_contacts.h"
 
 #include <gtest/gtest.h>
@@ -131,6 +131,61 @@ TEST(RollerContacts, RollingWheelsAndBallsKeepFewPointsOtherBodiesAll) {
   EXPECT_EQ(trimmed.wheel, 2);
   EXPECT_EQ(trimmed.ball, 1);
   EXPECT_EQ(trimmed.box, 4);
+}
+
+// A chassis-like compound (a box, and a ball as child kCasterChild) pushed along x at 0.5 m/s on
+// the floor plane (friction 1 x 1) for half a second, resting on `resting_on` (the other child
+// held above the floor), tagged as a caster carrier or not: how far it slid.
+double slid_m(bool carrier, int resting_on) {
+  btDefaultCollisionConfiguration config;
+  RollerContactDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81f));
+  btStaticPlaneShape plane(btVector3(0, 0, 1), 0);
+  btBoxShape box(btVector3(0.1f, 0.1f, 0.05f));
+  btSphereShape ball(0.03f);
+  btCompoundShape chassis(false, 2);
+  btTransform T;
+  T.setIdentity();
+  chassis.addChildShape(T, &box);
+  // On the box's resting: the ball beside it, 2 cm up; on the ball's: the box 5 cm up.
+  T.setOrigin(resting_on == kCasterChild ? btVector3(0, 0, -0.08f) : btVector3(0.2f, 0, 0.01f));
+  chassis.addChildShape(T, &ball);
+  btRigidBody::btRigidBodyConstructionInfo floor_info(0, nullptr, &plane);
+  floor_info.m_friction = 1;
+  btRigidBody floor(floor_info);
+  btVector3 inertia;
+  chassis.calculateLocalInertia(1, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(1, nullptr, &chassis, inertia);
+  info.m_friction = 1;
+  // Resting on the ball (its centre 3 cm up) or on the box (5 cm up).
+  info.m_startWorldTransform.setIdentity();
+  info.m_startWorldTransform.setOrigin(btVector3(0, 0, resting_on == kCasterChild ? 0.11f : 0.05f));
+  btRigidBody body(info);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  body.setAngularFactor(0);  // no tipping: only the sliding is measured
+  if (carrier) body.setUserIndex3(kCasterCarrier);
+  world.addRigidBody(&floor);
+  world.addRigidBody(&body);
+  for (int step = 0; step < 24; ++step) world.stepSimulation(1.0f / 240, 0, 1.0f / 240);  // settle
+  const btScalar x0 = body.getWorldTransform().getOrigin().x();
+  body.setLinearVelocity(btVector3(0.5f, 0, 0));
+  for (int step = 0; step < 120; ++step) world.stepSimulation(1.0f / 240, 0, 1.0f / 240);
+  const double slid = static_cast<double>(body.getWorldTransform().getOrigin().x() - x0);
+  world.removeRigidBody(&body);
+  world.removeRigidBody(&floor);
+  return slid;
+}
+
+TEST(RollerContacts, ACarriedCasterRollsOnTheRestKeepsItsFriction) {
+  // On the caster: 0.5 m/s for 0.5 s against kLumpedCasterFriction's deceleration. With friction 1
+  // a 0.5 m/s slide stops within 2.6 cm.
+  const double mu_g = static_cast<double>(kLumpedCasterFriction) * 9.81;
+  EXPECT_NEAR(slid_m(true, kCasterChild), 0.5 * 0.5 - 0.5 * mu_g * 0.5 * 0.5, 0.005);
+  EXPECT_LT(slid_m(false, kCasterChild), 0.03);
+  EXPECT_LT(slid_m(true, 0), 0.03);  // the box child keeps its friction
 }
 
 }  // namespace
