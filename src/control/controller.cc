@@ -142,14 +142,14 @@ Occlusion occlusion_of(const ControllerParams& p, const Observation& obs, const 
   const Vec2 rel = target_B - p.body.laser_mount_B_m;
   const double bearing = std::atan2(rel.y(), rel.x());
   if (std::abs(bearing) > obs.laser_fov_rad / 2) return o;  // behind: the laser cannot tell
-  const double near = laser_min_in(obs, bearing, p.regain.window_rad);
-  if (!(near < rel.norm() - p.regain.occlusion_margin_m)) return o;
+  const double near = laser_min_in(obs, bearing, p.def.regain.window_rad);
+  if (!(near < rel.norm() - p.def.regain.occlusion_margin_m)) return o;
   o.hidden = true;
   o.range_m = near;
   const double step = obs.laser_fov_rad / static_cast<double>(n - 1);
   const double first = -obs.laser_fov_rad / 2;
   const auto i0 = static_cast<long>(std::lround((bearing - first) / step));
-  const double clear = rel.norm() - p.regain.occlusion_margin_m;
+  const double clear = rel.norm() - p.def.regain.occlusion_margin_m;
   for (long i = i0; i < static_cast<long>(n); ++i)
     if (obs.laser_ranges_m[static_cast<std::size_t>(i)] > clear) {
       o.left_rad = first + step * static_cast<double>(i);
@@ -188,7 +188,8 @@ bool regain_line_of_sight(const ControllerParams& p, ControllerState& s, const O
       free_direction_toward(p, obs, want, std::min(p.def.chase_clearance_m, occ.range_m + 0.5));
   // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
   if (dir && laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {
-    cmd.tspeed_m_s = std::abs(*dir) < p.def.chase_drive_half_angle_rad ? p.regain.speed_m_s : 0.0;
+    cmd.tspeed_m_s =
+        std::abs(*dir) < p.def.chase_drive_half_angle_rad ? p.def.regain.speed_m_s : 0.0;
     cmd.rspeed_rad_s = std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
   } else {
     cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
@@ -334,13 +335,13 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
   // 1b. A friend unseen for a while whose estimate the laser shows behind an obstacle: move to
   //     see it again instead of waiting where it vanished. The estimate is the track's while it
   //     predicts, then the last fix moved on at the velocity it had, for a while.
-  if (p.regain.enabled && !s.friend_seen) {
+  if (p.def.regain.enabled && !s.friend_seen) {
     std::optional<Vec2> hidden_odom;
-    if (tr.valid && obs.t_s - tr.last_seen_s > p.regain.after_s) {
+    if (tr.valid && obs.t_s - tr.last_seen_s > p.def.regain.after_s) {
       hidden_odom = tr.p_odom_m;
     } else if (!tr.valid && s.lost_friend_odom_m &&
                obs.t_s - s.lost_at_s < p.def.chase_lost_friend_s) {
-      const double dt = std::min(obs.t_s - s.lost_seen_s, p.regain.prediction_max_s);
+      const double dt = std::min(obs.t_s - s.lost_seen_s, p.def.regain.prediction_max_s);
       hidden_odom = *s.lost_friend_odom_m + dt * s.lost_friend_v_odom_m_s;
     }
     if (hidden_odom) {
@@ -365,7 +366,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       // It went on at the velocity it had (the formation moves on; an evading friend went on
       // round its obstacle), so it is looked for where that has carried it by now.
       const double predict_max_s =
-          p.regain.enabled ? p.regain.prediction_max_s : p.def.chase_lost_friend_s;
+          p.def.regain.enabled ? p.def.regain.prediction_max_s : p.def.chase_lost_friend_s;
       const Vec2 target_odom =
           *s.lost_friend_odom_m +
           std::min(obs.t_s - s.lost_seen_s, predict_max_s) * s.lost_friend_v_odom_m_s;
@@ -384,7 +385,8 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
         if (dir &&
             laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {
           // A lost friend's estimate moves on: chase it faster than it moves.
-          const double speed = p.regain.enabled ? p.regain.speed_m_s : p.def.chase_speed_m_s;
+          const double speed =
+              p.def.regain.enabled ? p.def.regain.speed_m_s : p.def.chase_speed_m_s;
           cmd.tspeed_m_s = std::abs(*dir) < p.def.chase_drive_half_angle_rad ? speed : 0.0;
           cmd.rspeed_rad_s =
               std::clamp(p.def.k_bearing * *dir, -p.rspeed_max_rad_s, p.rspeed_max_rad_s);
@@ -397,19 +399,19 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
       }
       s.lost_friend_odom_m.reset();  // got there and it is not in view: search in place
     }
-    cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad, !p.regain.enabled);
+    cmd.pan_target_rad = sweep_pan(p, s, obs, k.slot.camangle_rad, !p.def.regain.enabled);
     // After a fruitless sweep the friend is behind the pan range: turn as well, one way, until
     // the sweeping camera has covered the blind sector behind.
     cmd.rspeed_rad_s = s.search_sweeps >= 1 ? s.search_turn_sign * p.def.search_turn_rad_s : 0.0;
     // Never turn in place for long: after turn_max_s, move on along the heading the search began
     // with (a friend out of the camera's reach from here may be in reach from further along),
     // turning back to it on an arc, for translate_s of driving; then turn in place again.
-    if (p.regain.enabled && s.search_sweeps >= 1) {
+    if (p.def.regain.enabled && s.search_sweeps >= 1) {
       if (s.search_turn_since_s < 0.0) {
         s.search_turn_since_s = obs.t_s;
         s.search_heading_rad = odom.yaw_rad;  // the search's first turn: where it headed
       }
-      if (!s.search_translating && obs.t_s - s.search_turn_since_s >= p.regain.turn_max_s) {
+      if (!s.search_translating && obs.t_s - s.search_turn_since_s >= p.def.regain.turn_max_s) {
         s.search_translating = true;
         s.search_drive_since_s = -1.0;
       }
@@ -430,7 +432,7 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           cmd.rspeed_rad_s = std::copysign(p.def.chase_reverse_turn_rad_s, want);
         }
         if (s.search_drive_since_s >= 0.0 &&
-            obs.t_s - s.search_drive_since_s >= p.regain.translate_s) {
+            obs.t_s - s.search_drive_since_s >= p.def.regain.translate_s) {
           s.search_translating = false;
           s.search_turn_since_s = obs.t_s;
         }

@@ -21,33 +21,11 @@
 
 namespace formsim::control {
 
-// Regaining the line of sight to a friend hidden behind an obstacle, rather than waiting for it
-// where it vanished, and searching without turning in place for long. Controller tunables, not
-// yet world keys. Off: with it on, the 10-seed paper battery lost (Pioneer: 143 of 180 runs
-// successful against 173, ft2 later in Tables 1-2, Table 5's obstacle field 2/10 against 4/10;
-// measured before the laser's exact miss test). Not yet known why; a suspect is that the laser
-// cannot tell a robot from an obstacle, so that followers also sidestep robots that hide their
-// friends while forming.
-struct RegainDef {
-  bool enabled = false;
-  double after_s = 0.5;  // a friend unseen this long, whose estimate the laser shows hidden
-  // A laser hit this much short of the friend's estimated position hides it ...
-  double occlusion_margin_m = 0.35;
-  double window_rad = deg_to_rad(4.0);  // ... among the beams this close to its bearing
-  double speed_m_s = 0.4;  // driving round the occluder's edge, or after a lost friend's estimate
-  double prediction_max_s = 10.0;  // a lost friend's estimate moves on at most this long
-  // Searching in place: turn at most this long, then drive this long along free space.
-  double turn_max_s = 4.0;
-  double translate_s = 2.0;
-};
-
 // Everything one controller runs on: its own settings as the world gives them (`def`), and what
 // the robot knows of the rest of the world. eval::controller_params_for derives it from the world
 // in one place; the members below `def` are copies of other sections or values derived from them.
-// `regain` is the controller's own (not yet world keys).
 struct ControllerParams {
-  ControllerDef def;  // the world's `controller` section
-  RegainDef regain;
+  ControllerDef def;                                          // the world's `controller` section
   double d_desired_m = formation::kDefaultDesiredDistance_m;  // formation.d_desired_m
   // The controller's speed limits capped by the robot's (derived).
   double speed_max_m_s = ControllerDef{}.follower_speed_max_m_s;

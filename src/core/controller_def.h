@@ -8,6 +8,26 @@
 
 namespace formsim {
 
+// Regaining the line of sight to a friend hidden behind an obstacle, rather than waiting for it
+// where it vanished, and searching without turning in place for long: the `controller.regain`
+// map. Off: with it on, the paper battery lost (measured before the laser's exact miss test: the
+// Pioneer's 10-seed battery 143 of 180 runs against 173; on a later controller Table 5 over
+// seeds 1-30 163 -> 129 of 180). Not yet known why; a suspect is that the laser cannot tell a
+// robot from an obstacle, so that followers also sidestep robots that hide their friends while
+// forming.
+struct RegainDef {
+  bool enabled = false;
+  double after_s = 0.5;  // a friend unseen this long, whose estimate the laser shows hidden
+  // A laser hit this much short of the friend's estimated position hides it ...
+  double occlusion_margin_m = 0.35;
+  double window_rad = deg_to_rad(4.0);  // ... among the beams this close to its bearing
+  double speed_m_s = 0.4;  // driving round the occluder's edge, or after a lost friend's estimate
+  double prediction_max_s = 10.0;  // a lost friend's estimate moves on at most this long
+  // Searching in place: turn at most this long, then drive this long along free space.
+  double turn_max_s = 4.0;
+  double translate_s = 2.0;
+};
+
 struct ControllerDef {
   double rate_hz = 10.0;  // control ticks per second
 
@@ -166,6 +186,8 @@ struct ControllerDef {
   double stuck_move_m = 0.05;
   double stuck_turn_rad = deg_to_rad(30.0);
   double stuck_backoff_s = 1.0;
+
+  RegainDef regain;  // the `controller.regain` map
 };
 
 }  // namespace formsim

@@ -355,6 +355,7 @@ void WorldReader::read(const Node& root, model::World& w) {
   const MapView ctl = top.map("controller", keys_at("controller"));
   auto& c = w.controller;
   const bool ctl_rate_ok = read_fields(ctl, schema::controller_fields(), c).ok("rate_hz");
+  read_fields(ctl.map("regain", keys_at("controller.regain")), schema::regain_fields(), c.regain);
 
   const MapView radio = top.map("radio", keys_at("radio"));
   auto& ra = w.radio;

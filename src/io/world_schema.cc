@@ -281,6 +281,22 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
   return f;
 }
 
+const std::vector<Field<RegainDef>>& regain_fields() {
+  using S = RegainDef;
+  const Range gt0 = Range::gt(0), ge0 = Range::ge(0);
+  static const std::vector<Field<S>> f = {
+      boolean("enabled", &S::enabled),
+      number("after_s", &S::after_s, ge0),
+      number("occlusion_margin_m", &S::occlusion_margin_m, ge0),
+      degrees("window_deg", &S::window_rad, gt0),
+      number("speed_m_s", &S::speed_m_s, gt0),
+      number("prediction_max_s", &S::prediction_max_s, ge0),
+      number("turn_max_s", &S::turn_max_s, gt0),
+      number("translate_s", &S::translate_s, gt0),
+  };
+  return f;
+}
+
 const std::vector<Field<RadioParams>>& radio_fields() {
   using S = RadioParams;
   static const std::vector<Field<S>> f = {
@@ -385,7 +401,8 @@ const std::vector<Section>& sections() {
       {"laser", keys_of(laser_fields())},
       {"sonar", keys_of(sonar_fields())},
       {"odometry", keys_of(odometry_fields())},
-      {"controller", concat(keys_of(controller_fields()), {"robots"})},
+      {"controller", concat(keys_of(controller_fields()), {"robots", "regain"})},
+      {"controller.regain", keys_of(regain_fields())},
       // controller.robots and detector.robots are maps keyed by robot id (id_keyed_maps()).
       {"controller.robots.<id>", {"plugin", "python", "params"}},
       {"radio", keys_of(radio_fields())},

@@ -128,6 +128,7 @@ const std::vector<Field<model::LaserSpec>>& laser_fields();
 const std::vector<Field<model::SonarSpec>>& sonar_fields();
 const std::vector<Field<model::OdometrySpec>>& odometry_fields();
 const std::vector<Field<ControllerDef>>& controller_fields();
+const std::vector<Field<RegainDef>>& regain_fields();
 const std::vector<Field<RadioParams>>& radio_fields();
 const std::vector<Field<model::EvaluationSpec>>& evaluation_fields();
 const std::vector<Field<OracleParams>>& oracle_fields();

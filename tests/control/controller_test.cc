@@ -276,7 +276,7 @@ TEST(Controller, ALaserFitFarFromTheTrackIsNotTaken) {
 // on toward its spot behind the occluder.
 TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   ControllerParams p = pioneer_params();
-  p.regain.enabled = true;
+  p.def.regain.enabled = true;
   ControllerState s = follower_of_robot_1();
   s.track.valid = true;
   s.track.p_odom_m = Vec2(2.0, 0.0);
@@ -293,7 +293,7 @@ TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
   EXPECT_EQ(s.regain_side, -1.0);
 
   // The same without the regain: the follower goes on for its spot behind the occluder.
-  p.regain.enabled = false;
+  p.def.regain.enabled = false;
   ControllerState s2 = s;
   s2.regain_side = 0.0;
   control_step(p, s2, o);
@@ -304,7 +304,7 @@ TEST(Controller, RegainsTheLineOfSightRoundAnOccluder) {
 // heading it began with (no turning in place for long).
 TEST(Controller, SearchTurnsInPlaceOnlyForAWhile) {
   ControllerParams p = pioneer_params();
-  p.regain.enabled = true;
+  p.def.regain.enabled = true;
   ControllerState s = follower_of_robot_1();
   Observation o;
   o.camera_fresh = true;
@@ -317,7 +317,7 @@ TEST(Controller, SearchTurnsInPlaceOnlyForAWhile) {
   Command c = control_step(p, s, o);
   EXPECT_EQ(c.tspeed_m_s, 0.0);
   EXPECT_NE(c.rspeed_rad_s, 0.0);  // turning in place, for now
-  o.t_s = 10.0 + p.regain.turn_max_s + 0.1;
+  o.t_s = 10.0 + p.def.regain.turn_max_s + 0.1;
   o.odometry.yaw_rad = 0.1;  // nearly back on the heading the search began with
   c = control_step(p, s, o);
   EXPECT_GT(c.tspeed_m_s, 0.0);  // driving on

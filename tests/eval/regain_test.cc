@@ -25,7 +25,7 @@ Outcome run(bool regain) {
   const model::World world =
       testing::load_project_world("tests/eval/data/hidden-friend-cylinder.yaml");
   control::ControllerParams params = controller_params_for(world);
-  params.regain.enabled = regain;
+  params.def.regain.enabled = regain;
   TrialConfig cfg;
   cfg.seed = 1;
   cfg.make_controller = [&](int id) -> std::unique_ptr<formsim::Controller> {

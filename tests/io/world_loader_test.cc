@@ -127,6 +127,11 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_EQ(c.heading_return_gain, 0.7);
   EXPECT_TRUE(c.dead_zone);
   EXPECT_EQ(c.dead_zone_m, 0.08);
+  // The line-of-sight regain: the keys given, the rest RegainDef's.
+  EXPECT_TRUE(c.regain.enabled);
+  EXPECT_NEAR(c.regain.window_rad, deg_to_rad(6.0), kTol);
+  EXPECT_EQ(c.regain.turn_max_s, 3.0);
+  EXPECT_EQ(c.regain.after_s, RegainDef{}.after_s);
 
   EXPECT_EQ(w->radio.heartbeat_hz, 4.0);
   EXPECT_EQ(w->radio.conductor_msg_hz, 1.0);
@@ -166,6 +171,7 @@ TEST(WorldLoader, MinimalWorldTakesTheDefaults) {
   EXPECT_EQ(c.heading_return_gain, def.controller.heading_return_gain);
   EXPECT_EQ(c.dead_zone, def.controller.dead_zone);
   EXPECT_EQ(c.dead_zone_m, def.controller.dead_zone_m);
+  EXPECT_FALSE(c.regain.enabled);
   EXPECT_EQ(w->radio.heartbeat_hz, def.radio.heartbeat_hz);
   EXPECT_EQ(w->radio.conductor_msg_hz, def.radio.conductor_msg_hz);
   EXPECT_EQ(w->radio.loss, def.radio.loss);
@@ -452,7 +458,11 @@ TEST(WorldLoaderErrors, ControllerLookAheadSonarAndDeadZone) {
                 f + ":9:17: error: 'controller.sonar_stop_m' must be >= 0, got -1\n" +         //
                 f + ":10:24: error: 'controller.heading_return_gain' must be >= 0, got -0.5\n" + f +
                 ":11:14: error: expected true or false for 'controller.dead_zone', got 'yes'\n" +
-                f + ":12:16: error: 'controller.dead_zone_m' must be >= 0, got -0.01\n");
+                f + ":12:16: error: 'controller.dead_zone_m' must be >= 0, got -0.01\n" + f +
+                ":13:23: error: 'controller.regain.speed_m_s' must be > 0, got 0\n" + f +
+                ":13:26: error: unknown key 'turns' in 'controller.regain' (expected one of: "
+                "enabled, after_s, occlusion_margin_m, window_deg, speed_m_s, prediction_max_s, "
+                "turn_max_s, translate_s)\n");
 }
 
 TEST(WorldLoaderErrors, RadioValues) {

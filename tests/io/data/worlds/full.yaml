@@ -42,6 +42,7 @@ controller:
   heading_return_gain: 0.7
   dead_zone: true
   dead_zone_m: 0.08
+  regain: {enabled: true, window_deg: 6, turn_max_s: 3}
 radio:
   heartbeat_hz: 4
   conductor_msg_hz: 1

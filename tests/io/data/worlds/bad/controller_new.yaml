@@ -10,3 +10,4 @@ controller:
   heading_return_gain: -0.5
   dead_zone: yes
   dead_zone_m: -0.01
+  regain: {speed_m_s: 0, turns: 2}
