@@ -21,6 +21,7 @@ void PhysicsWorld::Impl::build_static() {
   btRigidBody* floor =
       add_body(floor_shape, 0.0, Isometry3::Identity(), kFloorFriction, kTagFloor, 0);
   if (world.physics.trim_roller_contacts) dispatcher->set_floor(floor);
+  dispatcher->set_lumped_casters(world.physics.lumped_caster);
 
   for (std::size_t oi = 0; oi < world.obstacles.size(); ++oi) {
     const model::Obstacle& ob = world.obstacles[oi];

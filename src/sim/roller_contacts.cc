@@ -54,12 +54,14 @@ void RollerContactDispatcher::dispatchAllCollisionPairs(btOverlappingPairCache* 
                                                         const btDispatcherInfo& info,
                                                         btDispatcher* dispatcher) {
   btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
+  if (!floor_ && !lumped_casters_) return;
   for (int i = 0; i < getNumManifolds(); ++i) {
     btPersistentManifold* m = getManifoldByIndexInternal(i);
     if (m->getNumContacts() == 0) continue;
     const btCollisionObject* b0 = m->getBody0();
     const btCollisionObject* b1 = m->getBody1();
-    if (b0->getUserIndex3() == kCasterCarrier || b1->getUserIndex3() == kCasterCarrier)
+    if (lumped_casters_ &&
+        (b0->getUserIndex3() == kCasterCarrier || b1->getUserIndex3() == kCasterCarrier))
       set_caster_friction(*m);
     if (!floor_ || m->getNumContacts() < 2) continue;  // trimming off, or nothing to trim
     const btCollisionObject* roller = b1 == floor_ ? b0 : b0 == floor_ ? b1 : nullptr;

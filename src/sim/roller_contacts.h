@@ -52,12 +52,16 @@ class RollerContactDispatcher : public btCollisionDispatcher {
   using btCollisionDispatcher::btCollisionDispatcher;
   // The one body whose manifolds with rollers are trimmed (none until set: no trimming).
   void set_floor(const btCollisionObject* floor) { floor_ = floor; }
+  // Whether kCasterCarrier bodies exist (physics.lumped_caster), whose caster points get
+  // kLumpedCasterFriction; without them and without a floor the pass does nothing.
+  void set_lumped_casters(bool on) { lumped_casters_ = on; }
 
   void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
                                  btDispatcher* dispatcher) override;
 
  private:
   const btCollisionObject* floor_ = nullptr;
+  bool lumped_casters_ = false;
 };
 
 // Keeps the points a roller of this kind keeps (see above); roller_is_body0 says which side of

@@ -139,6 +139,7 @@ TEST(RollerContacts, RollingWheelsAndBallsKeepFewPointsOtherBodiesAll) {
 double slid_m(bool carrier, int resting_on) {
   btDefaultCollisionConfiguration config;
   RollerContactDispatcher dispatcher(&config);
+  dispatcher.set_lumped_casters(true);
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
