@@ -10,11 +10,12 @@ namespace formsim {
 
 // Regaining the line of sight to a friend hidden behind an obstacle, rather than waiting for it
 // where it vanished, and searching without turning in place for long: the `controller.regain`
-// map. Off: with it on, the paper battery lost (measured before the laser's exact miss test: the
-// Pioneer's 10-seed battery 143 of 180 runs against 173; on a later controller Table 5 over
-// seeds 1-30 163 -> 129 of 180). Not yet known why; a suspect is that the laser cannot tell a
-// robot from an obstacle, so that followers also sidestep robots that hide their friends while
-// forming.
+// map. Off: with it on, the paper battery lost (the Pioneer's Table 5 over seeds 1-30: 164 -> 130
+// of 180), nearly all of it the search's drive-on, which breaks forming (a follower that has
+// turned turn_max_s drives off along its heading before it has found its friend). The occlusion
+// part alone (turn_max_s 1000): the Pioneer 162, but the 25 cm robot 168 -> 131, its obstacle
+// field 30 -> 1 of 30 (among robot-sized boxes a friend is often hidden, and the sidestep breaks
+// the formation).
 struct RegainDef {
   bool enabled = false;
   double after_s = 0.5;  // a friend unseen this long, whose estimate the laser shows hidden
