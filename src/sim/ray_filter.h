@@ -16,7 +16,8 @@
 // triangle test returns at once then), and runs Bullet's own rayTestSingle on the rest, except a
 // box, sphere or cylinder that the ray passes more than kClear_m clear of (an exact test on the
 // shape's full extents, margin included). That spares most convex casts, which were most of a
-// scan (a beam crosses the boxes of robots' wheels far more often than the shapes).
+// scan (a beam crosses the boxes of robots' wheels and caster balls far more often than the
+// shapes).
 //
 // What it changes: Bullet's convex cast stops once the ray is within 1 cm of the shape
 // (btSubsimplexConvexCast's tolerance, a squared distance of 1e-4 m^2), so grazing rays report

@@ -195,7 +195,7 @@ TEST(PhysicsWorld, LumpedCasterDrivesAsTheJointedBall) {
     EXPECT_LT(pw.robot_velocity_W_m_s(0).norm(), 1e-3);
   }
   expect_drives_as_the_default(lumped, [](PhysicsWorld& pw) {
-    // Braked (inert), it creeps well under a millimetre a second.
+    // Braked (inert), it creeps under a millimetre a second (2 mm in 2 s).
     pw.make_inert(0);
     run(pw, 1.0);
     const Pose2 stopped = pw.robot_pose_W(0);
