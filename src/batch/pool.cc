@@ -41,6 +41,7 @@ struct Worker {
   int sock = -1;                   // a persistent worker's socket; -1: none, or closed
   std::string answer;              // what a persistent worker has sent of its answer so far
   std::string broken;              // why the pool stopped a persistent worker that broke protocol
+  int served = 0;                  // jobs a persistent worker has answered
 };
 
 std::string last_line(const std::string& text) {
@@ -272,6 +273,7 @@ void read_answers(Worker& w, Tally& tally) {
                        status == 0 ? std::string() : status_reason(status, tally.jobs[*w.job]),
                        w.start);
           w.job.reset();
+          ++w.served;
         }
         if (reply->last) {  // it takes no more: its exit is reaped
           close_socket(w);
@@ -301,6 +303,26 @@ bool send_job(Worker& w, std::size_t index, const PoolOptions& o, const std::vec
   return false;
 }
 
+// Whether the job of a persistent worker that died by a signal runs again, in a new worker: when
+// the worker had run others before it, and the job has not run again already. A run is the same
+// bytes in any worker, and a worker that has run others carries their state (the EGL context,
+// the heap): about 1 in 3 000 runs here, a reused worker crashed inside Mesa's llvmpipe while the
+// same run alone succeeded. A crash in a new worker, or a second one, is the job's.
+bool should_retry(const Worker& w, int status, int interrupts, const std::vector<bool>& retried) {
+  return w.job && !w.terminated && interrupts == 0 && w.broken.empty() && WIFSIGNALED(status) &&
+         w.served > 0 && !retried[*w.job];
+}
+
+// Says so on stderr (unless quiet), and in DIR/worker-crash.txt, which stays beside the run.
+void note_retry(const Worker& w, int status, const Job& job, const PoolOptions& o) {
+  const std::string why = exit_reason(status, job) + " after " + std::to_string(w.served) +
+                          " earlier run(s) in it; the run went again in a new worker";
+  record_worker_crash(job, why);
+  if (!o.quiet)
+    std::fprintf(stderr, "\nformsim %s: %s: %s\n", o.tool.c_str(), job.dir.string().c_str(),
+                 why.c_str());
+}
+
 // Persistent workers: each runs job after job sent over its socket (batch/worker_protocol.h),
 // and a new one starts when one has exited and there is work left.
 void run_persistent(const std::vector<Job>& jobs, const std::vector<std::size_t>& pending,
@@ -315,6 +337,7 @@ void run_persistent(const std::vector<Job>& jobs, const std::vector<std::size_t>
   } const sfd_closer{sfd};
   std::vector<Worker> workers;
   std::vector<std::size_t> queue(pending.rbegin(), pending.rend());  // next job at the back
+  std::vector<bool> retried(jobs.size(), false);
   for (;;) {
     for (auto& w : workers) {
       if (interrupts > 0 || w.job || w.sock < 0 || queue.empty()) continue;
@@ -364,7 +387,13 @@ void run_persistent(const std::vector<Job>& jobs, const std::vector<std::size_t>
     int status = 0;
     for (auto it = reap(workers, status); it != workers.end(); it = reap(workers, status)) {
       read_answers(*it, tally);  // an answer it sent before exiting
-      exited(*it, status, interrupts, tally);
+      if (should_retry(*it, status, interrupts, retried)) {
+        note_retry(*it, status, jobs[*it->job], o);
+        retried[*it->job] = true;
+        queue.push_back(*it->job);  // next, in a new worker
+      } else {
+        exited(*it, status, interrupts, tally);
+      }
       close_socket(*it);
       workers.erase(it);
     }

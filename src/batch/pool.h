@@ -28,7 +28,9 @@ struct PoolOptions {
   // The argv of a persistent worker; empty: one process per job. It is sent each job's
   // command(job) without argv[0], and answers with the exit status that command would have.
   // A worker that dies takes the job it was running with it (a failed row, as a crashed process
-  // would give) and a new one starts for the next job.
+  // would give) and a new one starts for the next job; but a job whose worker had run others
+  // before it and died by a signal runs once more, in a new worker (DIR/worker-crash.txt says
+  // so): a reused worker carries the state of the runs before.
   std::vector<std::string> server;
   bool quiet = false;            // no progress lines
   std::string tool = "battery";  // messages read "formsim <tool>: ..."

@@ -17,6 +17,7 @@ using json::opt_string;
 using json::required;
 
 constexpr const char* kFailureFile = "failure.txt";
+constexpr const char* kWorkerCrashFile = "worker-crash.txt";
 
 }  // namespace
 
@@ -100,9 +101,14 @@ void record_failure(const Job& job, const std::string& reason) {
   io::write_file_atomic(job.dir / kFailureFile, reason + "\n");
 }
 
+void record_worker_crash(const Job& job, const std::string& what) {
+  io::write_file_atomic(job.dir / kWorkerCrashFile, what + "\n");
+}
+
 void clear_failure(const Job& job) {
   std::error_code ec;
   fs::remove(job.dir / kFailureFile, ec);
+  fs::remove(job.dir / kWorkerCrashFile, ec);
 }
 
 bool has_failure(const Job& job) {

@@ -43,7 +43,10 @@ RunRow failed_row(const Job& job, std::string reason);
 // The failure of a job's worker, kept in job.dir/failure.txt so that the reports can be rebuilt
 // from runs/ alone. Throws formsim::Error when it cannot be written.
 void record_failure(const Job& job, const std::string& reason);
-// Removes it (before the job runs again).
+// A crash of the worker the job ran in, after which the job ran again (batch/pool.h), kept in
+// job.dir/worker-crash.txt. Throws formsim::Error when it cannot be written.
+void record_worker_crash(const Job& job, const std::string& what);
+// Removes both records (before the job runs again).
 void clear_failure(const Job& job);
 bool has_failure(const Job& job);
 

@@ -519,7 +519,8 @@ run_job() {
   printf '%s\n' $$ > "$out/pid"
   printf '%s\n' "${LP_NUM_THREADS:-unset}" > "$out/lp"
   case "$world" in
-    crash) kill -SEGV $$ ;;
+    crash|*crash-always) kill -SEGV $$ ;;
+    *crash-once) if [ ! -e "$out/crashed" ]; then : > "$out/crashed"; kill -SEGV $$; fi ;;
     exit1) echo "first line" >&2; echo "boom: it broke" >&2; echo "done 1" >&3; return ;;
     nosummary) echo "done 0" >&3; return ;;
     garbled) printf '{"ft2_m": [' > "$out/summary.json"; echo "done 0" >&3; return ;;
@@ -593,6 +594,35 @@ TEST(BatteryWorkers, FailuresAreRowsAndADeadWorkerIsReplaced) {
   EXPECT_EQ(b.pid("good-ends", 1), b.pid("exit1", 1));
   EXPECT_NE(b.pid("good-next", 1), b.pid("good-ends", 1));
   EXPECT_EQ(b.pid("nosummary", 1), b.pid("good-next", 1));
+}
+
+// A reused worker that dies by a signal: its job runs once more in a new worker, and says so.
+// b-crash-once crashes only the first time: it succeeds on its second go. c-crash-always
+// crashes again in its new worker, where it is the first job: a failed row.
+TEST(BatteryWorkers, AJobWhoseReusedWorkerCrashedRunsOnceMore) {
+  FakeServedBattery b("served_retry", {"a-good", "b-crash-once", "c-crash-always", "z-good"});
+  b.options.jobs = 1;
+  ASSERT_EQ(b.run(), 0);
+  const auto l = lines(slurp(b.options.out / "runs.csv"));
+  ASSERT_EQ(l.size(), 5u);
+  EXPECT_EQ(l[1], "a-good,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[2], "b-crash-once,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(l[3].rfind("c-crash-always,1,,,,,false,worker exited with signal 11", 0), 0u) << l[3];
+  EXPECT_EQ(l[4], "z-good,1,vision,1.5,,90,true,,10,2");
+  EXPECT_EQ(slurp(b.run_dir("b-crash-once", 1) / "worker-crash.txt"),
+            "worker exited with signal 11 (Segmentation fault) after 1 earlier run(s) in it; the "
+            "run went again in a new worker\n");
+  EXPECT_FALSE(fs::exists(b.run_dir("b-crash-once", 1) / "failure.txt"));
+  EXPECT_TRUE(fs::exists(b.run_dir("c-crash-always", 1) / "worker-crash.txt"));
+  EXPECT_TRUE(fs::exists(b.run_dir("c-crash-always", 1) / "failure.txt"));
+  EXPECT_FALSE(fs::exists(b.run_dir("a-good", 1) / "worker-crash.txt"));
+  EXPECT_NE(b.pid("b-crash-once", 1), b.pid("a-good", 1));
+  // Run again: the failed run goes again, its old records removed first; as the first job of
+  // a new worker its crash is its own (no second go).
+  ASSERT_EQ(b.run(), 0);
+  EXPECT_TRUE(fs::exists(b.run_dir("c-crash-always", 1) / "failure.txt"));
+  EXPECT_FALSE(fs::exists(b.run_dir("c-crash-always", 1) / "worker-crash.txt"));
+  EXPECT_TRUE(fs::exists(b.run_dir("b-crash-once", 1) / "worker-crash.txt"));  // not run again
 }
 
 TEST(BatteryWorkers, AGarbledAnswerFailsTheJobAndEndsTheWorker) {
