@@ -35,6 +35,10 @@ ControllerState initial_controller_state(const ControllerParams& p, int my_id,
 
 namespace {
 
+// A turn the turn clearance cut this long ago still counts as holding the robot (the cut comes
+// and goes as the robot rocks): its stuck clock runs though its friend is out of view.
+constexpr double kTurnHeldS = 1.0;
+
 // Listeners and operator orders; true if my friend changed (the old track is then useless).
 bool listen(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   WhatDoIKnow& k = s.know;
@@ -614,10 +618,12 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
   }
   // A follower out of place that has neither moved nor turned for long (two robots face to face,
   // each turning back and forth between the free ways round the other, or held by the stops
-  // above) backs off for a while, so that one of them makes room.
+  // above and below) backs off for a while, so that one of them makes room. With its friend out
+  // of view it may be standing to search; held by the turn clearance it is not.
   if (!k.slot.conductor && p.def.stuck_after_s > 0.0) {
     const Pose2& odom = obs.odometry;
-    if (!friend_B || k.in_place || s.stuck_since_s < 0.0 ||
+    const bool turn_held = obs.t_s - s.turn_cut_at_s <= kTurnHeldS;
+    if (!(friend_B || turn_held) || k.in_place || s.stuck_since_s < 0.0 ||
         (odom.position() - s.stuck_ref_odom_m).norm() > p.def.stuck_move_m ||
         std::abs(wrap_angle_rad(odom.yaw_rad - s.stuck_ref_yaw_rad)) > p.def.stuck_turn_rad) {
       s.stuck_ref_odom_m = odom.position();
@@ -629,6 +635,24 @@ Command decide(const ControllerParams& p, ControllerState& s, const Observation&
     }
     if (obs.t_s < s.backing_off_until_s && !sonar_echo_within(p, obs, kPi))
       cmd.tspeed_m_s = -p.def.chase_reverse_frac * p.def.chase_speed_m_s;
+  }
+  // Last of all, no turn that swings a corner into what the laser shows close by (two robots
+  // turning in place corner to corner: neither's cone nor corridor sees the other's corner), on
+  // the arc of the final forward speed. The turn is slowed in eighths, to none at worst. Where
+  // driving straight on closes on a hit too, that is the stops' above to judge, and the turn
+  // (perhaps away from it) is left as it is.
+  const double turn_margin_m = p.def.turn_clearance_margin_m;
+  const double t = 1.0 / p.def.rate_hz;
+  if (turn_margin_m > 0.0 && cmd.rspeed_rad_s != 0.0 &&
+      laser_arc_clear(p, obs, cmd.tspeed_m_s, 0.0, t, turn_margin_m)) {
+    const double w = cmd.rspeed_rad_s;
+    constexpr int kEighths = 8;
+    int keep = kEighths;
+    while (keep > 0 &&
+           !laser_arc_clear(p, obs, cmd.tspeed_m_s, w * keep / kEighths, t, turn_margin_m))
+      --keep;
+    cmd.rspeed_rad_s = w * keep / kEighths;
+    if (keep < kEighths) s.turn_cut_at_s = obs.t_s;
   }
   return cmd;
 }

@@ -93,6 +93,7 @@ struct ControllerState {
   double stuck_ref_yaw_rad = 0.0;
   double stuck_since_s = -1.0;
   double backing_off_until_s = -1e9;
+  double turn_cut_at_s = -1e9;  // when the turn clearance last slowed a turn
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)

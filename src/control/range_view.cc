@@ -48,6 +48,52 @@ double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, 
   return best;
 }
 
+bool laser_arc_clear(const ControllerParams& p, const Observation& obs, double tspeed_m_s,
+                     double rspeed_rad_s, double duration_s, double margin_m) {
+  const auto n = obs.laser_ranges_m.size();
+  if (n < 2 || duration_s <= 0.0) return true;
+  const Vec2& centre = p.body.chassis_center_B_m;
+  const Vec2& half = p.body.chassis_half_size_m;
+  // How far a point is outside the outline (0 inside).
+  auto gap_m = [&](const Vec2& q) { return ((q - centre).cwiseAbs() - half).cwiseMax(0.0).norm(); };
+  const double outline_reach_m = (centre.cwiseAbs() + half).norm();
+  const double travel_m = std::abs(tspeed_m_s) * duration_s;
+  const double turn_rad = std::abs(rspeed_rad_s) * duration_s;
+  // Sampled so that no point of the outline moves more than 3 mm between samples.
+  constexpr double kSampleM = 0.003;
+  const int samples =
+      std::max(1, static_cast<int>(std::ceil((travel_m + turn_rad * outline_reach_m) / kSampleM)));
+  const double reach_m = outline_reach_m + margin_m + travel_m;
+  // A range beyond this is a hit beyond reach_m of B (triangle inequality, and a nanometre for
+  // rounding): no trigonometry.
+  const double range_reach_m = reach_m + p.body.laser_mount_B_m.norm() + 1e-9;
+  std::vector<Vec2> hits;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (obs.laser_ranges_m[i] > range_reach_m) continue;
+    const auto hit = laser_hit_B(obs, p.body.laser_mount_B_m, i);
+    if (hit && hit->norm() <= reach_m) hits.push_back(*hit);
+  }
+  if (hits.empty()) return true;
+  std::vector<double> gap0_m(hits.size());
+  for (std::size_t j = 0; j < hits.size(); ++j) gap0_m[j] = gap_m(hits[j]);
+  constexpr double kCloserM = 1e-4;  // a hit the motion moves along stays as close, to rounding
+  for (int k = 1; k <= samples; ++k) {
+    const double tau_s = duration_s * k / samples;
+    const double yaw_rad = rspeed_rad_s * tau_s;
+    // The body's pose after tau_s on its arc, in B at the start.
+    const Vec2 at_m =
+        std::abs(rspeed_rad_s) > 1e-9
+            ? Vec2(std::sin(yaw_rad), 1.0 - std::cos(yaw_rad)) * (tspeed_m_s / rspeed_rad_s)
+            : Vec2(tspeed_m_s * tau_s, 0.0);
+    const Eigen::Rotation2Dd to_body(-yaw_rad);
+    for (std::size_t j = 0; j < hits.size(); ++j) {
+      const double gap = gap_m(to_body * (hits[j] - at_m));
+      if (gap < margin_m && gap < gap0_m[j] - kCloserM) return false;
+    }
+  }
+  return true;
+}
+
 bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad) {
   for (std::size_t i = 0; i < obs.sonar_ranges_m.size() && i < p.body.sonar_yaw_rad.size(); ++i) {
     if (std::abs(wrap_angle_rad(p.body.sonar_yaw_rad[i] - yaw_rad)) <=

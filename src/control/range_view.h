@@ -19,6 +19,14 @@ double laser_min_in(const Observation& obs, double a, double half_width);
 // nothing is there; infinity without a laser.
 double laser_min_in_corridor(const ControllerParams& p, const Observation& obs, double margin_m);
 
+// Whether the chassis, driving the arc of tspeed and rspeed for duration_s, stays clear of every
+// laser hit it closes on by margin_m (its laser-height outline against the hits of this scan,
+// taken as fixed): what a corner swings into, which neither the cone nor the corridor sees (two
+// robots turning in place corner to corner). A hit the motion moves away from or along does not
+// count, so a robot beside a wall may drive along it and turn away from it. True without a laser.
+bool laser_arc_clear(const ControllerParams& p, const Observation& obs, double tspeed_m_s,
+                     double rspeed_rad_s, double duration_s, double margin_m);
+
 // Whether a sonar transducer within sonar_stop_half_angle of `yaw_rad` (B frame) has an echo
 // closer than sonar_stop_m.
 bool sonar_echo_within(const ControllerParams& p, const Observation& obs, double yaw_rad);

@@ -178,11 +178,16 @@ struct ControllerDef {
   double min_clearance_m = 0.12;
   double min_clearance_half_angle_rad = deg_to_rad(20.0);
   double min_clearance_side_margin_m = 0.03;
-  // A follower out of place with its friend in view that has moved less than stuck_move_m and
-  // turned less than stuck_turn in stuck_after_s (two robots face to face, each turning back and
-  // forth between the ways round the other) backs off for stuck_backoff_s at chase_reverse_frac *
-  // chase_speed, turning as it would, unless a sonar within sonar_stop_half_angle of straight
-  // behind has an echo closer than sonar_stop_m (0: never).
+  // ... and no turn that would, on the commanded arc within a control period, bring the chassis
+  // closer than this to a laser hit it closes on: the turn slowed (down to none) until it does
+  // not (0: off).
+  double turn_clearance_margin_m = 0.04;
+  // A follower out of place with its friend in view (or its turn cut by the turn clearance in
+  // the last second) that has moved less than stuck_move_m and turned less than stuck_turn in
+  // stuck_after_s (two robots face to face, each turning back and forth between the ways round
+  // the other) backs off for stuck_backoff_s at chase_reverse_frac * chase_speed, turning as it
+  // would, unless a sonar within sonar_stop_half_angle of straight behind has an echo closer than
+  // sonar_stop_m (0: never).
   double stuck_after_s = 3.0;
   double stuck_move_m = 0.05;
   double stuck_turn_rad = deg_to_rad(30.0);

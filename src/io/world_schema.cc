@@ -273,6 +273,7 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       degrees("min_clearance_half_angle_deg", &S::min_clearance_half_angle_rad,
               Range::closed(0, 90)),
       number("min_clearance_side_margin_m", &S::min_clearance_side_margin_m, ge0),
+      number("turn_clearance_margin_m", &S::turn_clearance_margin_m, ge0),
       number("stuck_after_s", &S::stuck_after_s, ge0),
       number("stuck_move_m", &S::stuck_move_m, ge0),
       degrees("stuck_turn_deg", &S::stuck_turn_rad, Range::closed(0, 180)),

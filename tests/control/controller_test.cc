@@ -1,4 +1,5 @@
 #include "control/controller.h"
+#include "control/range_view.h"
 
 #include <gtest/gtest.h>
 
@@ -234,6 +235,32 @@ TEST(Controller, ForwardSpeedCountsWhatTheFrontCornersMeet) {
   close.laser_ranges_m[41] = 0.5 * p.def.min_clearance_m / std::cos(deg_to_rad(49.0));
   close.t_s = 1.2;
   EXPECT_DOUBLE_EQ(control_step(p, s, close).tspeed_m_s, 0.0);
+}
+
+// A follower turning right toward its friend, a hit 2 cm ahead of the left half of its front face
+// (a neighbour's corner that the turn would swing that half into): the turn is slowed until its
+// arc over a control period is clear; without the rule it turns as it would.
+TEST(Controller, ATurnDoesNotSwingTheChassisIntoAHitCloseBy) {
+  ControllerParams p = pioneer_params();
+  const ControllerState start = follower_of_robot_1();
+  Observation o = friend_ahead(p, 1, 1.0, 150.0);  // far right in the image: turn right
+  o.t_s = 1.0;
+  ControllerState free_state = start;
+  const Command free = control_step(p, free_state, o);
+  ASSERT_LT(free.rspeed_rad_s, 0.0);
+  o.laser_ranges_m[90 + 68] = std::hypot(0.04, 0.10);  // (0.20, 0.10) in B
+  const double t = 1.0 / p.def.rate_hz;
+  ControllerState on_state = start;
+  const Command on = control_step(p, on_state, o);
+  EXPECT_GT(on.rspeed_rad_s, free.rspeed_rad_s);
+  EXPECT_LE(on.rspeed_rad_s, 0.0);
+  EXPECT_TRUE(
+      laser_arc_clear(p, o, on.tspeed_m_s, on.rspeed_rad_s, t, p.def.turn_clearance_margin_m));
+  p.def.turn_clearance_margin_m = 0.0;
+  ControllerState off_state = start;
+  const Command off = control_step(p, off_state, o);
+  EXPECT_LT(off.rspeed_rad_s, on.rspeed_rad_s);
+  EXPECT_FALSE(laser_arc_clear(p, o, off.tspeed_m_s, off.rspeed_rad_s, t, 0.04));
 }
 
 // A laser fit of the friend 0.6 m from where the track has it, a tenth of a second after the

@@ -50,6 +50,58 @@ TEST(RangeView, TheCorridorAheadIsTheChassisWidthPlusTheMargin) {
   EXPECT_TRUE(std::isinf(laser_min_in_corridor(p, Observation{}, 0.03)));
 }
 
+// A laser hit on beam beam_deg at range_m, the rest seeing nothing.
+Observation one_hit_at_range(int beam_deg, double range_m) {
+  Observation o = one_hit(beam_deg, 1.0);
+  o.laser_ranges_m[static_cast<std::size_t>(90 + beam_deg)] = range_m;
+  return o;
+}
+
+// A hit 2 cm ahead of the left half of the front face (the laser at (0.16, 0) in B): turning
+// right in place swings that half of the face forward into it; turning left or backing off does
+// not close on it; driving forward does. The Pioneer's front face is at
+// x = 0.18 m.
+TEST(RangeView, AnArcIsClearUnlessItClosesOnAHitWithinTheMargin) {
+  const ControllerParams p = pioneer_params();
+  const double front_m = p.body.chassis_center_B_m.x() + p.body.chassis_half_size_m.x();
+  ASSERT_NEAR(front_m, 0.18, 1e-12);
+  // (0.20, 0.10) in B: 0.04 ahead and 0.10 left of the laser, beam 68 deg.
+  const Observation o = one_hit_at_range(68, std::hypot(0.04, 0.10));
+  const double t = 0.1, w = deg_to_rad(44.0), margin = 0.04;
+  EXPECT_FALSE(laser_arc_clear(p, o, 0.0, -w, t, margin));  // right: the left half comes forward
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.0, w, t, margin));    // left: it goes back
+  EXPECT_FALSE(laser_arc_clear(p, o, 0.3, 0.0, t, margin));
+  EXPECT_TRUE(laser_arc_clear(p, o, -0.3, 0.0, t, margin));
+  // A tenth of a second at 44 deg/s brings the face 8 mm nearer: 1.2 cm off, outside 1 cm.
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.0, -w, t, 0.01));
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.0, 0.0, t, margin));  // no motion
+  // A shorter turn right (0.05 rad) ends 1.5 cm off: 2 cm - 0.10 m x 0.05.
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.0, -0.5, t, 0.012));
+  EXPECT_FALSE(laser_arc_clear(p, o, 0.0, -0.5, t, 0.018));
+  // The mirror image: a hit ahead of the right half stops a turn left only.
+  const Observation mirror = one_hit_at_range(-68, std::hypot(0.04, 0.10));
+  EXPECT_FALSE(laser_arc_clear(p, mirror, 0.0, w, t, margin));
+  EXPECT_TRUE(laser_arc_clear(p, mirror, 0.0, -w, t, margin));
+  // Without a laser, nothing is in the way.
+  EXPECT_TRUE(laser_arc_clear(p, Observation{}, 0.0, -w, t, margin));
+}
+
+// A wall 4 cm off the right side, from beside the laser to far ahead: turning away from it or
+// driving along it is clear; turning into it is not.
+TEST(RangeView, AWallBesideLetsTheRobotDriveAlongAndTurnAway) {
+  const ControllerParams p = pioneer_params();
+  const double side_m = p.body.chassis_half_size_m.y() + 0.04;
+  Observation o = one_hit(0, 1.0);
+  for (int deg = -90; deg <= 90; ++deg)
+    o.laser_ranges_m[static_cast<std::size_t>(90 + deg)] =
+        deg < -5 ? side_m / std::sin(deg_to_rad(-deg)) : 8.0;
+  const double t = 0.1, w = deg_to_rad(44.0);
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.3, 0.0, t, 0.03));
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.3, w, t, 0.03));
+  EXPECT_TRUE(laser_arc_clear(p, o, 0.0, w, t, 0.03));
+  EXPECT_FALSE(laser_arc_clear(p, o, 0.0, -w, t, 0.05));
+}
+
 // A wall 1 m ahead across the whole view but for a gap far left: the free heading nearest
 // straight ahead is the gap's; a heading outside the view comes back as it is.
 TEST(RangeView, TheFreeHeadingNearestTheWantedOne) {

@@ -39,6 +39,7 @@ controller:
   k_avoid: 0.9
   out_of_place_long_s: 4
   sonar_stop_m: 0.3
+  turn_clearance_margin_m: 0.05
   heading_return_gain: 0.7
   dead_zone: true
   dead_zone_m: 0.08
