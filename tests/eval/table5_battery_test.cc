@@ -49,12 +49,12 @@ TEST_P(Table5Row, Succeeds) {
 }
 
 // Known gaps, not asserted (each fails on seed 1 or 2 with the default controller): the line at
-// wall1 with either robot (Table 5 rows over seeds 1-30: the Pioneer 27/30, seed 1 among the
-// failures, as before the laser corridor stop, whose 30-seed figure is the same; the 25 cm
-// robot 20/30). It is issue 13's item 6; a (row, robot) comes back here once both seeds pass,
-// never with one seed (the obstacle field with the Pioneer came back at 10/10).
-// The line at wall2 is scored the paper's way: its second phase starts when the wall first
-// cuts the link 2 -> 3 (eval::FormationScoring), so success includes the line's re-forming.
+// wall1 with either robot (Table 5 rows over seeds 1-30 with the turn clearance: the Pioneer
+// 28/30, seed 1 among the failures; the 25 cm robot 21/30, seed 2 among them). It is issue 13's
+// item 6; a (row, robot) comes back here once both seeds pass, never with one seed (the obstacle
+// field with the Pioneer came back at 10/10). The line at wall2 is scored the paper's way: its
+// second phase starts when the wall first cuts the link 2 -> 3 (eval::FormationScoring), so success
+// includes the line's re-forming.
 bool known_gap(const std::string& world, const std::string& robot) {
   return world == "t5-line-wall1-n4" && (robot == "pioneer2dx" || robot == "paper-25cm");
 }
