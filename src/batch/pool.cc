@@ -306,8 +306,9 @@ bool send_job(Worker& w, std::size_t index, const PoolOptions& o, const std::vec
 // Whether the job of a persistent worker that died by a signal runs again, in a new worker: when
 // the worker had run others before it, and the job has not run again already. A run is the same
 // bytes in any worker, and a worker that has run others carries their state (the EGL context,
-// the heap): about 1 in 3 000 runs here, a reused worker crashed inside Mesa's llvmpipe while the
-// same run alone succeeded. A crash in a new worker, or a second one, is the job's.
+// the heap): in between 1 in 1 000 and 1 in 5 000 runs here, a reused worker crashed inside
+// Mesa's llvmpipe while the same run alone succeeded. A crash in a new worker, or a second one,
+// is the job's.
 bool should_retry(const Worker& w, int status, int interrupts, const std::vector<bool>& retried) {
   return w.job && !w.terminated && interrupts == 0 && w.broken.empty() && WIFSIGNALED(status) &&
          w.served > 0 && !retried[*w.job];
