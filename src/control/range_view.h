@@ -1,7 +1,8 @@
 #pragma once
 // What the laser and the sonar show around the body, as the controller's rules ask it: the
-// nearest range in a cone, the nearest hit in the corridor the body drives into, an echo in a
-// direction, and the free heading nearest a wanted one. All in the body frame B.
+// nearest range in a cone, the nearest hit in the corridor the body drives into, whether an arc
+// of motion keeps clear of the hits, an echo in a direction, and the free heading nearest a
+// wanted one. All in the body frame B.
 #include <optional>
 
 #include "control/controller.h"
