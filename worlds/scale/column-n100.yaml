@@ -1,11 +1,15 @@
-# Scale world (issue 14): 100 robots form a column and hold it for a 20 m course, the paper's
-# column (t2-column-n6) with 100 robots. The built-in palette has 10 hues, so with one band ids
-# would repeat every 10 and a follower could take another robot for its friend: the markers here
-# have two bands (appearance.marker.bands: 2), which gives 110 ids markers of their own. It
-# measures how the harness scales with the robot count (benchmarks/trial_bench); it is not a
-# paper experiment. The robots start one behind the other, 0.9 m apart along -x from the
+# Scale world (issue 14): 100 robots are to form a column and hold it for a 20 m course, the
+# paper's column (t2-column-n6) with 100 robots. The built-in palette has 10 hues, so with one
+# band ids would repeat every 10 and a follower could take another robot for its friend: the
+# markers here have two bands (appearance.marker.bands: 2), which gives 110 ids markers of their
+# own. It measures how the harness scales with the robot count (benchmarks/trial_bench); it is
+# not a paper experiment. The robots start one behind the other, 0.9 m apart along -x from the
 # conductor (id 1) at the origin, headings drawn per seed in +-45 deg, so each has to turn onto
 # its friend and close up to the 0.7 m spacing.
+# It does not form yet (issue 14): the tail has 19.8 m to close at 0.3 m/s over the conductor,
+# at least 66 s against this 20 m course's 67 s, and even over 40 m
+# (--set duration.conductor_travel_m=40 --set duration.max_sim_s=300, seeds 1 and 2) the last 15
+# or so links were still swinging at the end, with 303 and 337 robot-robot contact onsets.
 name: column-n100
 physics: {step_hz: 240, solver_iterations: 10}
 duration: {conductor_travel_m: 20.0, max_sim_s: 150}
