@@ -39,6 +39,10 @@ namespace {
 // and goes as the robot rocks): its stuck clock runs though its friend is out of view.
 constexpr double kTurnHeldS = 1.0;
 
+// A chase's way round is held (ControllerDef::chase_commit_s) only when it was chosen with the
+// target this close inside the edge of the laser's view, where a tick's turn takes it out.
+const double kChaseHoldEdgeRad = deg_to_rad(20.0);
+
 // Listeners and operator orders; true if my friend changed (the old track is then useless).
 bool listen(const ControllerParams& p, ControllerState& s, const Observation& obs) {
   WhatDoIKnow& k = s.know;
@@ -383,8 +387,21 @@ std::optional<Vec2> follower_get_in_place(const ControllerParams& p, ControllerS
           const Vec2 f = rotate(s.formation_v_odom_m_s, -odom.yaw_rad);
           formation_B = std::atan2(f.y(), f.x());
         }
-        const auto dir = free_direction_toward(p, obs, want, p.def.chase_clearance_m, std::nullopt,
+        // A way round chosen near the edge of the laser's view is held for a while: there the
+        // target's own direction (out of view: turn toward it) and the way round (in view but
+        // blocked: go round) took turns, tick by tick, and the robot stood.
+        double aim = want;
+        if (obs.t_s < s.chase_commit_until_s)
+          aim = wrap_angle_rad(s.chase_commit_yaw_odom_rad - odom.yaw_rad);
+        const auto dir = free_direction_toward(p, obs, aim, p.def.chase_clearance_m, std::nullopt,
                                                formation_B, p.def.chase_tie_rad);
+        const double half_fov_rad = obs.laser_fov_rad / 2;
+        if (obs.t_s >= s.chase_commit_until_s && dir && std::abs(want) <= half_fov_rad &&
+            std::abs(want) > half_fov_rad - kChaseHoldEdgeRad &&
+            std::abs(*dir - want) > p.def.free_direction_step_rad) {
+          s.chase_commit_until_s = obs.t_s + p.def.chase_commit_s;
+          s.chase_commit_yaw_odom_rad = odom.yaw_rad + *dir;
+        }
         // Too close to turn in place (a corner would swing into it), or hemmed in: back off.
         if (dir &&
             laser_min_in(obs, 0.0, p.def.chase_backoff_half_angle_rad) > p.def.chase_backoff_m) {

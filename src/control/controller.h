@@ -94,6 +94,9 @@ struct ControllerState {
   double stuck_since_s = -1.0;
   double backing_off_until_s = -1e9;
   double turn_cut_at_s = -1e9;  // when the turn clearance last slowed a turn
+  // The chase's way round a blocked target direction: held until then, in odometry.
+  double chase_commit_until_s = -1e9;
+  double chase_commit_yaw_odom_rad = 0.0;
   // Diagnostics for logs and tests.
   bool friend_seen = false;
   double friend_range_m = 0.0;      // last measured distance to the friend (B origins)

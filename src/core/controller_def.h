@@ -121,6 +121,13 @@ struct ControllerDef {
   // equally near and the follower took the one back; with this, seeds 1-30 and 31-60: 166 -> 165
   // and 158 -> 169, the line at wall2 36 -> 46 of 60; 25 cm robot 169 -> 169.)
   double chase_tie_rad = deg_to_rad(30.0);
+  // A way round, chosen because the target's direction is blocked within 20 deg of the laser's
+  // view's edge, is held this long (0: chosen anew every tick). There the target's direction
+  // (out of view: turn toward it) and the way round (in view, blocked: go round) took turns tick
+  // by tick and the follower stood, beside wall2 for up to 15 s. Table 5 over seeds 1-60: the
+  // Pioneer 342 -> 351 of 360 (the line at wall2 47 -> 58), the 25 cm robot 335 -> 336. Held
+  // wherever the target is in view instead: the Pioneer 350, its obstacle field 59 -> 55.
+  double chase_commit_s = 2.0;
   double chase_speed_m_s = 0.3;
   double chase_clearance_m = 1.0;
   double chase_arrival_frac = 0.5;                       // of d_desired: got there

@@ -246,6 +246,7 @@ const std::vector<Field<ControllerDef>>& controller_fields() {
       number("chase_lost_friend_s", &S::chase_lost_friend_s, ge0),
       number("chase_formation_filter_s", &S::chase_formation_filter_s, ge0),
       degrees("chase_tie_deg", &S::chase_tie_rad, Range::closed(0, 180)),
+      number("chase_commit_s", &S::chase_commit_s, ge0),
       number("chase_speed_m_s", &S::chase_speed_m_s, ge0),
       number("chase_clearance_m", &S::chase_clearance_m, gt0),
       number("chase_arrival_frac", &S::chase_arrival_frac, ge0),

@@ -493,6 +493,39 @@ TEST(Controller, ALostFriendGoingBackIsLookedForAlongTheFormation) {
   }
 }
 
+// A lost friend's estimate just inside the laser's right edge, behind a wall that blocks the
+// right and ahead: the chase takes the way round to the left. A tick later the follower has
+// turned a little left, which puts the estimate just out of the laser's view: it holds the way
+// round for controller.chase_commit_s, where without the hold it turns back right toward the
+// estimate (the two took turns tick by tick, and the follower stood beside wall2 for 15 s).
+TEST(Controller, AChaseHoldsTheWayRoundItChose) {
+  for (const double commit_s : {2.0, 0.0}) {
+    ControllerParams p = pioneer_params();
+    p.def.chase_commit_s = commit_s;
+    ControllerState s = follower_of_robot_1(-kPi / 2);
+    s.lost_friend_odom_m = Vec2(0.3, -3.0);  // 84 deg to the right, 3 m off
+    s.lost_at_s = s.lost_seen_s = 5.0;
+    Observation o;
+    o.camera = {177.0, 80.0, 160, 177.0, 60.0, 120};
+    o.laser_fov_rad = kPi;
+    o.laser_range_max_m = 8.0;
+    o.laser_ranges_m.assign(181, 8.0);
+    for (int i = 0; i < 181; ++i)  // a wall from the right to 30 deg left of ahead, 0.6 m off
+      if (i - 90 < 30) o.laser_ranges_m[static_cast<std::size_t>(i)] = 0.6;
+    o.t_s = 6.0;
+    const Command first = control_step(p, s, o);
+    ASSERT_TRUE(s.lost_friend_odom_m.has_value());
+    EXPECT_GT(first.rspeed_rad_s, 0.0);  // round to the left
+    o.t_s = 6.1;
+    o.odometry.yaw_rad = 0.15;  // the estimate now 93 deg to the right: out of view
+    const Command second = control_step(p, s, o);
+    if (commit_s > 0.0)
+      EXPECT_GT(second.rspeed_rad_s, 0.0) << "holds the way round";
+    else
+      EXPECT_LT(second.rspeed_rad_s, 0.0) << "turns back toward the estimate";
+  }
+}
+
 // Beside a wall on its left that runs on ahead, with its spot beyond the wall (the spot's
 // direction points into it), the only free way is straight ahead: the follower drives that way
 // at its correction's component along it, up to controller.detour_speed_floor_m_s, rather than

@@ -125,6 +125,7 @@ TEST(WorldLoader, FullWorldLandsInTheModel) {
   EXPECT_EQ(c.out_of_place_long_s, 4.0);
   EXPECT_EQ(c.sonar_stop_m, 0.3);
   EXPECT_EQ(c.turn_clearance_margin_m, 0.05);
+  EXPECT_EQ(c.chase_commit_s, 1.5);
   EXPECT_EQ(c.heading_return_gain, 0.7);
   EXPECT_TRUE(c.dead_zone);
   EXPECT_EQ(c.dead_zone_m, 0.08);

@@ -40,6 +40,7 @@ controller:
   out_of_place_long_s: 4
   sonar_stop_m: 0.3
   turn_clearance_margin_m: 0.05
+  chase_commit_s: 1.5
   heading_return_gain: 0.7
   dead_zone: true
   dead_zone_m: 0.08
