@@ -3,6 +3,7 @@ add_library(formsim_control
   friend_fix.cc
   look_ahead.cc
   range_view.cc
+  search_sweep.cc
   what_do_i_know.cc
 )
 target_include_directories(formsim_control PUBLIC ${PROJECT_SOURCE_DIR}/src)
